@@ -1,0 +1,33 @@
+# The two set-up commands (README): `make demo` and `make test`. Each installs what
+# is missing (scripts/install-deps, apt-get) and builds what is needed.
+BUILD ?= build
+JOBS ?= 2
+DEMO_OUT ?= out/demo
+
+.PHONY: deps build test demo bench update-golden clean
+
+deps:
+	@./scripts/install-deps
+
+$(BUILD)/CMakeCache.txt: | deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
+
+build: deps $(BUILD)/CMakeCache.txt
+	cmake --build $(BUILD) -j$(JOBS)
+
+test: build
+	cd $(BUILD) && ctest --output-on-failure -j$(JOBS) --timeout 900
+
+demo: build
+	./$(BUILD)/furrow run scenes/demo.toml -o $(DEMO_OUT)
+	@echo "demo outputs in $(DEMO_OUT)/ (run.h5, forces.csv, summary.json, frames/, video.mp4)"
+
+bench: build
+	./$(BUILD)/furrow bench scenes/paper/A60_V0.10.toml
+
+# Regenerates media/golden/*.png from the current renderer. Never run by CI.
+update-golden: build
+	FURROW_UPDATE_GOLDEN=1 ./$(BUILD)/tests/render_tests
+
+clean:
+	rm -rf $(BUILD)

@@ -1,0 +1,121 @@
+// The validated description of one run: what the user asked for, in SI units
+// (angles in radians). Built once by the scene parser (app/scene_file.h) and never
+// changed afterwards; the simulation State is what each step changes.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace furrow {
+
+struct GrainSpec {
+  double mean_radius = 0.005;    // m
+  double polydispersity = 0.2;   // radii uniform in [r(1-p), r(1+p)], p in [0, 1)
+  double density = 2550.0;       // kg/m^3 (disks stand for cylinders 1 m long)
+};
+
+// Contact law between grains and between grains and the container walls.
+struct ContactSpec {
+  std::string law = "linear";           // "linear": paper Eq. 2 (spring-dashpot + Cundall-Strack)
+  double normal_stiffness = 1e5;        // K_n, N/m
+  double tangential_stiffness_ratio = 1.0;  // K_s / K_n (the paper gives no K_s: ours)
+  double restitution = 0.5;             // e in (0, 1] (the paper gives no e: ours)
+  double friction = 0.46;               // mu_p
+};
+
+struct ContainerSpec {
+  double width = 0.6;    // m, left wall at x = 0, right wall at x = width
+  double height = 0.3;   // m, bottom at y = 0
+};
+
+struct BedSpec {
+  double depth = 0.2;              // m, target settled depth (ours: the paper does not say)
+  double packing_fraction = 0.84;  // sets the number of grains: phi * width * depth / <pi r^2>
+  double settle_friction = 0.0;    // mu_p while settling (frictionless settling packs to ~0.84)
+  double settle_time_max = 3.0;    // s of simulated time before settling gives up
+  double settle_kinetic_energy = 1e-7;  // J per grain: settled below this
+  bool cache = true;               // reuse a prepared bed with the same parameters and seed
+  std::string cache_dir = "";      // "" = $XDG_CACHE_HOME/furrow or ~/.cache/furrow
+};
+
+struct PlateSpec {
+  double angle = 1.0471975511965976;  // rad, A in (0, pi): < pi/2 the top edge leads
+  double depth = 0.08;                // m, Z: free surface to the plate's lowest point
+  double speed = 0.1;                 // m/s, V, along +x
+  double travel = 0.1;                // m of plate displacement
+  double rear_gap = 0.12;             // m, left wall to the plate's rearmost point at start
+  double height_above_surface = 0.10; // m, free surface to the plate's highest point
+  double thickness = 0.004;           // m
+  double stiffness_factor = 10.0;     // plate K_n = factor * grain K_n
+  double friction = 0.0;              // grain-plate mu (paper: frictionless)
+  int relax_steps = 2000;             // steps at rest after insertion, before it moves
+};
+
+struct TimeSpec {
+  double dt = 0.0;             // s; 0 = use dt_fraction
+  double dt_fraction = 0.07;   // dt = fraction * t_c, t_c = 2 sqrt(m_min / k_max) / pi
+};
+
+struct OutputSpec {
+  double log_interval = 1e-3;       // s of simulated time between force-log rows
+  double snapshot_interval = 0.01;  // m of plate travel between snapshots; 0 = none
+  int windows = 4;                  // equal travel windows averaged in summary.json
+  bool csv = true;
+  bool hdf5 = true;
+};
+
+struct WatchdogSpec {
+  double max_overlap = 0.25;    // largest overlap / radius before the run stops
+  double energy_growth = 10.0;  // KE may not exceed this x (work done + initial) ...
+};
+
+struct AnalysisSpec {
+  std::vector<std::string> fields;   // of: "density", "velocity", "strain_rate", "stress",
+                                     // "inertial_number"; empty = none computed
+  std::string kernel = "gaussian";   // "gaussian" or "lucy"
+  double kernel_width = 0.0;         // m; 0 = one mean diameter
+  double kernel_cutoff = 3.0;        // in kernel widths
+  int grid_nx = 200;
+  int grid_ny = 100;
+  double time_window = 0.0;          // s averaged around each snapshot; 0 = one snapshot
+  bool shear_band = false;
+  bool pile = false;
+  bool wedge_model = false;
+  bool fit = false;                  // fit phi_d to the force curve
+  bool printed_form = false;         // Eq. 6 as printed instead of derived
+};
+
+struct RenderSpec {
+  bool enabled = false;
+  std::vector<std::string> layers = {"grains", "walls", "text"};  // see scenes/README.md
+  int width = 1280;
+  int height = 720;
+  double frames_per_mm = 0.0;        // frames per mm of travel; 0 = use frames_per_second
+  double frames_per_second = 30.0;   // frames per s of simulated time
+  std::string colormap = "viridis";
+  std::string grain_color = "flat";  // "flat", "speed", "displacement", "size"
+  double arrow_scale = 5.0;          // m drawn per m of displacement
+  bool video = true;
+  double video_fps = 30.0;
+};
+
+struct Scene {
+  std::string name = "unnamed";
+  std::string source_path;   // file it came from ("" when built in code)
+  std::string source_text;   // the file's full text, saved in run.h5
+  uint64_t seed = 1;
+  int threads = 1;           // OpenMP threads; results are deterministic per count
+  GrainSpec grains;
+  ContactSpec contact;
+  ContainerSpec container;
+  BedSpec bed;
+  PlateSpec plate;
+  TimeSpec time;
+  OutputSpec output;
+  WatchdogSpec watchdog;
+  AnalysisSpec analysis;
+  RenderSpec render;
+};
+
+}  // namespace furrow

@@ -1,6 +1,7 @@
 # Offscreen renderer: plain Frame data -> pixels -> PNG / video. Never sees the engine.
 file(GLOB render_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-add_library(furrow_render STATIC ${render_sources})
+add_library(furrow_render STATIC ${render_sources} ${PROJECT_SOURCE_DIR}/render/CMakeLists.txt)
+set_target_properties(furrow_render PROPERTIES LINKER_LANGUAGE CXX)
 target_include_directories(furrow_render PUBLIC ${PROJECT_SOURCE_DIR})
 # Only libOSMesa: linking libGL too sends every GL call to glvnd (PLATFORM.md P1).
 target_link_libraries(furrow_render PUBLIC PkgConfig::OSMESA PNG::PNG Freetype::Freetype)

@@ -1,0 +1,3 @@
+namespace furrow {
+const char* Version() { return FURROW_VERSION; }
+}  // namespace furrow

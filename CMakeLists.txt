@@ -9,7 +9,8 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 # No -march=native and no -ffast-math: results must be the same on every machine
 # of this kind, bit for bit.
-add_compile_options(-Wall -Wextra)
+# -fno-math-errno only lets sqrt vectorise (no errno store); it changes no result.
+add_compile_options(-Wall -Wextra -fno-math-errno)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP)

@@ -32,7 +32,8 @@ struct ContainerSpec {
 struct BedSpec {
   double depth = 0.2;              // m, target settled depth (ours: the paper does not say)
   double packing_fraction = 0.84;  // sets the number of grains: phi * width * depth / <pi r^2>
-  double settle_friction = 0.0;    // mu_p while settling (frictionless settling packs to ~0.84)
+  double settle_friction = 0.46;   // mu_p while settling: the paper's 0.46 packs the soft
+                                   // (K_n = 1e5) bed to 0.84; 0 packs it to ~0.88
   double settle_time_max = 3.0;    // s of simulated time before settling gives up
   double settle_kinetic_energy = 1e-7;  // J per grain: settled below this
   bool cache = true;               // reuse a prepared bed with the same parameters and seed
@@ -66,8 +67,10 @@ struct OutputSpec {
 };
 
 struct WatchdogSpec {
-  double max_overlap = 0.25;    // largest overlap / radius before the run stops
-  double energy_growth = 10.0;  // KE may not exceed this x (work done + initial) ...
+  double max_overlap = 0.5;     // largest overlap / radius before the run stops (settling
+                                // impacts at K_n = 1e5 reach ~0.4)
+  double energy_tolerance = 0.1;  // stop when energy appears beyond the work put in by more
+                                  // than this x the energy scale (engine/watchdog.h)
 };
 
 struct AnalysisSpec {

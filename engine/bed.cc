@@ -1,0 +1,146 @@
+#include "engine/bed.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "engine/diagnostics.h"
+#include "engine/simulation.h"
+
+namespace furrow {
+
+uint64_t Random::Next() {
+  uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+int BedGrainCount(const Scene& scene) {
+  const double r = scene.grains.mean_radius, p = scene.grains.polydispersity;
+  const double mean_area = M_PI * r * r * (1.0 + p * p / 3.0);
+  return int(std::lround(scene.bed.packing_fraction * scene.container.width * scene.bed.depth /
+                         mean_area));
+}
+
+Snapshot LooseGrains(const Scene& scene) {
+  const double r = scene.grains.mean_radius, p = scene.grains.polydispersity;
+  const double r_max = r * (1.0 + p);
+  const double width = scene.container.width;
+  const int n = BedGrainCount(scene);
+  // Lattice pitch 10 % above the largest diameter; jitter within the spare room.
+  const double pitch = 2.2 * r_max;
+  const int columns = std::max(1, int(width / pitch));
+  const double sx = width / columns;
+  Random random(scene.seed);
+  Snapshot s;
+  s.container_width = width;
+  s.container_height = scene.container.height;
+  s.grain_density = scene.grains.density;
+  for (int k = 0; k < n; ++k) {
+    const int row = k / columns, col = k % columns;
+    const double radius = r * random.Uniform(1.0 - p, 1.0 + p);
+    const double room_x = 0.5 * sx - radius, room_y = 0.5 * pitch - radius;
+    const double x = (col + 0.5) * sx + random.Uniform(-room_x, room_x);
+    const double y = (row + 0.5) * pitch + random.Uniform(-room_y, room_y);
+    s.id.push_back(uint32_t(k));
+    s.x.push_back(x);
+    s.y.push_back(y);
+    s.radius.push_back(radius);
+    s.mass.push_back(scene.grains.density * M_PI * radius * radius);
+    s.vx.push_back(random.Uniform(-0.05, 0.05));
+    s.vy.push_back(random.Uniform(-0.05, 0.05));
+    s.omega.push_back(0.0);
+  }
+  s.dx.assign(n, 0.0);
+  s.dy.assign(n, 0.0);
+  return s;
+}
+
+constexpr double kPourDamping = 20.0;  // 1/s
+
+PreparedBed PrepareBed(const Scene& scene, const SettleProgress& progress) {
+  PreparedBed bed;
+  Scene settle_scene = scene;
+  settle_scene.plate = PlateSpec{};
+  Simulation sim(settle_scene, LooseGrains(scene));
+  // Frictionless grains slide into a dense random packing (~0.84 for 20 % polydisperse
+  // disks); with the paper's mu_p they jam looser, near 0.80.
+  sim.SetFriction(scene.bed.settle_friction);
+  // Air-like drag while pouring: terminal speed g / gamma = 0.5 m/s keeps impacts far
+  // from the overlap bound, and it damps the tangential spring modes that the paper's
+  // law (no tangential dashpot) would leave ringing. Runs never use it.
+  sim.SetBackgroundDamping(kPourDamping);
+  const double dt = sim.model().dt;
+  const int64_t max_steps = int64_t(scene.bed.settle_time_max / dt);
+  const int64_t min_steps = int64_t(0.2 / dt);  // at least 0.2 s: the grains must land first
+  const int64_t report_every = 500;
+  const double n = double(sim.state().grains.size());
+  for (int64_t step = 1; step <= max_steps; ++step) {
+    sim.Step();
+    if (sim.instability()) {
+      bed.note = "settling stopped: " + sim.instability()->Message();
+      break;
+    }
+    if (step % report_every != 0) continue;
+    const double kinetic = sim.Diagnose().kinetic_energy / n;
+    if (progress && !progress(double(step) / max_steps, kinetic)) {
+      bed.note = "settling interrupted";
+      break;
+    }
+    if (step >= min_steps && kinetic < scene.bed.settle_kinetic_energy) {
+      bed.settled = true;
+      break;
+    }
+  }
+  bed.settle_time = sim.state().time;
+  bed.grains = sim.TakeSnapshot(false);
+  bed.free_surface = FreeSurfaceHeight(bed.grains, scene.container.width, scene.grains.mean_radius);
+  bed.grains.free_surface = bed.free_surface;
+  bed.packing_fraction = BulkPackingFraction(bed.grains, scene.container.width,
+                                             scene.grains.mean_radius, bed.free_surface);
+  if (bed.note.empty()) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  "settled with mu_p = %g for %.3g s (then mu_p = %g for the run)%s",
+                  scene.bed.settle_friction, bed.settle_time, scene.contact.friction,
+                  bed.settled ? "" : "; kinetic energy still above bed.settle_kinetic_energy");
+    bed.note = buf;
+  }
+  return bed;
+}
+
+double FreeSurfaceHeight(const Snapshot& s, double width, double mean_radius) {
+  const double margin = 6.0 * mean_radius, column = 0.02;
+  const int columns = std::max(1, int((width - 2.0 * margin) / column));
+  std::vector<double> top(columns, -1.0);
+  for (size_t k = 0; k < s.x.size(); ++k) {
+    const int c = int(std::floor((s.x[k] - margin) / column));
+    if (c < 0 || c >= columns) continue;
+    top[c] = std::max(top[c], s.y[k] + s.radius[k]);
+  }
+  double sum = 0.0;
+  int used = 0;
+  for (double t : top) {
+    if (t < 0.0) continue;
+    sum += t;
+    ++used;
+  }
+  return used ? sum / used : 0.0;
+}
+
+double BulkPackingFraction(const Snapshot& s, double width, double mean_radius,
+                           double free_surface) {
+  const double margin = 10.0 * mean_radius;  // 5 diameters
+  const double x0 = margin, x1 = width - margin, y0 = margin, y1 = free_surface - margin;
+  if (x1 <= x0 || y1 <= y0) return 0.0;
+  double area = 0.0;
+  for (size_t k = 0; k < s.x.size(); ++k) {
+    if (s.x[k] >= x0 && s.x[k] < x1 && s.y[k] >= y0 && s.y[k] < y1) {
+      area += M_PI * s.radius[k] * s.radius[k];
+    }
+  }
+  return area / ((x1 - x0) * (y1 - y0));
+}
+
+}  // namespace furrow

@@ -1,0 +1,60 @@
+// Bed preparation: random polydisperse grains dropped into the container and settled
+// under gravity until their kinetic energy is small; and the measures of a bed.
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include "engine/scene.h"
+#include "engine/snapshot.h"
+
+namespace furrow {
+
+// Deterministic uniform numbers in [0, 1) from a 64-bit seed (SplitMix64): the same on
+// every compiler and library, unlike std::uniform_real_distribution.
+class Random {
+ public:
+  explicit Random(uint64_t seed) : state_(seed) {}
+  uint64_t Next();
+  double Uniform() { return double(Next() >> 11) * 0x1.0p-53; }
+  double Uniform(double lo, double hi) { return lo + (hi - lo) * Uniform(); }
+
+ private:
+  uint64_t state_;
+};
+
+// Number of grains that fill width x depth at the packing fraction, for radii uniform
+// in [r(1-p), r(1+p)] (mean area pi r^2 (1 + p^2/3)).
+int BedGrainCount(const Scene& scene);
+
+// Grains on a loose jittered lattice above the floor, not touching, at small random
+// velocities; the first step of PrepareBed.
+Snapshot LooseGrains(const Scene& scene);
+
+struct PreparedBed {
+  Snapshot grains;             // settled grains (velocities of the last step)
+  double packing_fraction = 0.0;  // in the bulk, see BulkPackingFraction
+  double free_surface = 0.0;   // m
+  double settle_time = 0.0;    // s of simulated time it took
+  bool settled = false;        // false: settle_time_max ran out first
+  std::string note;            // how it was settled (for logs and summary.json)
+};
+
+// Called every few hundred steps with the fraction of the settling budget used and the
+// kinetic energy per grain; returning false stops early (an interrupt).
+using SettleProgress = std::function<bool(double fraction, double kinetic_per_grain)>;
+
+PreparedBed PrepareBed(const Scene& scene, const SettleProgress& progress = {});
+
+// Mean over 2 cm wide columns (away from the walls by 3 mean diameters) of the top of
+// the highest grain in the column (max of y + r).
+double FreeSurfaceHeight(const Snapshot& grains, double container_width, double mean_radius);
+
+// Area fraction of the grains whose centres lie in the bulk window: 5 mean diameters
+// away from the walls, the floor and the free surface. Counting whole disks by their
+// centres is unbiased for a homogeneous packing (disks cut by the window's edge are
+// as often counted whole as left out).
+double BulkPackingFraction(const Snapshot& grains, double container_width, double mean_radius,
+                           double free_surface);
+
+}  // namespace furrow

@@ -1,0 +1,55 @@
+// The contact law of paper Eq. (2): a linear normal spring-dashpot and a Cundall-Strack
+// tangential spring capped by Coulomb friction. Grain-grain, grain-wall and grain-plate
+// contacts all call this one function, so a wall is exactly a grain of infinite radius
+// and mass (only the stiffness and the effective mass differ, and they are arguments).
+//
+// A new law (Hertz-Mindlin, rolling resistance) is another function with this signature
+// and another branch where the force loops are instantiated; the loops do not change.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/scene.h"
+
+namespace furrow {
+
+// beta from the coefficient of restitution e: beta = -ln e / sqrt(pi^2 + ln^2 e).
+double DampingRatio(double restitution);
+
+// c_n = 2 beta sqrt(m_eff K_n). The paper writes m* = (m1 + m2) / 2; we use the reduced
+// mass m1 m2 / (m1 + m2) because it is the one for which a binary collision gives back
+// exactly the e that beta was computed from (for a wall, m_eff = m).
+inline double NormalDamping(double beta, double effective_mass, double stiffness) {
+  return 2.0 * beta * std::sqrt(effective_mass * stiffness);
+}
+
+struct ContactLawParams {
+  double kn = 0.0;      // N/m
+  double ks = 0.0;      // N/m
+  double mu = 0.0;      // Coulomb cap on |F_s| / F_n
+};
+
+// One contact, evaluated branch-free so that the pair loop vectorises.
+//   overlap:       delta_n, m (> 0 when touching; otherwise everything is zeroed)
+//   overlap_rate:  d(delta_n)/dt, m/s (> 0 while approaching)
+//   slip_velocity: tangential velocity of the other body's surface relative to this one's
+//   xi:            tangential spring elongation, m, updated in place (reset when apart)
+// Returns F_n (N, repulsive positive) and sets F_s (N, along the tangent).
+// The paper writes F_n = K_n delta - c_n d(delta)/dt with the rate taken as the separation
+// rate; here the rate is the approach rate, so the dashpot term enters with a plus sign.
+// F_n is not clamped at zero: the linear dashpot pulls slightly at the end of a contact,
+// which is what the analytic restitution assumes; the Coulomb cap uses max(F_n, 0).
+inline double LinearContactForce(const ContactLawParams& law, double damping, double overlap,
+                                 double overlap_rate, double slip_velocity, double dt,
+                                 double& xi, double& fs) {
+  const double touching = overlap > 0.0 ? 1.0 : 0.0;
+  const double fn = touching * (law.kn * overlap + damping * overlap_rate);
+  const double cap = law.mu * std::max(fn, 0.0) / law.ks;
+  const double trial = touching * (xi + slip_velocity * dt);
+  xi = std::clamp(trial, -cap, cap);
+  fs = law.ks * xi;
+  return fn;
+}
+
+}  // namespace furrow

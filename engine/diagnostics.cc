@@ -1,0 +1,60 @@
+#include "engine/diagnostics.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/neighbor_list.h"
+
+namespace furrow {
+
+Diagnostics Diagnose(const Model& model, const State& state) {
+  Diagnostics d;
+  const Grains& g = state.grains;
+  for (size_t k = 0; k < g.size(); ++k) {
+    const double m = g.Mass(k);
+    const double v2 = g.vx[k] * g.vx[k] + g.vy[k] * g.vy[k];
+    const double inertia = 1.0 / g.inv_inertia[k];
+    d.kinetic_energy += 0.5 * m * v2 + 0.5 * inertia * g.omega[k] * g.omega[k];
+    d.potential_energy += m * model.gravity * g.y[k];
+    if (d.finite && !(std::isfinite(g.x[k]) && std::isfinite(g.y[k]) &&
+                      std::isfinite(v2) && std::isfinite(g.omega[k]))) {
+      d.finite = false;
+      d.first_bad_grain = int32_t(k);
+    }
+  }
+  auto spring = [&](double kn, double ks, double overlap, double xi, double rmin) {
+    if (overlap <= 0.0) return;
+    ++d.contacts;
+    d.elastic_energy += 0.5 * kn * overlap * overlap + 0.5 * ks * xi * xi;
+    d.max_overlap_ratio = std::max(d.max_overlap_ratio, overlap / rmin);
+  };
+  const PairList& pairs = state.pairs;
+  for (size_t p = 0; p < pairs.size(); ++p) {
+    const int32_t a = pairs.i[p], b = pairs.j[p];
+    const double dist = std::hypot(g.x[b] - g.x[a], g.y[b] - g.y[a]);
+    spring(model.kn, model.ks, pairs.radius_sum[p] - dist, pairs.xi[p],
+           std::min(g.radius[a], g.radius[b]));
+  }
+  const BoundaryList& walls = state.walls;
+  for (size_t c = 0; c < walls.grain.size(); ++c) {
+    const int32_t k = walls.grain[c];
+    double gap = 0.0;
+    switch (Wall(walls.wall[c])) {
+      case Wall::kLeft: gap = g.x[k]; break;
+      case Wall::kRight: gap = model.width - g.x[k]; break;
+      case Wall::kBottom: gap = g.y[k]; break;
+    }
+    spring(model.kn, model.ks, g.radius[k] - gap, walls.xi[c], g.radius[k]);
+  }
+  const BoundaryList& plate = state.plate_contacts;
+  for (size_t c = 0; c < plate.grain.size(); ++c) {
+    const int32_t k = plate.grain[c];
+    double cx, cy;
+    const double dist = DistanceToPlate(state.plate, g.x[k], g.y[k], cx, cy);
+    spring(model.plate_kn, model.plate_ks, g.radius[k] + state.plate.half_thickness - dist,
+           plate.xi[c], g.radius[k]);
+  }
+  return d;
+}
+
+}  // namespace furrow

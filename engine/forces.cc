@@ -1,0 +1,160 @@
+#include "engine/forces.h"
+
+#include <cmath>
+
+#include "engine/contact_law.h"
+#include "engine/neighbor_list.h"
+
+namespace furrow {
+
+void ComputePairForces(const Model& model, State& state) {
+  PairList& pairs = state.pairs;
+  const ContactLawParams law{model.kn, model.ks, state.friction};
+  const double dt = model.dt;
+  const int64_t m = int64_t(pairs.size());
+  const int32_t* __restrict pi = pairs.i.data();
+  const int32_t* __restrict pj = pairs.j.data();
+  const GrainKinematics* __restrict kin = state.kinematics.data();
+  const double* __restrict rsum = pairs.radius_sum.data();
+  const double* __restrict damping = pairs.damping.data();
+  double* __restrict xi = pairs.xi.data();
+  double* __restrict fx = pairs.fx.data();
+  double* __restrict fy = pairs.fy.data();
+  double* __restrict fs = pairs.fs.data();
+
+#pragma omp parallel for schedule(static)
+  for (int64_t p = 0; p < m; ++p) {
+    const GrainKinematics& a = kin[pi[p]];
+    const GrainKinematics& b = kin[pj[p]];
+    const double dx = b.x - a.x, dy = b.y - a.y;
+    const double dist = std::sqrt(dx * dx + dy * dy);
+    // Normal n from a to b, tangent t = n rotated by +90 degrees.
+    const double inv = 1.0 / dist;
+    const double nx = dx * inv, ny = dy * inv;
+    const double dvx = b.vx - a.vx, dvy = b.vy - a.vy;
+    const double overlap = rsum[p] - dist;
+    const double approach = -(dvx * nx + dvy * ny);
+    // Surface velocity of b relative to a at the contact point, along t.
+    const double slip = (-dvx * ny + dvy * nx) - a.omega * a.radius - b.omega * b.radius;
+    double s, history = xi[p];
+    const double fn = LinearContactForce(law, damping[p], overlap, approach, slip, dt, history, s);
+    xi[p] = history;
+    // Force on a: pushed away from b (-n), dragged along by the tangential spring (+t).
+    fx[p] = -fn * nx - s * ny;
+    fy[p] = -fn * ny + s * nx;
+    fs[p] = s;
+  }
+}
+
+void SyncKinematics(State& state) {
+  const Grains& g = state.grains;
+  const int64_t n = int64_t(g.size());
+  state.kinematics.resize(n);
+  GrainKinematics* __restrict kin = state.kinematics.data();
+#pragma omp parallel for schedule(static)
+  for (int64_t k = 0; k < n; ++k) {
+    kin[k] = {g.x[k], g.y[k], g.vx[k], g.vy[k], g.omega[k], g.radius[k], 0.0, 0.0};
+  }
+}
+
+void GatherForces(const Model& model, State& state) {
+  Grains& g = state.grains;
+  const PairList& pairs = state.pairs;
+  const int64_t n = int64_t(g.size());
+  const int32_t* start = pairs.gather_start.data();
+  const int32_t* pair = pairs.gather_pair.data();
+  const double* sign = pairs.gather_sign.data();
+  const double* pfx = pairs.fx.data();
+  const double* pfy = pairs.fy.data();
+  const double* pfs = pairs.fs.data();
+  const double gravity = model.gravity;
+  const double gamma = model.background_damping;
+
+#pragma omp parallel for schedule(static)
+  for (int64_t k = 0; k < n; ++k) {
+    double fx = 0.0, fy = 0.0, fs = 0.0;
+    for (int32_t e = start[k]; e < start[k + 1]; ++e) {
+      const int32_t p = pair[e];
+      fx += sign[e] * pfx[p];
+      fy += sign[e] * pfy[p];
+      fs += pfs[p];
+    }
+    const double mass = 1.0 / g.inv_mass[k];
+    g.fx[k] = fx - gamma * mass * g.vx[k];
+    g.fy[k] = fy - mass * (gravity + gamma * g.vy[k]);
+    // Both grains of a pair feel the same-signed torque r F_s (see ComputePairForces).
+    g.torque[k] = g.radius[k] * fs;
+  }
+}
+
+namespace {
+
+// A contact of grain k with a flat or curved boundary at point (cx, cy) whose surface
+// moves with velocity (bvx, bvy); n points from the grain's centre to the contact.
+// Same law as a grain pair with the other body's radius and mass taken to infinity.
+void BoundaryContact(const ContactLawParams& law, double stiffness_for_damping, double beta,
+                     double dt, Grains& g, int32_t k, double nx, double ny, double overlap,
+                     double bvx, double bvy, double& xi, double& fx_out, double& fy_out) {
+  const double dvx = bvx - g.vx[k], dvy = bvy - g.vy[k];
+  const double approach = -(dvx * nx + dvy * ny);
+  const double slip = (-dvx * ny + dvy * nx) - g.omega[k] * g.radius[k];
+  const double damping = NormalDamping(beta, g.Mass(k), stiffness_for_damping);
+  double s;
+  const double fn = LinearContactForce(law, damping, overlap, approach, slip, dt, xi, s);
+  fx_out = -fn * nx - s * ny;
+  fy_out = -fn * ny + s * nx;
+  g.fx[k] += fx_out;
+  g.fy[k] += fy_out;
+  g.torque[k] += g.radius[k] * s;
+}
+
+}  // namespace
+
+void AddBoundaryForces(const Model& model, State& state) {
+  Grains& g = state.grains;
+  const ContactLawParams wall_law{model.kn, model.ks, state.friction};
+  BoundaryList& walls = state.walls;
+  for (size_t c = 0; c < walls.grain.size(); ++c) {
+    const int32_t k = walls.grain[c];
+    double nx = 0.0, ny = 0.0, overlap = 0.0;
+    switch (Wall(walls.wall[c])) {
+      case Wall::kLeft: nx = -1.0; overlap = g.radius[k] - g.x[k]; break;
+      case Wall::kRight: nx = 1.0; overlap = g.radius[k] - (model.width - g.x[k]); break;
+      case Wall::kBottom: ny = -1.0; overlap = g.radius[k] - g.y[k]; break;
+    }
+    BoundaryContact(wall_law, model.kn, model.beta, model.dt, g, k, nx, ny, overlap, 0.0, 0.0,
+                    walls.xi[c], walls.fx[c], walls.fy[c]);
+    walls.cx[c] = g.x[k] + g.radius[k] * nx;
+    walls.cy[c] = g.y[k] + g.radius[k] * ny;
+  }
+
+  Plate& plate = state.plate;
+  plate.fx = plate.fy = 0.0;
+  if (!plate.present) return;
+  const ContactLawParams plate_law{model.plate_kn, model.plate_ks, model.plate_friction};
+  BoundaryList& list = state.plate_contacts;
+  for (size_t c = 0; c < list.grain.size(); ++c) {
+    const int32_t k = list.grain[c];
+    double cx, cy;
+    const double dist = DistanceToPlate(plate, g.x[k], g.y[k], cx, cy);
+    const double overlap = g.radius[k] + plate.half_thickness - dist;
+    list.cx[c] = cx;
+    list.cy[c] = cy;
+    if (overlap <= 0.0) {
+      list.xi[c] = list.fx[c] = list.fy[c] = 0.0;
+      continue;
+    }
+    // A thin frictionless plate pushes along its face normal only, at its rounded edges
+    // too (the edge has no area to push along): the overlap is measured to the capsule
+    // so the force stays continuous around the edge, its direction is the face normal.
+    const double face_nx = plate.uy, face_ny = -plate.ux;
+    const double side = (g.x[k] - cx) * face_nx + (g.y[k] - cy) * face_ny >= 0.0 ? 1.0 : -1.0;
+    const double nx = -side * face_nx, ny = -side * face_ny;
+    BoundaryContact(plate_law, model.plate_kn, model.beta, model.dt, g, k, nx, ny, overlap,
+                    plate.vx, 0.0, list.xi[c], list.fx[c], list.fy[c]);
+    plate.fx -= list.fx[c];
+    plate.fy -= list.fy[c];
+  }
+}
+
+}  // namespace furrow

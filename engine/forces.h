@@ -1,0 +1,24 @@
+// The force stages of a step. Pair forces are computed into per-pair slots, then each
+// grain gathers its own pairs in a fixed order: no scattered read-modify-write, no
+// atomics, and the same sums whatever the thread count.
+#pragma once
+
+#include "engine/model.h"
+#include "engine/state.h"
+
+namespace furrow {
+
+// Copies positions and velocities into State::kinematics for the pair loop.
+void SyncKinematics(State& state);
+
+// Grain-grain contacts over the half list; writes PairList::fx, fy, fs and updates xi.
+void ComputePairForces(const Model& model, State& state);
+
+// Sets each grain's force and torque: gravity plus its pairs' forces.
+void GatherForces(const Model& model, State& state);
+
+// Adds the container walls' and the plate's contact forces to the grains, and sets the
+// plate's reaction (Plate::fx, fy).
+void AddBoundaryForces(const Model& model, State& state);
+
+}  // namespace furrow

@@ -1,0 +1,17 @@
+// Velocity Verlet, split around the force computation:
+//   KickDrift: v += dt/2 a(t); x += dt v          (then forces at t + dt)
+//   Kick:      v += dt/2 a(t + dt)
+// Symplectic and second order; rotation is integrated the same way.
+#pragma once
+
+#include "engine/model.h"
+#include "engine/state.h"
+
+namespace furrow {
+
+void KickDrift(const Model& model, State& state);
+void Kick(const Model& model, State& state);
+// Moves the plate along its imposed velocity by one step.
+void AdvancePlate(const Model& model, State& state);
+
+}  // namespace furrow

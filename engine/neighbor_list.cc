@@ -1,0 +1,233 @@
+#include "engine/neighbor_list.h"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+
+#include "engine/contact_law.h"
+
+namespace furrow {
+
+bool NeedsRebuild(const Model& model, const State& state) {
+  const Grains& g = state.grains;
+  const size_t n = g.size();
+  double max_d2 = 0.0;
+  for (size_t k = 0; k < n; ++k) {
+    const double dx = g.x[k] - state.x_build[k];
+    const double dy = g.y[k] - state.y_build[k];
+    max_d2 = std::max(max_d2, dx * dx + dy * dy);
+  }
+  const double max_d = std::sqrt(max_d2);
+  const double plate_d = std::abs(state.plate.x0 - state.plate.x_at_build);
+  return 2.0 * max_d > model.skin || max_d + plate_d > model.skin;
+}
+
+double DistanceToPlate(const Plate& plate, double px, double py, double& cx, double& cy) {
+  const double s = std::clamp((px - plate.x0) * plate.ux + (py - plate.y0) * plate.uy, 0.0,
+                              plate.length);
+  cx = plate.x0 + s * plate.ux;
+  cy = plate.y0 + s * plate.uy;
+  return std::hypot(px - cx, py - cy);
+}
+
+namespace {
+
+std::unordered_map<uint64_t, double> HistoryByKey(const Grains& g, const PairList& pairs) {
+  std::unordered_map<uint64_t, double> history;
+  for (size_t p = 0; p < pairs.size(); ++p) {
+    if (pairs.xi[p] != 0.0) history[PairKey(g.id[pairs.i[p]], g.id[pairs.j[p]])] = pairs.xi[p];
+  }
+  return history;
+}
+
+std::unordered_map<uint64_t, double> HistoryByKey(const Grains& g, const BoundaryList& list) {
+  std::unordered_map<uint64_t, double> history;
+  for (size_t k = 0; k < list.grain.size(); ++k) {
+    if (list.xi[k] != 0.0) {
+      history[PairKey(g.id[list.grain[k]], BoundaryId(list.wall[k]))] = list.xi[k];
+    }
+  }
+  return history;
+}
+
+double Lookup(const std::unordered_map<uint64_t, double>& history, uint64_t key) {
+  auto it = history.find(key);
+  return it == history.end() ? 0.0 : it->second;
+}
+
+// Grains binned in a uniform grid over x in [0, width], y in [y_min, y_max]; cells at
+// least one cut-off wide so that every pair within the cut-off is in adjacent cells.
+struct CellGrid {
+  double y_min = 0.0, cell_w = 1.0, cell_h = 1.0;
+  int nx = 1, ny = 1;
+  std::vector<int32_t> start;   // nx*ny + 1
+  std::vector<int32_t> grains;  // grain indices sorted by cell, by index within a cell
+
+  int CellX(double x) const { return std::clamp(int(x / cell_w), 0, nx - 1); }
+  int CellY(double y) const { return std::clamp(int((y - y_min) / cell_h), 0, ny - 1); }
+};
+
+CellGrid BinGrains(const Model& model, const Grains& g, double cutoff) {
+  CellGrid grid;
+  const size_t n = g.size();
+  double y_lo = 0.0, y_hi = model.height;
+  for (size_t k = 0; k < n; ++k) {
+    y_lo = std::min(y_lo, g.y[k]);
+    y_hi = std::max(y_hi, g.y[k]);
+  }
+  grid.y_min = y_lo;
+  grid.nx = std::max(1, int(model.width / cutoff));
+  grid.ny = std::max(1, int((y_hi - y_lo) / cutoff));
+  // Bound the grid's size: a grain far outside the box (the watchdog stops such runs)
+  // must not make the grid huge.
+  grid.ny = std::min(grid.ny, 100000);
+  grid.cell_w = model.width / grid.nx;
+  grid.cell_h = std::max((y_hi - y_lo) / grid.ny, cutoff);
+  grid.start.assign(size_t(grid.nx) * grid.ny + 1, 0);
+  std::vector<int32_t> cell_of(n);
+  for (size_t k = 0; k < n; ++k) {
+    cell_of[k] = grid.CellY(g.y[k]) * grid.nx + grid.CellX(g.x[k]);
+    ++grid.start[cell_of[k] + 1];
+  }
+  for (size_t c = 1; c < grid.start.size(); ++c) grid.start[c] += grid.start[c - 1];
+  grid.grains.resize(n);
+  std::vector<int32_t> fill(grid.start.begin(), grid.start.end() - 1);
+  for (size_t k = 0; k < n; ++k) grid.grains[fill[cell_of[k]]++] = int32_t(k);
+  return grid;
+}
+
+void BuildPairs(const Model& model, State& state) {
+  Grains& g = state.grains;
+  const size_t n = g.size();
+  const double cutoff = 2.0 * model.max_radius + model.skin;
+  const CellGrid grid = BinGrains(model, g, cutoff);
+  const auto history = HistoryByKey(g, state.pairs);
+
+  PairList& pairs = state.pairs;
+  pairs.i.clear();
+  pairs.j.clear();
+  pairs.radius_sum.clear();
+  pairs.damping.clear();
+  pairs.xi.clear();
+  for (size_t a = 0; a < n; ++a) {
+    const int cx = grid.CellX(g.x[a]), cy = grid.CellY(g.y[a]);
+    for (int ny = std::max(cy - 1, 0); ny <= std::min(cy + 1, grid.ny - 1); ++ny) {
+      for (int nx = std::max(cx - 1, 0); nx <= std::min(cx + 1, grid.nx - 1); ++nx) {
+        const int c = ny * grid.nx + nx;
+        for (int32_t s = grid.start[c]; s < grid.start[c + 1]; ++s) {
+          const int32_t b = grid.grains[s];
+          if (b <= int32_t(a)) continue;
+          const double rsum = g.radius[a] + g.radius[b];
+          const double dx = g.x[b] - g.x[a], dy = g.y[b] - g.y[a];
+          const double reach = rsum + model.skin;
+          if (dx * dx + dy * dy >= reach * reach) continue;
+          const double ma = g.Mass(a), mb = g.Mass(b);
+          pairs.i.push_back(int32_t(a));
+          pairs.j.push_back(b);
+          pairs.radius_sum.push_back(rsum);
+          pairs.damping.push_back(NormalDamping(model.beta, ma * mb / (ma + mb), model.kn));
+          pairs.xi.push_back(Lookup(history, PairKey(g.id[a], g.id[b])));
+        }
+      }
+    }
+  }
+  // Within one grain's pairs the order follows cell order; sort by j so the order
+  // depends only on the grains' indices, not on how the grid happened to be cut.
+  const size_t m = pairs.i.size();
+  std::vector<int32_t> order(m);
+  for (size_t p = 0; p < m; ++p) order[p] = int32_t(p);
+  std::sort(order.begin(), order.end(), [&](int32_t l, int32_t r) {
+    return pairs.i[l] != pairs.i[r] ? pairs.i[l] < pairs.i[r] : pairs.j[l] < pairs.j[r];
+  });
+  auto permute = [&](auto& v) {
+    auto copy = v;
+    for (size_t p = 0; p < m; ++p) v[p] = copy[order[p]];
+  };
+  permute(pairs.i);
+  permute(pairs.j);
+  permute(pairs.radius_sum);
+  permute(pairs.damping);
+  permute(pairs.xi);
+  pairs.fx.assign(m, 0.0);
+  pairs.fy.assign(m, 0.0);
+  pairs.fs.assign(m, 0.0);
+
+  // Gather lists: for each grain the pairs it belongs to, in pair order.
+  pairs.gather_start.assign(n + 1, 0);
+  for (size_t p = 0; p < m; ++p) {
+    ++pairs.gather_start[pairs.i[p] + 1];
+    ++pairs.gather_start[pairs.j[p] + 1];
+  }
+  for (size_t k = 1; k <= n; ++k) pairs.gather_start[k] += pairs.gather_start[k - 1];
+  pairs.gather_pair.resize(2 * m);
+  pairs.gather_sign.resize(2 * m);
+  std::vector<int32_t> fill(pairs.gather_start.begin(), pairs.gather_start.end() - 1);
+  for (size_t p = 0; p < m; ++p) {
+    const int32_t a = fill[pairs.i[p]]++;
+    pairs.gather_pair[a] = int32_t(p);
+    pairs.gather_sign[a] = 1.0;
+    const int32_t b = fill[pairs.j[p]]++;
+    pairs.gather_pair[b] = int32_t(p);
+    pairs.gather_sign[b] = -1.0;
+  }
+}
+
+void ResizeForces(BoundaryList& list) {
+  for (auto* v : {&list.fx, &list.fy, &list.cx, &list.cy}) v->assign(list.grain.size(), 0.0);
+}
+
+void BuildWallList(const Model& model, State& state) {
+  Grains& g = state.grains;
+  const auto history = HistoryByKey(g, state.walls);
+  BoundaryList& list = state.walls;
+  list.grain.clear();
+  list.wall.clear();
+  list.xi.clear();
+  auto add = [&](size_t k, Wall wall) {
+    list.grain.push_back(int32_t(k));
+    list.wall.push_back(int32_t(wall));
+    list.xi.push_back(Lookup(history, PairKey(g.id[k], BoundaryId(int32_t(wall)))));
+  };
+  for (size_t k = 0; k < g.size(); ++k) {
+    const double reach = g.radius[k] + model.skin;
+    if (g.x[k] < reach) add(k, Wall::kLeft);
+    if (model.width - g.x[k] < reach) add(k, Wall::kRight);
+    if (g.y[k] < reach) add(k, Wall::kBottom);
+  }
+  ResizeForces(list);
+}
+
+void BuildPlateList(const Model& model, State& state) {
+  Grains& g = state.grains;
+  const auto history = HistoryByKey(g, state.plate_contacts);
+  BoundaryList& list = state.plate_contacts;
+  list.grain.clear();
+  list.wall.clear();
+  list.xi.clear();
+  ResizeForces(list);
+  if (!state.plate.present) return;
+  for (size_t k = 0; k < g.size(); ++k) {
+    double cx, cy;
+    const double d = DistanceToPlate(state.plate, g.x[k], g.y[k], cx, cy);
+    if (d < g.radius[k] + state.plate.half_thickness + model.skin) {
+      list.grain.push_back(int32_t(k));
+      list.wall.push_back(-4);  // kPlate in engine/snapshot.h
+      list.xi.push_back(Lookup(history, PairKey(g.id[k], BoundaryId(-4))));
+    }
+  }
+  ResizeForces(list);
+}
+
+}  // namespace
+
+void BuildNeighborLists(const Model& model, State& state) {
+  BuildPairs(model, state);
+  BuildWallList(model, state);
+  BuildPlateList(model, state);
+  state.x_build = state.grains.x;
+  state.y_build = state.grains.y;
+  state.plate.x_at_build = state.plate.x0;
+  ++state.rebuilds;
+}
+
+}  // namespace furrow

@@ -1,0 +1,178 @@
+#include "engine/simulation.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "engine/forces.h"
+#include "engine/integrator.h"
+#include "engine/neighbor_list.h"
+#include "engine/plate.h"
+
+namespace furrow {
+
+const char* StageName(Stage stage) {
+  switch (stage) {
+    case Stage::kIntegrate: return "integrate";
+    case Stage::kNeighbors: return "neighbours";
+    case Stage::kPairForces: return "pair forces";
+    case Stage::kGather: return "gather";
+    case Stage::kBoundaries: return "walls+plate";
+    case Stage::kCheck: return "check";
+    case Stage::kCount: break;
+  }
+  return "?";
+}
+
+Simulation::Simulation(const Scene& scene, const Snapshot& bed)
+    : scene_(scene), model_(MakeModel(scene)), watchdog_(scene, model_) {
+  Grains& g = state_.grains;
+  const size_t n = bed.x.size();
+  auto or_zero = [n](const std::vector<double>& v) {
+    return v.size() == n ? v : std::vector<double>(n, 0.0);
+  };
+  g.x = bed.x;
+  g.y = bed.y;
+  g.radius = bed.radius;
+  g.vx = or_zero(bed.vx);
+  g.vy = or_zero(bed.vy);
+  g.omega = or_zero(bed.omega);
+  g.id.resize(n);
+  g.inv_mass.resize(n);
+  g.inv_inertia.resize(n);
+  for (size_t k = 0; k < n; ++k) {
+    g.id[k] = bed.id.size() == n ? bed.id[k] : uint32_t(k);
+    // Disks stand for cylinders 1 m long: m = rho pi r^2 (1 m), I = m r^2 / 2.
+    const double mass = scene.grains.density * M_PI * g.radius[k] * g.radius[k];
+    g.inv_mass[k] = 1.0 / mass;
+    g.inv_inertia[k] = 2.0 / (mass * g.radius[k] * g.radius[k]);
+  }
+  g.fx.assign(n, 0.0);
+  g.fy.assign(n, 0.0);
+  g.torque.assign(n, 0.0);
+  g.x_ref = g.x;
+  g.y_ref = g.y;
+  state_.friction = scene.contact.friction;
+  BuildNeighborLists(model_, state_);
+  // Forces at t = 0 so that the first half kick uses them.
+  SyncKinematics(state_);
+  ComputePairForces(model_, state_);
+  GatherForces(model_, state_);
+  AddBoundaryForces(model_, state_);
+  watchdog_.Arm(state_, Diagnose());
+}
+
+void Simulation::Step() {
+  using Clock = std::chrono::steady_clock;
+  auto mark = Clock::now();
+  auto lap = [&](Stage stage) {
+    const auto now = Clock::now();
+    times_.seconds[int(stage)] += std::chrono::duration<double>(now - mark).count();
+    mark = now;
+  };
+
+  KickDrift(model_, state_);
+  AdvancePlate(model_, state_);
+  lap(Stage::kIntegrate);
+  if (NeedsRebuild(model_, state_)) BuildNeighborLists(model_, state_);
+  lap(Stage::kNeighbors);
+  SyncKinematics(state_);
+  ComputePairForces(model_, state_);
+  lap(Stage::kPairForces);
+  GatherForces(model_, state_);
+  lap(Stage::kGather);
+  AddBoundaryForces(model_, state_);
+  lap(Stage::kBoundaries);
+  Kick(model_, state_);
+  lap(Stage::kIntegrate);
+
+  // Work done on the grains by the plate this step: their force from it times its speed.
+  state_.work_in += -state_.plate.fx * state_.plate.vx * model_.dt;
+  state_.time += model_.dt;
+  ++state_.step;
+  ++times_.steps;
+  if (state_.step % kCheckInterval == 0 && !instability_) {
+    instability_ = watchdog_.Check(state_, Diagnose());
+    lap(Stage::kCheck);
+  }
+}
+
+int Simulation::InsertPlate(double free_surface) {
+  state_.plate = PlacePlate(scene_.plate, free_surface);
+  const std::vector<bool> under = GrainsUnderPlate(state_.grains, state_.plate);
+  int removed = 0;
+  for (bool u : under) removed += u;
+  RemoveGrains(state_, under);
+  BuildNeighborLists(model_, state_);
+  SyncKinematics(state_);
+  ComputePairForces(model_, state_);
+  GatherForces(model_, state_);
+  AddBoundaryForces(model_, state_);
+  watchdog_.Arm(state_, Diagnose());
+  return removed;
+}
+
+void Simulation::StartPlate() {
+  state_.plate.vx = scene_.plate.speed;
+  state_.plate.displacement = 0.0;
+  state_.plate_start_time = state_.time;
+  state_.grains.x_ref = state_.grains.x;
+  state_.grains.y_ref = state_.grains.y;
+}
+
+void Simulation::SetFriction(double mu) { state_.friction = mu; }
+
+double Simulation::plate_time() const {
+  return state_.plate_start_time < 0.0 ? -1.0 : state_.time - state_.plate_start_time;
+}
+
+Snapshot Simulation::TakeSnapshot(bool with_contacts) const {
+  const Grains& g = state_.grains;
+  Snapshot s;
+  s.time = plate_time();
+  s.plate_displacement = state_.plate.displacement;
+  s.drag = drag();
+  s.lift = lift();
+  if (state_.plate.present) {
+    const Plate& p = state_.plate;
+    s.plate = {p.x0, p.y0, p.x0 + p.length * p.ux, p.y0 + p.length * p.uy,
+               2.0 * p.half_thickness};
+  }
+  s.container_width = model_.width;
+  s.container_height = model_.height;
+  s.grain_density = model_.grain_density;
+  s.id = g.id;
+  s.x = g.x;
+  s.y = g.y;
+  s.vx = g.vx;
+  s.vy = g.vy;
+  s.omega = g.omega;
+  s.radius = g.radius;
+  s.mass.resize(g.size());
+  s.dx.resize(g.size());
+  s.dy.resize(g.size());
+  for (size_t k = 0; k < g.size(); ++k) {
+    s.mass[k] = g.Mass(k);
+    s.dx[k] = g.x[k] - g.x_ref[k];
+    s.dy[k] = g.y[k] - g.y_ref[k];
+  }
+  if (!with_contacts) return s;
+  const PairList& pairs = state_.pairs;
+  for (size_t p = 0; p < pairs.size(); ++p) {
+    const int32_t a = pairs.i[p], b = pairs.j[p];
+    const double dx = g.x[b] - g.x[a], dy = g.y[b] - g.y[a];
+    const double dist = std::hypot(dx, dy);
+    if (dist >= pairs.radius_sum[p]) continue;
+    const double ra = g.radius[a] / dist;
+    s.contacts.push_back({a, b, pairs.fx[p], pairs.fy[p], g.x[a] + ra * dx, g.y[a] + ra * dy});
+  }
+  for (const BoundaryList* list : {&state_.walls, &state_.plate_contacts}) {
+    for (size_t c = 0; c < list->grain.size(); ++c) {
+      if (list->fx[c] == 0.0 && list->fy[c] == 0.0) continue;
+      s.contacts.push_back({list->grain[c], list->wall[c], list->fx[c], list->fy[c], list->cx[c],
+                            list->cy[c]});
+    }
+  }
+  return s;
+}
+
+}  // namespace furrow

@@ -1,0 +1,74 @@
+// One simulation: the immutable Scene and Model, the State each step changes, and the
+// step as a short list of named, timed stages.
+#pragma once
+
+#include <array>
+#include <optional>
+
+#include "engine/diagnostics.h"
+#include "engine/model.h"
+#include "engine/scene.h"
+#include "engine/snapshot.h"
+#include "engine/state.h"
+#include "engine/watchdog.h"
+
+namespace furrow {
+
+enum class Stage { kIntegrate, kNeighbors, kPairForces, kGather, kBoundaries, kCheck, kCount };
+inline constexpr int kStageCount = int(Stage::kCount);
+const char* StageName(Stage stage);
+
+struct StageTimes {
+  std::array<double, kStageCount> seconds{};  // wall time spent in each stage
+  int64_t steps = 0;
+};
+
+// The watchdog runs every this many steps: often enough to stop a blow-up within a
+// millisecond of simulated time, rarely enough that its whole-state pass costs ~5 %.
+inline constexpr int kCheckInterval = 16;
+
+class Simulation {
+ public:
+  // Grains from a bed or any set of disks (Snapshot's x, y, radius; velocities if given).
+  Simulation(const Scene& scene, const Snapshot& grains);
+
+  void Step();
+
+  // Places the plate below the free surface and removes the grains it overlaps.
+  // Returns how many grains were removed.
+  int InsertPlate(double free_surface);
+  // The plate begins to move at the scene's speed; displacements count from here.
+  void StartPlate();
+
+  void SetFriction(double mu);
+  void SetGravity(double g) { model_.gravity = g; }
+  void SetBackgroundDamping(double gamma) { model_.background_damping = gamma; }
+
+  // Diagnostics now, and the watchdog's verdict on them.
+  Diagnostics Diagnose() const { return furrow::Diagnose(model_, state_); }
+  void ArmWatchdog() { watchdog_.Arm(state_, Diagnose()); }
+  const std::optional<Instability>& instability() const { return instability_; }
+
+  double drag() const { return -state_.plate.fx; }  // N, opposing the motion (+x)
+  double lift() const { return state_.plate.fy; }   // N, up
+  double plate_time() const;                        // s since the plate started (< 0 before)
+
+  Snapshot TakeSnapshot(bool with_contacts) const;
+
+  const Scene& scene() const { return scene_; }
+  const Model& model() const { return model_; }
+  const State& state() const { return state_; }
+  State& mutable_state() { return state_; }
+  const StageTimes& stage_times() const { return times_; }
+  void ResetStageTimes() { times_ = StageTimes{}; }
+
+ private:
+  Scene scene_;
+  Model model_;
+  State state_;
+  Watchdog watchdog_;
+  std::optional<Instability> instability_;
+  StageTimes times_;
+};
+
+}  // namespace furrow

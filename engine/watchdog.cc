@@ -1,0 +1,89 @@
+#include "engine/watchdog.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "engine/model.h"
+#include "engine/time_step.h"
+
+namespace furrow {
+
+namespace {
+std::string Format(const char* fmt, auto... args) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf, fmt, args...);
+  return buf;
+}
+}  // namespace
+
+std::string Instability::Message() const {
+  return Format("unstable at step %lld (t = %.6g s): %s; %s", (long long)step, time,
+                cause.c_str(), advice.c_str());
+}
+
+Watchdog::Watchdog(const Scene& scene, const Model& model)
+    : max_overlap_(scene.watchdog.max_overlap),
+      energy_tolerance_(scene.watchdog.energy_tolerance),
+      dt_over_tc_(model.dt / SceneCriticalTimeStep(scene)),
+      width_(model.width) {}
+
+void Watchdog::Arm(const State& state, const Diagnostics& d) {
+  reference_energy_ = d.kinetic_energy + d.potential_energy + d.elastic_energy;
+  reference_work_ = state.work_in;
+  // Energy of lifting every grain by one mean radius: a scale that is never zero.
+  const Grains& g = state.grains;
+  double mass = 0.0, top = 0.0, mean_r = 0.0;
+  for (size_t k = 0; k < g.size(); ++k) {
+    mass += g.Mass(k);
+    top = std::max(top, g.y[k]);
+    mean_r += g.radius[k];
+  }
+  mean_r /= std::max<size_t>(g.size(), 1);
+  energy_scale_ = d.kinetic_energy + d.elastic_energy + mass * kGravity * mean_r;
+  y_limit_ = 2.0 * std::max(top, 0.3);
+}
+
+std::string Watchdog::TimeStepAdvice() const {
+  return Format("dt is %.3g t_c; lower time.dt or time.dt_fraction (the stable range is below "
+                "%.2g t_c, the paper uses ~0.07 t_c)",
+                dt_over_tc_, kMaxStableTimeStepFraction);
+}
+
+std::optional<Instability> Watchdog::Check(const State& state, const Diagnostics& d) const {
+  auto unstable = [&](std::string cause, std::string advice) {
+    return Instability{state.step, state.time, std::move(cause), std::move(advice)};
+  };
+  const Grains& g = state.grains;
+  if (!d.finite) {
+    const int k = d.first_bad_grain;
+    return unstable(Format("grain %u has a non-finite position or velocity", g.id[k]),
+                    TimeStepAdvice());
+  }
+  if (d.max_overlap_ratio > max_overlap_) {
+    return unstable(Format("an overlap reached %.3g of a grain radius (bound "
+                           "watchdog.max_overlap = %.3g)", d.max_overlap_ratio, max_overlap_),
+                    TimeStepAdvice() + ", or raise contact.stiffness");
+  }
+  for (size_t k = 0; k < g.size(); ++k) {
+    const double r = g.radius[k];
+    if (g.x[k] < -2.0 * r || g.x[k] > width_ + 2.0 * r || g.y[k] < -2.0 * r ||
+        g.y[k] > y_limit_) {
+      return unstable(Format("grain %u left the box at (%.4g, %.4g) m", g.id[k], g.x[k], g.y[k]),
+                      TimeStepAdvice() + ", or raise contact.stiffness");
+    }
+  }
+  const double energy = d.kinetic_energy + d.potential_energy + d.elastic_energy;
+  const double work = state.work_in - reference_work_;
+  const double excess = energy - reference_energy_ - work;
+  const double bound = energy_tolerance_ * (energy_scale_ + std::abs(work));
+  if (excess > bound) {
+    return unstable(Format("%.3g J of energy appeared beyond the %.3g J of work put in "
+                           "(bound %.3g J, watchdog.energy_tolerance = %.3g)",
+                           excess, work, bound, energy_tolerance_),
+                    TimeStepAdvice());
+  }
+  return std::nullopt;
+}
+
+}  // namespace furrow

@@ -25,10 +25,14 @@ inline double NormalDamping(double beta, double effective_mass, double stiffness
 }
 
 struct ContactLawParams {
-  double kn = 0.0;      // N/m
-  double ks = 0.0;      // N/m
-  double mu = 0.0;      // Coulomb cap on |F_s| / F_n
+  double kn = 0.0;          // N/m
+  double ks = 0.0;          // N/m
+  double mu_over_ks = 0.0;  // m/N: Coulomb cap on |F_s| / F_n, over K_s (saves a division)
 };
+
+inline ContactLawParams MakeContactLaw(double kn, double ks, double mu) {
+  return {kn, ks, mu / ks};
+}
 
 // One contact, evaluated branch-free so that the pair loop vectorises.
 //   overlap:       delta_n, m (> 0 when touching; otherwise everything is zeroed)
@@ -45,7 +49,7 @@ inline double LinearContactForce(const ContactLawParams& law, double damping, do
                                  double& xi, double& fs) {
   const double touching = overlap > 0.0 ? 1.0 : 0.0;
   const double fn = touching * (law.kn * overlap + damping * overlap_rate);
-  const double cap = law.mu * std::max(fn, 0.0) / law.ks;
+  const double cap = law.mu_over_ks * std::max(fn, 0.0);
   const double trial = touching * (xi + slip_velocity * dt);
   xi = std::clamp(trial, -cap, cap);
   fs = law.ks * xi;

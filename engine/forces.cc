@@ -1,5 +1,6 @@
 #include "engine/forces.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "engine/contact_law.h"
@@ -7,42 +8,70 @@
 
 namespace furrow {
 
-void ComputePairForces(const Model& model, State& state) {
-  PairList& pairs = state.pairs;
-  const ContactLawParams law{model.kn, model.ks, state.friction};
-  const double dt = model.dt;
-  const int64_t m = int64_t(pairs.size());
-  const int32_t* __restrict pi = pairs.i.data();
-  const int32_t* __restrict pj = pairs.j.data();
-  const GrainKinematics* __restrict kin = state.kinematics.data();
-  const double* __restrict rsum = pairs.radius_sum.data();
-  const double* __restrict damping = pairs.damping.data();
-  double* __restrict xi = pairs.xi.data();
-  double* __restrict fx = pairs.fx.data();
-  double* __restrict fy = pairs.fy.data();
-  double* __restrict fs = pairs.fs.data();
+namespace {
 
-#pragma omp parallel for schedule(static)
-  for (int64_t p = 0; p < m; ++p) {
-    const GrainKinematics& a = kin[pi[p]];
-    const GrainKinematics& b = kin[pj[p]];
-    const double dx = b.x - a.x, dy = b.y - a.y;
-    const double dist = std::sqrt(dx * dx + dy * dy);
+// Pairs are processed in blocks: a scalar pass gathers each pair's relative position
+// and velocity from the two grains into contiguous arrays, then a pass the compiler
+// vectorises does the square roots, divisions and the contact law. sqrt and division
+// share one unit, so running them two or four wide is where the time goes.
+constexpr int kPairBlock = 256;
+
+void PairBlock(const ContactLawParams& law, double dt, int64_t begin, int64_t end,
+               const int32_t* __restrict pi, const int32_t* __restrict pj,
+               const GrainKinematics* __restrict kin, const double* __restrict rsum,
+               const double* __restrict damping, double* __restrict xi, double* __restrict fx,
+               double* __restrict fy, double* __restrict fs) {
+  alignas(64) double bdx[kPairBlock], bdy[kPairBlock], bdvx[kPairBlock], bdvy[kPairBlock],
+      bspin[kPairBlock];
+  const int count = int(end - begin);
+  for (int q = 0; q < count; ++q) {
+    const GrainKinematics& a = kin[pi[begin + q]];
+    const GrainKinematics& b = kin[pj[begin + q]];
+    bdx[q] = b.x - a.x;
+    bdy[q] = b.y - a.y;
+    bdvx[q] = b.vx - a.vx;
+    bdvy[q] = b.vy - a.vy;
+    bspin[q] = a.omega * a.radius + b.omega * b.radius;
+  }
+  const double* __restrict rs = rsum + begin;
+  const double* __restrict cn = damping + begin;
+  double* __restrict hist = xi + begin;
+  double* __restrict ox = fx + begin;
+  double* __restrict oy = fy + begin;
+  double* __restrict os = fs + begin;
+#pragma omp simd
+  for (int q = 0; q < count; ++q) {
+    const double dist = std::sqrt(bdx[q] * bdx[q] + bdy[q] * bdy[q]);
     // Normal n from a to b, tangent t = n rotated by +90 degrees.
     const double inv = 1.0 / dist;
-    const double nx = dx * inv, ny = dy * inv;
-    const double dvx = b.vx - a.vx, dvy = b.vy - a.vy;
-    const double overlap = rsum[p] - dist;
-    const double approach = -(dvx * nx + dvy * ny);
+    const double nx = bdx[q] * inv, ny = bdy[q] * inv;
+    const double overlap = rs[q] - dist;
+    const double approach = -(bdvx[q] * nx + bdvy[q] * ny);
     // Surface velocity of b relative to a at the contact point, along t.
-    const double slip = (-dvx * ny + dvy * nx) - a.omega * a.radius - b.omega * b.radius;
-    double s, history = xi[p];
-    const double fn = LinearContactForce(law, damping[p], overlap, approach, slip, dt, history, s);
-    xi[p] = history;
+    const double slip = (-bdvx[q] * ny + bdvy[q] * nx) - bspin[q];
+    double s, history = hist[q];
+    const double fn = LinearContactForce(law, cn[q], overlap, approach, slip, dt, history, s);
+    hist[q] = history;
     // Force on a: pushed away from b (-n), dragged along by the tangential spring (+t).
-    fx[p] = -fn * nx - s * ny;
-    fy[p] = -fn * ny + s * nx;
-    fs[p] = s;
+    ox[q] = -fn * nx - s * ny;
+    oy[q] = -fn * ny + s * nx;
+    os[q] = s;
+  }
+}
+
+}  // namespace
+
+void ComputePairForces(const Model& model, State& state) {
+  PairList& pairs = state.pairs;
+  const ContactLawParams law = MakeContactLaw(model.kn, model.ks, state.friction);
+  const int64_t m = int64_t(pairs.size());
+  const int64_t blocks = (m + kPairBlock - 1) / kPairBlock;
+#pragma omp parallel for schedule(static)
+  for (int64_t block = 0; block < blocks; ++block) {
+    const int64_t begin = block * kPairBlock, end = std::min(m, begin + kPairBlock);
+    PairBlock(law, model.dt, begin, end, pairs.i.data(), pairs.j.data(),
+              state.kinematics.data(), pairs.radius_sum.data(), pairs.damping.data(),
+              pairs.xi.data(), pairs.fx.data(), pairs.fy.data(), pairs.fs.data());
   }
 }
 
@@ -112,7 +141,7 @@ void BoundaryContact(const ContactLawParams& law, double stiffness_for_damping, 
 
 void AddBoundaryForces(const Model& model, State& state) {
   Grains& g = state.grains;
-  const ContactLawParams wall_law{model.kn, model.ks, state.friction};
+  const ContactLawParams wall_law = MakeContactLaw(model.kn, model.ks, state.friction);
   BoundaryList& walls = state.walls;
   for (size_t c = 0; c < walls.grain.size(); ++c) {
     const int32_t k = walls.grain[c];
@@ -131,7 +160,8 @@ void AddBoundaryForces(const Model& model, State& state) {
   Plate& plate = state.plate;
   plate.fx = plate.fy = 0.0;
   if (!plate.present) return;
-  const ContactLawParams plate_law{model.plate_kn, model.plate_ks, model.plate_friction};
+  const ContactLawParams plate_law =
+      MakeContactLaw(model.plate_kn, model.plate_ks, model.plate_friction);
   BoundaryList& list = state.plate_contacts;
   for (size_t c = 0; c < list.grain.size(); ++c) {
     const int32_t k = list.grain[c];

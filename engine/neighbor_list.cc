@@ -32,14 +32,6 @@ double DistanceToPlate(const Plate& plate, double px, double py, double& cx, dou
 
 namespace {
 
-std::unordered_map<uint64_t, double> HistoryByKey(const Grains& g, const PairList& pairs) {
-  std::unordered_map<uint64_t, double> history;
-  for (size_t p = 0; p < pairs.size(); ++p) {
-    if (pairs.xi[p] != 0.0) history[PairKey(g.id[pairs.i[p]], g.id[pairs.j[p]])] = pairs.xi[p];
-  }
-  return history;
-}
-
 std::unordered_map<uint64_t, double> HistoryByKey(const Grains& g, const BoundaryList& list) {
   std::unordered_map<uint64_t, double> history;
   for (size_t k = 0; k < list.grain.size(); ++k) {
@@ -101,53 +93,48 @@ void BuildPairs(const Model& model, State& state) {
   const size_t n = g.size();
   const double cutoff = 2.0 * model.max_radius + model.skin;
   const CellGrid grid = BinGrains(model, g, cutoff);
-  const auto history = HistoryByKey(g, state.pairs);
 
+  // The old list stays sorted by (i, j) and grain indices do not change between
+  // rebuilds (RemoveGrains remaps in order), so history carries over by a merge walk.
+  PairList old = std::move(state.pairs);
   PairList& pairs = state.pairs;
-  pairs.i.clear();
-  pairs.j.clear();
-  pairs.radius_sum.clear();
-  pairs.damping.clear();
-  pairs.xi.clear();
+  pairs = PairList{};
+  pairs.i.reserve(old.size() + 64);
+  size_t cursor = 0;
+  std::vector<int32_t> candidates;
   for (size_t a = 0; a < n; ++a) {
     const int cx = grid.CellX(g.x[a]), cy = grid.CellY(g.y[a]);
+    candidates.clear();
     for (int ny = std::max(cy - 1, 0); ny <= std::min(cy + 1, grid.ny - 1); ++ny) {
       for (int nx = std::max(cx - 1, 0); nx <= std::min(cx + 1, grid.nx - 1); ++nx) {
         const int c = ny * grid.nx + nx;
         for (int32_t s = grid.start[c]; s < grid.start[c + 1]; ++s) {
           const int32_t b = grid.grains[s];
           if (b <= int32_t(a)) continue;
-          const double rsum = g.radius[a] + g.radius[b];
+          const double reach = g.radius[a] + g.radius[b] + model.skin;
           const double dx = g.x[b] - g.x[a], dy = g.y[b] - g.y[a];
-          const double reach = rsum + model.skin;
-          if (dx * dx + dy * dy >= reach * reach) continue;
-          const double ma = g.Mass(a), mb = g.Mass(b);
-          pairs.i.push_back(int32_t(a));
-          pairs.j.push_back(b);
-          pairs.radius_sum.push_back(rsum);
-          pairs.damping.push_back(NormalDamping(model.beta, ma * mb / (ma + mb), model.kn));
-          pairs.xi.push_back(Lookup(history, PairKey(g.id[a], g.id[b])));
+          if (dx * dx + dy * dy < reach * reach) candidates.push_back(b);
         }
       }
     }
+    // Pair order depends only on the grains' indices, not on how the grid was cut.
+    std::sort(candidates.begin(), candidates.end());
+    const double ma = g.Mass(a);
+    for (int32_t b : candidates) {
+      while (cursor < old.size() && (old.i[cursor] < int32_t(a) ||
+                                     (old.i[cursor] == int32_t(a) && old.j[cursor] < b))) {
+        ++cursor;
+      }
+      const bool kept = cursor < old.size() && old.i[cursor] == int32_t(a) && old.j[cursor] == b;
+      const double mb = g.Mass(b);
+      pairs.i.push_back(int32_t(a));
+      pairs.j.push_back(b);
+      pairs.radius_sum.push_back(g.radius[a] + g.radius[b]);
+      pairs.damping.push_back(NormalDamping(model.beta, ma * mb / (ma + mb), model.kn));
+      pairs.xi.push_back(kept ? old.xi[cursor] : 0.0);
+    }
   }
-  // Within one grain's pairs the order follows cell order; sort by j so the order
-  // depends only on the grains' indices, not on how the grid happened to be cut.
   const size_t m = pairs.i.size();
-  std::vector<int32_t> order(m);
-  for (size_t p = 0; p < m; ++p) order[p] = int32_t(p);
-  std::sort(order.begin(), order.end(), [&](int32_t l, int32_t r) {
-    return pairs.i[l] != pairs.i[r] ? pairs.i[l] < pairs.i[r] : pairs.j[l] < pairs.j[r];
-  });
-  auto permute = [&](auto& v) {
-    auto copy = v;
-    for (size_t p = 0; p < m; ++p) v[p] = copy[order[p]];
-  };
-  permute(pairs.i);
-  permute(pairs.j);
-  permute(pairs.radius_sum);
-  permute(pairs.damping);
-  permute(pairs.xi);
   pairs.fx.assign(m, 0.0);
   pairs.fy.assign(m, 0.0);
   pairs.fs.assign(m, 0.0);

@@ -1,0 +1,472 @@
+#include "app/scene_schema.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <sstream>
+#include <type_traits>
+
+namespace furrow {
+
+namespace {
+
+constexpr double kDegree = std::numbers::pi / 180.0;
+
+// A getter for one Scene member, as the plain function pointer SceneField holds.
+#define FURROW_FIELD(type, member) \
+  static_cast<type& (*)(Scene&)>([](Scene& s) -> type& { return s.member; })
+
+std::string Join(const std::vector<std::string_view>& items, std::string_view separator,
+                 std::string_view quote = "") {
+  std::string out;
+  for (size_t i = 0; i < items.size(); ++i) {
+    if (i > 0) out += separator;
+    out += quote;
+    out += items[i];
+    out += quote;
+  }
+  return out;
+}
+
+std::vector<TableSpec> BuildSchema() {
+  const auto paper = DefaultFrom::kPaper;
+  const auto ours = DefaultFrom::kOurs;
+  std::vector<TableSpec> schema;
+
+  schema.push_back(TableSpec{"", "the whole run, outside any table", {
+      {.name = "name", .field = FURROW_FIELD(std::string, name), .required = true,
+       .meaning = "name of the run (used in reports and output folders)"},
+      {.name = "seed", .field = FURROW_FIELD(uint64_t, seed), .range = AtLeast(0),
+       .origin = ours,
+       .meaning = "random seed of the bed; scenes with the same seed and bed share a prepared bed"},
+      {.name = "threads", .field = FURROW_FIELD(int, threads), .range = AtLeast(1),
+       .meaning = "OpenMP threads; results are deterministic for a given count"},
+  }});
+
+  schema.push_back(TableSpec{"grains", "the grains: disks standing for cylinders 1 m long", {
+      {.name = "radius", .field = FURROW_FIELD(double, grains.mean_radius), .unit = "m",
+       .range = Above(0), .origin = paper, .meaning = "mean grain radius r"},
+      {.name = "polydispersity", .field = FURROW_FIELD(double, grains.polydispersity),
+       .range = Between(0, 1, false, true), .origin = paper,
+       .meaning = "p: radii uniform in [r (1 - p), r (1 + p)]"},
+      {.name = "density", .field = FURROW_FIELD(double, grains.density), .unit = "kg/m^3",
+       .range = Above(0), .origin = paper, .meaning = "grain material density rho_d"},
+  }});
+
+  schema.push_back(TableSpec{"contact", "the contact law between grains and with the walls", {
+      {.name = "law", .field = FURROW_FIELD(std::string, contact.law), .choices = {"linear"},
+       .origin = paper,
+       .meaning = "linear spring-dashpot with a Cundall-Strack tangential spring (Eq. 2)"},
+      {.name = "stiffness", .field = FURROW_FIELD(double, contact.normal_stiffness),
+       .unit = "N/m", .range = Above(0), .origin = paper, .meaning = "normal stiffness K_n"},
+      {.name = "tangential_stiffness_ratio",
+       .field = FURROW_FIELD(double, contact.tangential_stiffness_ratio),
+       .range = Between(0, 2, true, false), .origin = ours,
+       .meaning = "K_s / K_n (the paper gives no K_s)"},
+      {.name = "restitution", .field = FURROW_FIELD(double, contact.restitution),
+       .range = Between(0, 1, true, false), .origin = ours,
+       .meaning = "normal coefficient of restitution e, sets the damping ratio beta (the "
+                  "paper gives no e)"},
+      {.name = "friction", .field = FURROW_FIELD(double, contact.friction), .range = AtLeast(0),
+       .origin = paper, .meaning = "inter-particle friction coefficient mu_p"},
+  }});
+
+  schema.push_back(TableSpec{"container", "the box: left wall at x = 0, bottom at y = 0", {
+      {.name = "width", .field = FURROW_FIELD(double, container.width), .unit = "m",
+       .range = Above(0), .origin = paper, .meaning = "inner width (right wall at x = width)"},
+      {.name = "height", .field = FURROW_FIELD(double, container.height), .unit = "m",
+       .range = Above(0), .origin = paper, .meaning = "inner height"},
+  }});
+
+  schema.push_back(TableSpec{"bed", "the granular bed, prepared by settling under gravity", {
+      {.name = "depth", .field = FURROW_FIELD(double, bed.depth), .unit = "m",
+       .range = Above(0), .origin = ours,
+       .meaning = "target settled depth; the free surface is taken at y = depth"},
+      {.name = "packing_fraction", .field = FURROW_FIELD(double, bed.packing_fraction),
+       .range = Between(0.5, 0.91), .origin = paper,
+       .meaning = "sets the number of grains: phi * width * depth / <pi r^2>"},
+      {.name = "settle_friction", .field = FURROW_FIELD(double, bed.settle_friction),
+       .range = AtLeast(0), .origin = ours,
+       .meaning = "mu_p while settling (frictionless settling packs densely)"},
+      {.name = "settle_time_max", .field = FURROW_FIELD(double, bed.settle_time_max),
+       .unit = "s", .range = Above(0), .origin = ours,
+       .meaning = "simulated time before settling gives up"},
+      {.name = "settle_kinetic_energy",
+       .field = FURROW_FIELD(double, bed.settle_kinetic_energy), .unit = "J",
+       .range = Above(0), .origin = ours,
+       .meaning = "settled when the kinetic energy per grain is below this"},
+      {.name = "cache", .field = FURROW_FIELD(bool, bed.cache), .origin = ours,
+       .meaning = "reuse a prepared bed with the same parameters and seed"},
+      {.name = "cache_dir", .field = FURROW_FIELD(std::string, bed.cache_dir),
+       .meaning = "folder of prepared beds; \"\" = $XDG_CACHE_HOME/furrow or ~/.cache/furrow"},
+  }});
+
+  schema.push_back(TableSpec{"plate", "the plate (the plow)", {
+      {.name = "angle", .field = FURROW_FIELD(double, plate.angle), .unit = "degrees",
+       .range = Between(0, 180, true, true), .scale = kDegree, .required = true,
+       .meaning = "A from the horizontal: < 90 the top edge leads (the paper's plate), 90 "
+                  "vertical, > 90 the top edge trails (a bulldozer blade)"},
+      {.name = "depth", .field = FURROW_FIELD(double, plate.depth), .unit = "m",
+       .range = Above(0), .required = true,
+       .meaning = "immersion depth Z: free surface to the plate's lowest point (paper: 0.08)"},
+      {.name = "speed", .field = FURROW_FIELD(double, plate.speed), .unit = "m/s",
+       .range = Above(0), .required = true,
+       .meaning = "drag velocity V along +x (paper: 0.02, 0.1, 0.2)"},
+      {.name = "travel", .field = FURROW_FIELD(double, plate.travel), .unit = "m",
+       .range = Above(0), .origin = ours, .meaning = "plate displacement of the run"},
+      {.name = "rear_gap", .field = FURROW_FIELD(double, plate.rear_gap), .unit = "m",
+       .range = AtLeast(0), .origin = ours,
+       .meaning = "left wall to the plate's rearmost point at the start"},
+      {.name = "height_above_surface", .field = FURROW_FIELD(double, plate.height_above_surface),
+       .unit = "m", .range = AtLeast(0), .origin = ours,
+       .meaning = "free surface to the plate's highest point"},
+      {.name = "thickness", .field = FURROW_FIELD(double, plate.thickness), .unit = "m",
+       .range = Above(0), .origin = ours, .meaning = "plate thickness"},
+      {.name = "stiffness_factor", .field = FURROW_FIELD(double, plate.stiffness_factor),
+       .range = Above(0), .origin = paper, .meaning = "plate K_n = factor * grain K_n"},
+      {.name = "friction", .field = FURROW_FIELD(double, plate.friction), .range = AtLeast(0),
+       .origin = paper, .meaning = "grain-plate friction coefficient (paper: frictionless)"},
+      {.name = "relax_steps", .field = FURROW_FIELD(int, plate.relax_steps),
+       .range = AtLeast(0), .origin = ours,
+       .meaning = "steps at rest after the plate is inserted, before it moves"},
+  }});
+
+  schema.push_back(TableSpec{"time", "the time step: give dt or dt_fraction, not both", {
+      {.name = "dt", .field = FURROW_FIELD(double, time.dt), .unit = "s", .range = Above(0),
+       .default_text = "unset",
+       .meaning = "time step (paper: 6.2e-5); must be <= 0.5 t_c, warned above 0.3 t_c"},
+      {.name = "dt_fraction", .field = FURROW_FIELD(double, time.dt_fraction),
+       .range = Above(0), .origin = ours,
+       .meaning = "dt = fraction * t_c, t_c = 2 sqrt(m_min / k_max) / pi from the lightest "
+                  "grain and the stiffest contact (the plate); used when dt is unset"},
+  }});
+
+  schema.push_back(TableSpec{"output", "what a run writes", {
+      {.name = "log_interval", .field = FURROW_FIELD(double, output.log_interval), .unit = "s",
+       .range = Above(0), .origin = ours,
+       .meaning = "simulated time between force-log rows"},
+      {.name = "snapshot_interval", .field = FURROW_FIELD(double, output.snapshot_interval),
+       .unit = "m of travel", .range = AtLeast(0), .origin = ours,
+       .meaning = "plate travel between snapshots in run.h5; 0 = none"},
+      {.name = "windows", .field = FURROW_FIELD(int, output.windows), .range = Between(1, 100),
+       .origin = ours, .meaning = "equal travel windows averaged in summary.json"},
+      {.name = "csv", .field = FURROW_FIELD(bool, output.csv), .meaning = "write forces.csv"},
+      {.name = "hdf5", .field = FURROW_FIELD(bool, output.hdf5), .meaning = "write run.h5"},
+  }});
+
+  schema.push_back(TableSpec{"watchdog", "bounds that stop an unstable run", {
+      {.name = "max_overlap", .field = FURROW_FIELD(double, watchdog.max_overlap),
+       .unit = "of the radius", .range = Between(0, 1, true, false), .origin = ours,
+       .meaning = "largest overlap / radius before the run stops"},
+      {.name = "energy_growth", .field = FURROW_FIELD(double, watchdog.energy_growth),
+       .range = Above(1), .origin = ours,
+       .meaning = "kinetic energy may not exceed this times (work done + initial energy)"},
+  }});
+
+  schema.push_back(TableSpec{"analysis", "what is computed from the run (only when asked)", {
+      {.name = "fields", .field = FURROW_FIELD(std::vector<std::string>, analysis.fields),
+       .choices = {"density", "velocity", "strain_rate", "stress", "inertial_number"},
+       .meaning = "coarse-grained fields on the grid; [] = none"},
+      {.name = "kernel", .field = FURROW_FIELD(std::string, analysis.kernel),
+       .choices = {"gaussian", "lucy"}, .origin = ours, .meaning = "coarse-graining kernel"},
+      {.name = "kernel_width", .field = FURROW_FIELD(double, analysis.kernel_width),
+       .unit = "m", .range = AtLeast(0), .origin = ours,
+       .meaning = "kernel width; 0 = one mean grain diameter"},
+      {.name = "kernel_cutoff", .field = FURROW_FIELD(double, analysis.kernel_cutoff),
+       .unit = "kernel widths", .range = Above(0), .origin = ours,
+       .meaning = "kernel support radius"},
+      {.name = "grid",
+       .field = static_cast<IntPairField>([](Scene& s) {
+         return std::pair<int*, int*>(&s.analysis.grid_nx, &s.analysis.grid_ny);
+       }),
+       .range = Between(2, 2000), .range2 = Between(2, 2000), .pair_names = "nx, ny",
+       .origin = ours, .meaning = "field grid cells across the container"},
+      {.name = "time_window", .field = FURROW_FIELD(double, analysis.time_window), .unit = "s",
+       .range = AtLeast(0), .origin = ours,
+       .meaning = "time averaged around each snapshot; 0 = one snapshot"},
+      {.name = "shear_band", .field = FURROW_FIELD(bool, analysis.shear_band),
+       .meaning = "locate the shear band and its angle theta"},
+      {.name = "pile", .field = FURROW_FIELD(bool, analysis.pile),
+       .meaning = "measure the pile height h and angle of repose alpha_r"},
+      {.name = "wedge_model", .field = FURROW_FIELD(bool, analysis.wedge_model),
+       .meaning = "evaluate the wedge model (Eqs. 3-8)"},
+      {.name = "fit", .field = FURROW_FIELD(bool, analysis.fit),
+       .meaning = "fit the dynamic friction angle phi_d to the force curve"},
+      {.name = "printed_form", .field = FURROW_FIELD(bool, analysis.printed_form),
+       .meaning = "use Eq. 6 as printed instead of the derived limit-equilibrium form"},
+  }});
+
+  schema.push_back(TableSpec{"render", "pictures and video", {
+      {.name = "enabled", .field = FURROW_FIELD(bool, render.enabled),
+       .meaning = "render frames"},
+      {.name = "layers", .field = FURROW_FIELD(std::vector<std::string>, render.layers),
+       .choices = {"grains", "walls", "arrows", "inertial_number", "shear_band", "pile", "text",
+                   "chart", "colorbar", "scalebar"},
+       .meaning = "layers drawn, bottom to top"},
+      {.name = "size",
+       .field = static_cast<IntPairField>([](Scene& s) {
+         return std::pair<int*, int*>(&s.render.width, &s.render.height);
+       }),
+       .unit = "pixels", .range = Between(320, 3840), .range2 = Between(180, 2160),
+       .even = true, .pair_names = "width, height",
+       .meaning = "frame size; both even (H.264 video in yuv420p needs even sizes)"},
+      {.name = "frames_per_mm", .field = FURROW_FIELD(double, render.frames_per_mm),
+       .unit = "per mm of travel", .range = AtLeast(0),
+       .meaning = "frames per mm of plate travel; 0 = use frames_per_second"},
+      {.name = "frames_per_second", .field = FURROW_FIELD(double, render.frames_per_second),
+       .unit = "per s", .range = Above(0), .meaning = "frames per second of simulated time"},
+      {.name = "colormap", .field = FURROW_FIELD(std::string, render.colormap),
+       .choices = {"viridis", "magma", "cividis", "diverging"},
+       .meaning = "colour map of scalar layers"},
+      {.name = "grain_color", .field = FURROW_FIELD(std::string, render.grain_color),
+       .choices = {"flat", "speed", "displacement", "size"},
+       .meaning = "what the grains' colour shows"},
+      {.name = "arrow_scale", .field = FURROW_FIELD(double, render.arrow_scale),
+       .range = Above(0), .meaning = "m drawn per m of displacement"},
+      {.name = "video", .field = FURROW_FIELD(bool, render.video),
+       .meaning = "encode the frames to video.mp4 (needs ffmpeg)"},
+      {.name = "video_fps", .field = FURROW_FIELD(double, render.video_fps), .unit = "per s",
+       .range = Above(0), .meaning = "frame rate of the video"},
+  }});
+  return schema;
+}
+
+#undef FURROW_FIELD
+
+std::string Quoted(std::string_view s) { return "\"" + std::string(s) + "\""; }
+
+// Type column of the reference.
+std::string TypeName(const KeySpec& key) {
+  return std::visit(
+      [&](auto field) -> std::string {
+        using F = decltype(field);
+        if constexpr (std::is_same_v<F, DoubleField>) return "number";
+        if constexpr (std::is_same_v<F, IntField> || std::is_same_v<F, Uint64Field>) {
+          return "integer";
+        }
+        if constexpr (std::is_same_v<F, BoolField>) return "boolean";
+        if constexpr (std::is_same_v<F, StringField>) return "string";
+        if constexpr (std::is_same_v<F, StringListField>) return "array of strings";
+        if constexpr (std::is_same_v<F, IntPairField>) {
+          return "[" + std::string(key.pair_names) + "] integers";
+        }
+      },
+      key.field);
+}
+
+// The default a default-built Scene holds, as it would be written in a file.
+std::string DefaultText(const KeySpec& key) {
+  if (key.required) return "required";
+  std::string text;
+  if (!key.default_text.empty()) {
+    text = key.default_text;
+  } else {
+    Scene scene;
+    text = std::visit(
+        [&](auto field) -> std::string {
+          using F = decltype(field);
+          if constexpr (std::is_same_v<F, DoubleField>) {
+            return FormatNumber(field(scene) / key.scale, 6);
+          }
+          if constexpr (std::is_same_v<F, IntField> || std::is_same_v<F, Uint64Field>) {
+            return std::to_string(field(scene));
+          }
+          if constexpr (std::is_same_v<F, BoolField>) return field(scene) ? "true" : "false";
+          if constexpr (std::is_same_v<F, StringField>) return Quoted(field(scene));
+          if constexpr (std::is_same_v<F, StringListField>) {
+            std::vector<std::string_view> items(field(scene).begin(), field(scene).end());
+            return "[" + Join(items, ", ", "\"") + "]";
+          }
+          if constexpr (std::is_same_v<F, IntPairField>) {
+            auto [a, b] = field(scene);
+            return "[" + std::to_string(*a) + ", " + std::to_string(*b) + "]";
+          }
+        },
+        key.field);
+    text = "`" + text + "`";
+  }
+  if (key.origin == DefaultFrom::kPaper) text += " (paper)";
+  if (key.origin == DefaultFrom::kOurs) text += " (ours)";
+  return text;
+}
+
+}  // namespace
+
+bool ValueRange::Contains(double value) const {
+  const bool above_min = min_open ? value > min : value >= min;
+  const bool below_max = max_open ? value < max : value <= max;
+  return above_min && below_max;
+}
+
+bool ValueRange::IsUnbounded() const { return std::isinf(min) && std::isinf(max); }
+
+std::string ValueRange::Describe(std::string_view name, std::string_view unit) const {
+  std::string out;
+  const std::string n(name);
+  if (!std::isinf(min) && !std::isinf(max)) {
+    out = FormatNumber(min) + (min_open ? " < " : " <= ") + n + (max_open ? " < " : " <= ") +
+          FormatNumber(max);
+  } else if (!std::isinf(min)) {
+    out = n + (min_open ? " > " : " >= ") + FormatNumber(min);
+  } else if (!std::isinf(max)) {
+    out = n + (max_open ? " < " : " <= ") + FormatNumber(max);
+  } else {
+    out = "any " + n;
+  }
+  if (!unit.empty()) {
+    out += ' ';
+    out += unit;
+  }
+  return out;
+}
+
+ValueRange Above(double min) { return ValueRange{.min = min, .min_open = true}; }
+ValueRange AtLeast(double min) { return ValueRange{.min = min}; }
+ValueRange Between(double min, double max, bool min_open, bool max_open) {
+  return ValueRange{.min = min, .max = max, .min_open = min_open, .max_open = max_open};
+}
+
+const KeySpec* TableSpec::Find(std::string_view key) const {
+  for (const KeySpec& spec : keys) {
+    if (spec.name == key) return &spec;
+  }
+  return nullptr;
+}
+
+std::vector<std::string> TableSpec::KeyNames() const {
+  std::vector<std::string> names;
+  for (const KeySpec& spec : keys) names.emplace_back(spec.name);
+  return names;
+}
+
+const std::vector<TableSpec>& SceneSchema() {
+  static const std::vector<TableSpec> schema = BuildSchema();
+  return schema;
+}
+
+const TableSpec* FindSceneTable(std::string_view name) {
+  for (const TableSpec& table : SceneSchema()) {
+    if (table.name == name) return &table;
+  }
+  return nullptr;
+}
+
+std::vector<std::string> SceneTableNames() {
+  std::vector<std::string> names;
+  for (const TableSpec& table : SceneSchema()) {
+    if (!table.name.empty()) names.emplace_back(table.name);
+  }
+  return names;
+}
+
+std::string FormatNumber(double value, int significant) {
+  if (std::isnan(value)) return "nan";
+  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  char buffer[64];
+  if (significant > 0) {
+    const double magnitude = std::fabs(value);
+    // Small and large numbers in scientific form, like a physicist writes them.
+    const bool scientific = magnitude != 0.0 && (magnitude < 1e-2 || magnitude >= 1e6);
+    std::snprintf(buffer, sizeof buffer, scientific ? "%.*e" : "%.*g",
+                  scientific ? significant - 1 : significant, value);
+  } else {
+    const auto result = std::to_chars(buffer, buffer + sizeof buffer - 1, value);
+    *result.ptr = '\0';
+  }
+  std::string text(buffer);
+  const size_t e = text.find('e');
+  if (e == std::string::npos) return text;
+  std::string mantissa = text.substr(0, e);
+  std::string exponent = text.substr(e + 1);
+  const bool negative = !exponent.empty() && exponent[0] == '-';
+  if (!exponent.empty() && (exponent[0] == '-' || exponent[0] == '+')) exponent.erase(0, 1);
+  while (exponent.size() > 1 && exponent[0] == '0') exponent.erase(0, 1);
+  // "%.2e" gives "2.00e-4": trailing zeros say nothing the digits before them do not.
+  if (significant > 0 && mantissa.find('.') != std::string::npos) {
+    while (mantissa.back() == '0') mantissa.pop_back();
+    if (mantissa.back() == '.') mantissa.pop_back();
+  }
+  return mantissa + "e" + (negative ? "-" : "") + exponent;
+}
+
+std::string ExpectedType(const KeySpec& key) {
+  return std::visit(
+      [&](auto field) -> std::string {
+        using F = decltype(field);
+        if constexpr (std::is_same_v<F, DoubleField>) {
+          return key.unit.empty() ? "a number" : "a number (" + std::string(key.unit) + ")";
+        }
+        if constexpr (std::is_same_v<F, IntField> || std::is_same_v<F, Uint64Field>) {
+          return "an integer";
+        }
+        if constexpr (std::is_same_v<F, BoolField>) return "a boolean (true or false)";
+        if constexpr (std::is_same_v<F, StringField>) {
+          return key.choices.empty() ? "a string"
+                                     : "a string, one of: " + Join(key.choices, ", ");
+        }
+        if constexpr (std::is_same_v<F, StringListField>) return "an array of strings";
+        if constexpr (std::is_same_v<F, IntPairField>) {
+          return "an array of two integers [" + std::string(key.pair_names) + "]";
+        }
+      },
+      key.field);
+}
+
+std::string DescribeAllowed(const KeySpec& key) {
+  return std::visit(
+      [&](auto field) -> std::string {
+        using F = decltype(field);
+        if constexpr (std::is_same_v<F, DoubleField> || std::is_same_v<F, IntField> ||
+                      std::is_same_v<F, Uint64Field>) {
+          return key.range.Describe(key.name, key.unit);
+        }
+        if constexpr (std::is_same_v<F, BoolField>) return "true or false";
+        if constexpr (std::is_same_v<F, StringField>) {
+          if (!key.choices.empty()) return "one of: " + Join(key.choices, ", ");
+          return key.required ? "any non-empty string" : "any string";
+        }
+        if constexpr (std::is_same_v<F, StringListField>) {
+          return "each at most once of: " + Join(key.choices, ", ");
+        }
+        if constexpr (std::is_same_v<F, IntPairField>) {
+          const std::string names(key.pair_names);
+          const size_t comma = names.find(", ");
+          const std::string first = names.substr(0, comma);
+          const std::string second = names.substr(comma + 2);
+          std::string out = key.range.Describe(first, "") + ", " + key.range2.Describe(second, "");
+          if (!key.unit.empty()) {
+            out += ' ';
+            out += key.unit;
+          }
+          if (key.even) out += ", both even";
+          return out;
+        }
+      },
+      key.field);
+}
+
+std::string SceneSchemaMarkdown() {
+  std::ostringstream out;
+  for (const TableSpec& table : SceneSchema()) {
+    if (table.name.empty()) {
+      out << "### Top level\n\n";
+    } else {
+      out << "### `[" << table.name << "]`\n\n";
+    }
+    out << "Keys of " << table.meaning << ".\n\n";
+    out << "| key | type | unit | default | allowed | meaning |\n";
+    out << "|---|---|---|---|---|---|\n";
+    for (const KeySpec& key : table.keys) {
+      out << "| `" << key.name << "` | " << TypeName(key) << " | "
+          << (key.unit.empty() ? "-" : std::string(key.unit)) << " | " << DefaultText(key)
+          << " | " << DescribeAllowed(key) << " | " << key.meaning << " |\n";
+    }
+    out << "\n";
+  }
+  std::string text = out.str();
+  text.pop_back();  // one newline at the end, not a blank line
+  return text;
+}
+
+}  // namespace furrow

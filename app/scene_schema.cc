@@ -267,7 +267,9 @@ std::string DefaultText(const KeySpec& key) {
         [&](auto field) -> std::string {
           using F = decltype(field);
           if constexpr (std::is_same_v<F, DoubleField>) {
-            return FormatNumber(field(scene) / key.scale, 6);
+            // Scaled defaults (radians) carry round-off: six digits give "60", not 59.99...
+            return key.scale == 1.0 ? FormatNumber(field(scene))
+                                    : FormatNumber(field(scene) / key.scale, 6);
           }
           if constexpr (std::is_same_v<F, IntField> || std::is_same_v<F, Uint64Field>) {
             return std::to_string(field(scene));

@@ -38,7 +38,7 @@ double WedgeFrontAtEnd(const Scene& scene) {
   return PlateAtEnd(scene).lower_x + PassiveWedgeReach(scene.plate.depth, scene.contact.friction);
 }
 
-double FarWallClearance(const Scene& scene) { return 10.0 * 2.0 * scene.grains.mean_radius; }
+double WallClearance(const Scene& scene) { return 10.0 * 2.0 * scene.grains.mean_radius; }
 
 double EstimatedGrainCount(const Scene& scene) {
   const double r = scene.grains.mean_radius;

@@ -41,9 +41,9 @@ double PassiveWedgeReach(double depth, double friction);
 // x where the passive wedge meets the surface at the end of travel, m.
 double WedgeFrontAtEnd(const Scene& scene);
 
-// Gap the paper keeps between the plate's end position and the far wall: 10 mean grain
-// diameters, m.
-double FarWallClearance(const Scene& scene);
+// Gap the paper keeps between the plate and the end walls (from the start position to
+// the left wall, from the end position to the right wall): 10 mean grain diameters, m.
+double WallClearance(const Scene& scene);
 
 // Grains in the bed: phi * width * depth / <pi r^2>, with <r^2> = r^2 (1 + p^2 / 3) for
 // radii uniform in [r (1 - p), r (1 + p)].

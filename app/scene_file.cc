@@ -103,7 +103,10 @@ std::string DescribeNode(const toml::node& node) {
     case toml::node_type::boolean:
       return "the boolean " + ValueText(node);
     case toml::node_type::array:
-      return "an array of " + std::to_string(node.as_array()->size()) + " elements";
+    {
+      const size_t n = node.as_array()->size();
+      return "an array of " + std::to_string(n) + (n == 1 ? " element" : " elements");
+    }
     case toml::node_type::table:
       return "a table";
     case toml::node_type::date:
@@ -127,6 +130,21 @@ std::string Suggestion(std::string_view word, const std::vector<std::string>& al
   return out + "allowed " + std::string(what) + ": " + Join(allowed);
 }
 
+// " (angle is a key of [plate]; is it under the wrong table?)" when `key` is not in
+// `table` but is in another one: a key written above its table header, or under the
+// wrong one.
+std::string OtherTableHint(std::string_view key, std::string_view table) {
+  std::vector<std::string> owners;
+  for (const TableSpec& other : SceneSchema()) {
+    if (other.name != table && other.Find(key)) {
+      owners.push_back(other.name.empty() ? "the top level" : "[" + std::string(other.name) + "]");
+    }
+  }
+  if (owners.empty()) return "";
+  return " (" + std::string(key) + " is a key of " + Join(owners) +
+         "; is it under the wrong table?)";
+}
+
 // Walks a parsed scene table against SceneSchema(), fills a Scene and collects issues.
 class SceneValidator {
  public:
@@ -148,13 +166,15 @@ class SceneValidator {
                 "expected a table ([" + name + "] with keys " + Join(table->KeyNames()) +
                     "), got " + DescribeNode(node));
           for (const KeySpec& k : table->keys) bad_.insert(Dotted(name, k.name));
+          tables_[name] = At(node.source());  // reported once, not again as missing keys
         }
       } else if (node.is_table()) {
         Error(At(key.source()), name,
               "unknown table" + Suggestion(name, SceneTableNames(), "tables", '\''));
       } else {
-        Error(At(key.source()), name, "unknown key" + Suggestion(name, top.KeyNames(), "keys", '\'') +
-                                          " (and the tables " + Join(SceneTableNames()) + ")");
+        Error(At(key.source()), name,
+              "unknown key" + Suggestion(name, top.KeyNames(), "keys", '\'') +
+                  " and the tables " + Join(SceneTableNames()) + OtherTableHint(name, ""));
       }
     }
     CheckRequired(top, Position{source_name_, 1, 1});
@@ -206,7 +226,8 @@ class SceneValidator {
       } else {
         Error(At(key.source()), dotted,
               std::string(node.is_table() ? "unknown table" : "unknown key") +
-                  Suggestion(name, spec.KeyNames(), "keys", '\''));
+                  Suggestion(name, spec.KeyNames(), "keys", '\'') +
+                  OtherTableHint(name, spec.name));
       }
     }
     CheckRequired(spec, At(table.source()));
@@ -335,10 +356,7 @@ class SceneValidator {
   bool ValidateIntPair(const KeySpec& spec, const std::string& dotted, const toml::node& node,
                        int* first, int* second) {
     const toml::array* array = node.as_array();
-    if (!array || array->size() != 2 || !array->get(0)->is_integer() ||
-        !array->get(1)->is_integer()) {
-      return TypeError(spec, dotted, node), false;
-    }
+    if (!array || array->size() != 2) return TypeError(spec, dotted, node), false;
     const std::string names(spec.pair_names);
     const std::string name[2] = {names.substr(0, names.find(", ")),
                                  names.substr(names.find(", ") + 2)};
@@ -348,6 +366,12 @@ class SceneValidator {
     bool ok = true;
     for (int i = 0; i < 2; ++i) {
       const toml::node& element = *array->get(static_cast<size_t>(i));
+      if (!element.is_integer()) {
+        Error(At(element.source()), dotted,
+              "expected an integer " + name[i] + ", got " + DescribeNode(element));
+        ok = false;
+        continue;
+      }
       const int64_t value = *element.value<int64_t>();
       if (!range[i]->Contains(static_cast<double>(value))) {
         Error(At(element.source()), dotted,
@@ -462,6 +486,14 @@ class SceneValidator {
                   "closer to 90 degrees, or widen container.width");
       return;
     }
+    if (Usable({"grains.radius"}) && start.RearX() < WallClearance(s) - kLengthTolerance) {
+      auto [key, at] = Where({"plate.rear_gap", "plate.angle"});
+      Warn(at, key,
+           "the plate starts " + Amount(start.RearX(), "m") +
+               " from the left wall, closer than 10 grain diameters (" +
+               Amount(WallClearance(s), "m") +
+               "); the paper keeps more than 10 d from both walls to avoid boundary effects");
+    }
     const PlatePlacement end = PlateAtEnd(s);
     if (Beyond(end.FrontX(), right)) {
       ErrorAt({"plate.travel", "plate.rear_gap", "container.width"},
@@ -474,7 +506,7 @@ class SceneValidator {
     if (!Usable({"contact.friction", "grains.radius"})) return;
     const double reach = PassiveWedgeReach(s.plate.depth, s.contact.friction);
     const double wedge_x = WedgeFrontAtEnd(s);
-    const double clearance = FarWallClearance(s);
+    const double clearance = WallClearance(s);
     const double limit = right - clearance;
     if (Beyond(wedge_x, limit)) {
       const double max_travel = limit - start.lower_x - reach;

@@ -77,7 +77,7 @@ TEST(PlateGeometryTest, WedgeFrontForThePapersFriction) {
   const double theta0 = kPi / 4.0 - std::atan(0.46) / 2.0;
   EXPECT_NEAR(WedgeFrontAtEnd(scene), 0.12 + 0.1 + 0.08 / std::tan(theta0), kTight);
   EXPECT_NEAR(WedgeFrontAtEnd(scene), 0.3449, 1e-4);  // the hand value above
-  EXPECT_NEAR(FarWallClearance(scene), 0.1, kTight);
+  EXPECT_NEAR(WallClearance(scene), 0.1, kTight);
 }
 
 TEST(PlateGeometryTest, GrainCountUsesTheMeanSquaredRadius) {

@@ -409,6 +409,43 @@ speed = 0.1
                                                "about 3.17e6 grains (more than 1e6)"));
 }
 
+TEST(BadSceneTest, KeyAboveItsTableHeader) {
+  const SceneLoad load = ParseSceneText("name = \"k\"\nangle = 60\n[plate]\ndepth = 0.08\n"
+                                        "speed = 0.1\n",
+                                        "k.toml");
+  EXPECT_THAT(Joined(load.errors),
+              HasSubstr("k.toml:2:1: angle: unknown key; allowed keys: name, seed, threads and "
+                        "the tables grains,"));
+  EXPECT_THAT(Joined(load.errors),
+              HasSubstr("(angle is a key of [plate]; is it under the wrong table?)"));
+}
+
+TEST(BadSceneTest, TableGivenAsAValueIsOneError) {
+  const SceneLoad load = ParseSceneText("name = \"t\"\nplate = 5\n", "t.toml");
+  ASSERT_EQ(load.errors.size(), 1u) << Joined(load.errors);
+  EXPECT_THAT(load.errors[0].Format(),
+              HasSubstr("t.toml:2:9: plate: expected a table ([plate] with keys angle, depth,"));
+}
+
+TEST(BadSceneTest, PairElementsMustBeIntegers) {
+  const SceneLoad load = ParseSceneText(
+      std::string(kMinimal) + "[analysis]\ngrid = [200.5, 1]\n", "g.toml");
+  const std::string errors = Joined(load.errors);
+  EXPECT_THAT(errors, HasSubstr("g.toml:7:9: analysis.grid: expected an integer nx, got the "
+                                "number 200.5"));
+  EXPECT_THAT(errors, HasSubstr("g.toml:7:16: analysis.grid: ny 1 is out of range; allowed: "
+                                "2 <= nx <= 2000, 2 <= ny <= 2000"));
+}
+
+TEST(BadSceneTest, PlateCloseToTheLeftWallIsWarned) {
+  const SceneLoad load =
+      ParseSceneText(std::string(kMinimal) + "rear_gap = 0.05\n", "r.toml");
+  ASSERT_TRUE(load.scene.has_value()) << Joined(load.errors);
+  EXPECT_THAT(Joined(load.warnings),
+              HasSubstr("r.toml:6:12: plate.rear_gap: the plate starts 0.05 m from the left "
+                        "wall, closer than 10 grain diameters (0.1 m)"));
+}
+
 TEST(BadSceneTest, BulldozerBladeNeedsRoomBehindIt) {
   // At A = 120 deg the upper edge is the rearmost point: with the default rear gap the
   // lower edge starts at 0.12 + 0.18 / tan(60 deg) = 0.224 m and fits.

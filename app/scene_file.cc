@@ -1,5 +1,7 @@
 #include "app/scene_file.h"
 
+#include <toml++/toml.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <climits>
@@ -15,8 +17,6 @@
 #include <tuple>
 #include <type_traits>
 #include <utility>
-
-#include <toml++/toml.h>
 
 #include "app/did_you_mean.h"
 #include "app/plate_geometry.h"
@@ -102,8 +102,7 @@ std::string DescribeNode(const toml::node& node) {
       return "the number " + ValueText(node);
     case toml::node_type::boolean:
       return "the boolean " + ValueText(node);
-    case toml::node_type::array:
-    {
+    case toml::node_type::array: {
       const size_t n = node.as_array()->size();
       return "an array of " + std::to_string(n) + (n == 1 ? " element" : " elements");
     }
@@ -173,8 +172,8 @@ class SceneValidator {
               "unknown table" + Suggestion(name, SceneTableNames(), "tables", '\''));
       } else {
         Error(At(key.source()), name,
-              "unknown key" + Suggestion(name, top.KeyNames(), "keys", '\'') +
-                  " and the tables " + Join(SceneTableNames()) + OtherTableHint(name, ""));
+              "unknown key" + Suggestion(name, top.KeyNames(), "keys", '\'') + " and the tables " +
+                  Join(SceneTableNames()) + OtherTableHint(name, ""));
       }
     }
     CheckRequired(top, Position{source_name_, 1, 1});
@@ -375,8 +374,8 @@ class SceneValidator {
       const int64_t value = *element.value<int64_t>();
       if (!range[i]->Contains(static_cast<double>(value))) {
         Error(At(element.source()), dotted,
-              name[i] + " " + std::to_string(value) + " is out of range; allowed: " +
-                  DescribeAllowed(spec));
+              name[i] + " " + std::to_string(value) +
+                  " is out of range; allowed: " + DescribeAllowed(spec));
         ok = false;
       } else if (spec.even && value % 2 != 0) {
         Error(At(element.source()), dotted,
@@ -440,9 +439,10 @@ class SceneValidator {
     if (!Usable({"bed.depth", "container.height"})) return;
     if (Beyond(s.bed.depth, s.container.height)) {
       ErrorAt({"bed.depth", "container.height"},
-              "the bed (" + Amount(s.bed.depth, "m") + ") is deeper than the container is high "
-              "(container.height = " + Amount(s.container.height, "m") +
-                  "); lower bed.depth or raise container.height");
+              "the bed (" + Amount(s.bed.depth, "m") +
+                  ") is deeper than the container is high "
+                  "(container.height = " +
+                  Amount(s.container.height, "m") + "); lower bed.depth or raise container.height");
     }
   }
 
@@ -451,8 +451,8 @@ class SceneValidator {
     if (s.plate.depth >= s.bed.depth) {
       bad_.insert("plate.depth");
       ErrorAt({"plate.depth", "bed.depth"},
-              "plate deeper than the bed: Z = " + Amount(s.plate.depth, "m") +
-                  " but the bed is " + Amount(s.bed.depth, "m") +
+              "plate deeper than the bed: Z = " + Amount(s.plate.depth, "m") + " but the bed is " +
+                  Amount(s.bed.depth, "m") +
                   " deep (bed.depth); make plate.depth smaller than bed.depth or deepen the bed");
     }
   }
@@ -466,7 +466,8 @@ class SceneValidator {
       ErrorAt({"plate.height_above_surface", "bed.depth", "container.height"},
               "plate outside the box: its top edge would be at y = " + Amount(top_y, "m") +
                   " (bed.depth + plate.height_above_surface), above the container's top at "
-                  "y = " + Amount(s.container.height, "m") +
+                  "y = " +
+                  Amount(s.container.height, "m") +
                   "; lower plate.height_above_surface or raise container.height");
     }
     if (!Usable({"plate.angle", "plate.rear_gap", "plate.travel", "container.width"})) return;
@@ -477,11 +478,11 @@ class SceneValidator {
     const double right = s.container.width;
     if (Beyond(start.FrontX(), right)) {
       ErrorAt({"plate.rear_gap", "plate.angle", "plate.height_above_surface", "container.width"},
-              "plate outside the box: at the start it spans x = " +
-                  FormatNumber(start.RearX(), 3) + " .. " + Amount(start.FrontX(), "m") +
-                  " (angle " + angle + " degrees, vertical span plate.depth + "
-                  "plate.height_above_surface = " + span + "), past the right wall at x = " +
-                  Amount(right, "m") +
+              "plate outside the box: at the start it spans x = " + FormatNumber(start.RearX(), 3) +
+                  " .. " + Amount(start.FrontX(), "m") + " (angle " + angle +
+                  " degrees, vertical span plate.depth + "
+                  "plate.height_above_surface = " +
+                  span + "), past the right wall at x = " + Amount(right, "m") +
                   "; reduce plate.rear_gap or plate.height_above_surface, bring plate.angle "
                   "closer to 90 degrees, or widen container.width");
       return;
@@ -498,9 +499,8 @@ class SceneValidator {
     if (Beyond(end.FrontX(), right)) {
       ErrorAt({"plate.travel", "plate.rear_gap", "container.width"},
               "travel into the far wall: at the end of travel the plate reaches x = " +
-                  Amount(end.FrontX(), "m") + ", past the right wall at x = " +
-                  Amount(right, "m") + "; shorten plate.travel to less than " +
-                  Amount(right - start.FrontX(), "m") +
+                  Amount(end.FrontX(), "m") + ", past the right wall at x = " + Amount(right, "m") +
+                  "; shorten plate.travel to less than " + Amount(right - start.FrontX(), "m") +
                   ", reduce plate.rear_gap or widen container.width");
     }
     if (!Usable({"contact.friction", "grains.radius"})) return;
@@ -540,16 +540,16 @@ class SceneValidator {
     const double kn = s.contact.normal_stiffness;
     const double stiffest = StiffestContact(s);
     const std::string source = stiffest == kn * s.plate.stiffness_factor ? "the plate's stiffness"
-                               : stiffest == kn                         ? "the grain stiffness K_n"
-                                                                        : "the tangential stiffness";
+                               : stiffest == kn                          ? "the grain stiffness K_n"
+                                                : "the tangential stiffness";
     const std::string t_c_text =
         "(t_c = " + Amount(t_c, "s") + " from the lightest grain and " + source + ")";
     const bool given_dt = s.time.dt > 0.0;
     const std::string what = given_dt ? Amount(dt, "s") + " is " + FormatNumber(ratio, 3) + " t_c"
                                       : FormatNumber(ratio, 3) + " t_c";
     const std::string stable_dt = Amount(kMaxStableTimeStepFraction * t_c, "s");
-    const std::string fix = given_dt ? "lower time.dt or give time.dt_fraction instead"
-                                     : "lower time.dt_fraction";
+    const std::string fix =
+        given_dt ? "lower time.dt or give time.dt_fraction instead" : "lower time.dt_fraction";
     if (ratio > kMaxStableTimeStepFraction) {
       ErrorAt({given_dt ? "time.dt" : "time.dt_fraction"},
               what + " " + t_c_text + "; the stable range is dt <= " +
@@ -557,9 +557,9 @@ class SceneValidator {
     } else {
       Warn(Where({given_dt ? "time.dt" : "time.dt_fraction"}).second,
            given_dt ? "time.dt" : "time.dt_fraction",
-           what + " " + t_c_text + ": inside the stable range (dt <= " +
-               FormatNumber(kMaxStableTimeStepFraction) + " t_c) but above " +
-               FormatNumber(kWarnTimeStepFraction) +
+           what + " " + t_c_text +
+               ": inside the stable range (dt <= " + FormatNumber(kMaxStableTimeStepFraction) +
+               " t_c) but above " + FormatNumber(kWarnTimeStepFraction) +
                " t_c, where a collision with the plate gets only a few steps; expect large "
                "overlaps");
     }
@@ -622,14 +622,16 @@ void ApplyOverrides(const std::vector<std::string>& overrides, toml::table* root
   for (const std::string& text : overrides) {
     const size_t equals = text.find('=');
     if (equals == std::string::npos) {
-      errors->push_back({kOverrideSource, 1, 1, Trim(text), "no '=' in \"" + text + "\"" + example});
+      errors->push_back(
+          {kOverrideSource, 1, 1, Trim(text), "no '=' in \"" + text + "\"" + example});
       continue;
     }
     const std::string key = Trim(text.substr(0, equals));
     const std::string value = Trim(text.substr(equals + 1));
     const int value_column = static_cast<int>(equals) + 2;
     if (key.empty()) {
-      errors->push_back({kOverrideSource, 1, 1, "", "no key before '=' in \"" + text + "\"" + example});
+      errors->push_back(
+          {kOverrideSource, 1, 1, "", "no key before '=' in \"" + text + "\"" + example});
       continue;
     }
     if (value.empty()) {
@@ -652,9 +654,10 @@ void ApplyOverrides(const std::vector<std::string>& overrides, toml::table* root
       }
       if (!parsed) {
         const auto& begin = error.source().begin;
-        errors->push_back({kOverrideSource, 1, std::max(1, static_cast<int>(begin.column)), key,
-                           std::string(error.description()) +
-                               "; the value must be TOML, e.g. 45, true, \"text\" or [\"a\", \"b\"]"});
+        errors->push_back(
+            {kOverrideSource, 1, std::max(1, static_cast<int>(begin.column)), key,
+             std::string(error.description()) +
+                 "; the value must be TOML, e.g. 45, true, \"text\" or [\"a\", \"b\"]"});
         continue;
       }
     }

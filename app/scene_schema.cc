@@ -33,6 +33,9 @@ std::vector<TableSpec> BuildSchema() {
   const auto paper = DefaultFrom::kPaper;
   const auto ours = DefaultFrom::kOurs;
   std::vector<TableSpec> schema;
+  // One key a few lines, laid out as a table; clang-format would stretch it to one
+  // designator a line.
+  // clang-format off
 
   schema.push_back(TableSpec{"", "the whole run, outside any table", {
       {.name = "name", .field = FURROW_FIELD(std::string, name), .required = true,
@@ -229,6 +232,7 @@ std::vector<TableSpec> BuildSchema() {
       {.name = "video_fps", .field = FURROW_FIELD(double, render.video_fps), .unit = "per s",
        .range = Above(0), .meaning = "frame rate of the video"},
   }});
+  // clang-format on
   return schema;
 }
 
@@ -404,8 +408,7 @@ std::string ExpectedType(const KeySpec& key) {
         }
         if constexpr (std::is_same_v<F, BoolField>) return "a boolean (true or false)";
         if constexpr (std::is_same_v<F, StringField>) {
-          return key.choices.empty() ? "a string"
-                                     : "a string, one of: " + Join(key.choices, ", ");
+          return key.choices.empty() ? "a string" : "a string, one of: " + Join(key.choices, ", ");
         }
         if constexpr (std::is_same_v<F, StringListField>) return "an array of strings";
         if constexpr (std::is_same_v<F, IntPairField>) {
@@ -461,8 +464,8 @@ std::string SceneSchemaMarkdown() {
     out << "|---|---|---|---|---|---|\n";
     for (const KeySpec& key : table.keys) {
       out << "| `" << key.name << "` | " << TypeName(key) << " | "
-          << (key.unit.empty() ? "-" : std::string(key.unit)) << " | " << DefaultText(key)
-          << " | " << DescribeAllowed(key) << " | " << key.meaning << " |\n";
+          << (key.unit.empty() ? "-" : std::string(key.unit)) << " | " << DefaultText(key) << " | "
+          << DescribeAllowed(key) << " | " << key.meaning << " |\n";
     }
     out << "\n";
   }

@@ -29,8 +29,8 @@ struct ValueRange {
   std::string Describe(std::string_view name, std::string_view unit) const;
 };
 
-ValueRange Above(double min);     // (min, inf)
-ValueRange AtLeast(double min);   // [min, inf)
+ValueRange Above(double min);    // (min, inf)
+ValueRange AtLeast(double min);  // [min, inf)
 ValueRange Between(double min, double max, bool min_open = false, bool max_open = false);
 
 // Where a key's value goes. The pointer type also says what the file must hold:
@@ -53,14 +53,14 @@ enum class DefaultFrom { kNone, kPaper, kOurs };
 struct KeySpec {
   std::string_view name;
   SceneField field;
-  std::string_view unit = "";   // after numbers in messages and docs: "m", "s", "degrees"
-  ValueRange range = {};        // numbers and integers; first element of a pair
-  ValueRange range2 = {};       // second element of a pair
+  std::string_view unit = "";  // after numbers in messages and docs: "m", "s", "degrees"
+  ValueRange range = {};       // numbers and integers; first element of a pair
+  ValueRange range2 = {};      // second element of a pair
   std::vector<std::string_view> choices = {};  // allowed strings (choice or list)
-  double scale = 1.0;           // Scene value = file value * scale (degrees -> radians)
-  bool required = false;        // must be in the file (required strings must not be empty)
-  bool even = false;            // pair: both elements must be even
-  std::string_view pair_names = "";    // pair: "width, height"
+  double scale = 1.0;                // Scene value = file value * scale (degrees -> radians)
+  bool required = false;             // must be in the file (required strings must not be empty)
+  bool even = false;                 // pair: both elements must be even
+  std::string_view pair_names = "";  // pair: "width, height"
   DefaultFrom origin = DefaultFrom::kNone;
   std::string_view default_text = "";  // docs: shown instead of the Scene's default
   std::string_view meaning = "";
@@ -78,7 +78,7 @@ struct TableSpec {
 // All tables, the top level first, in the order of the reference.
 const std::vector<TableSpec>& SceneSchema();
 const TableSpec* FindSceneTable(std::string_view name);  // nullptr if unknown
-std::vector<std::string> SceneTableNames();               // without the top level
+std::vector<std::string> SceneTableNames();              // without the top level
 
 // A number as the user would write it: shortest round-trip form, or `significant`
 // digits when > 0; exponents without padding ("8e-4", "1e6").

@@ -64,8 +64,7 @@ TEST(SceneFileTest, EverySceneUnderScenesLoadsClean) {
 }
 
 TEST(SceneFileTest, ThePapersNineCasesAreThere) {
-  const std::filesystem::path paper =
-      std::filesystem::path(FURROW_SOURCE_DIR) / "scenes" / "paper";
+  const std::filesystem::path paper = std::filesystem::path(FURROW_SOURCE_DIR) / "scenes" / "paper";
   for (const char* angle : {"30", "45", "60"}) {
     for (const char* speed : {"0.02", "0.10", "0.20"}) {
       const std::string name = std::string("A") + angle + "_V" + speed + ".toml";
@@ -92,8 +91,7 @@ TEST(SceneFileTest, ThePapersNineCasesAreThere) {
 }
 
 TEST(SceneFileTest, DemoAsksForVideoAndAnalysis) {
-  const SceneLoad load =
-      LoadSceneFile(std::string(FURROW_SOURCE_DIR) + "/scenes/demo.toml");
+  const SceneLoad load = LoadSceneFile(std::string(FURROW_SOURCE_DIR) + "/scenes/demo.toml");
   ASSERT_TRUE(load.scene.has_value()) << Joined(load.errors);
   const Scene& s = *load.scene;
   EXPECT_TRUE(s.render.enabled);
@@ -105,8 +103,7 @@ TEST(SceneFileTest, DemoAsksForVideoAndAnalysis) {
   EXPECT_EQ(s.render.grain_color, "displacement");
   EXPECT_TRUE(s.render.video);
   EXPECT_EQ(s.analysis.fields, std::vector<std::string>{"inertial_number"});
-  EXPECT_TRUE(s.analysis.shear_band && s.analysis.pile && s.analysis.wedge_model &&
-              s.analysis.fit);
+  EXPECT_TRUE(s.analysis.shear_band && s.analysis.pile && s.analysis.wedge_model && s.analysis.fit);
   EXPECT_FALSE(s.analysis.printed_form);
 }
 
@@ -164,8 +161,8 @@ TEST(SceneFileTest, IntegersAreAcceptedForNumbers) {
 TEST(SceneFileTest, OverridesApplyOverTheFile) {
   const SceneLoad load = ParseSceneText(
       kMinimal, "o.toml",
-      {"plate.angle=45", "seed=7", "render.enabled=true",
-       "analysis.fields=[\"inertial_number\"]", "name=trial", "render.size=[640, 360]"});
+      {"plate.angle=45", "seed=7", "render.enabled=true", "analysis.fields=[\"inertial_number\"]",
+       "name=trial", "render.size=[640, 360]"});
   ASSERT_TRUE(load.scene.has_value()) << Joined(load.errors);
   const Scene& s = *load.scene;
   EXPECT_NEAR(s.plate.angle, kPi / 4.0, 1e-15);
@@ -191,9 +188,9 @@ TEST(SceneFileTest, OverridingTheTimeStepReplacesTheOtherForm) {
 }
 
 TEST(SceneFileTest, BadOverridesPointAtTheirColumn) {
-  const SceneLoad load = ParseSceneText(
-      kMinimal, "o.toml",
-      {"plate.angel=45", "plate.depth=[1,", "noequals", "seed=abc", "threads=0"});
+  const SceneLoad load =
+      ParseSceneText(kMinimal, "o.toml",
+                     {"plate.angel=45", "plate.depth=[1,", "noequals", "seed=abc", "threads=0"});
   EXPECT_FALSE(load.scene.has_value());
   const std::string errors = Joined(load.errors);
   EXPECT_THAT(errors, HasSubstr("--set:1:7: plate.angel: unknown key; did you mean 'angle'?"));
@@ -410,9 +407,10 @@ speed = 0.1
 }
 
 TEST(BadSceneTest, KeyAboveItsTableHeader) {
-  const SceneLoad load = ParseSceneText("name = \"k\"\nangle = 60\n[plate]\ndepth = 0.08\n"
-                                        "speed = 0.1\n",
-                                        "k.toml");
+  const SceneLoad load = ParseSceneText(
+      "name = \"k\"\nangle = 60\n[plate]\ndepth = 0.08\n"
+      "speed = 0.1\n",
+      "k.toml");
   EXPECT_THAT(Joined(load.errors),
               HasSubstr("k.toml:2:1: angle: unknown key; allowed keys: name, seed, threads and "
                         "the tables grains,"));
@@ -428,8 +426,8 @@ TEST(BadSceneTest, TableGivenAsAValueIsOneError) {
 }
 
 TEST(BadSceneTest, PairElementsMustBeIntegers) {
-  const SceneLoad load = ParseSceneText(
-      std::string(kMinimal) + "[analysis]\ngrid = [200.5, 1]\n", "g.toml");
+  const SceneLoad load =
+      ParseSceneText(std::string(kMinimal) + "[analysis]\ngrid = [200.5, 1]\n", "g.toml");
   const std::string errors = Joined(load.errors);
   EXPECT_THAT(errors, HasSubstr("g.toml:7:9: analysis.grid: expected an integer nx, got the "
                                 "number 200.5"));
@@ -438,8 +436,7 @@ TEST(BadSceneTest, PairElementsMustBeIntegers) {
 }
 
 TEST(BadSceneTest, PlateCloseToTheLeftWallIsWarned) {
-  const SceneLoad load =
-      ParseSceneText(std::string(kMinimal) + "rear_gap = 0.05\n", "r.toml");
+  const SceneLoad load = ParseSceneText(std::string(kMinimal) + "rear_gap = 0.05\n", "r.toml");
   ASSERT_TRUE(load.scene.has_value()) << Joined(load.errors);
   EXPECT_THAT(Joined(load.warnings),
               HasSubstr("r.toml:6:12: plate.rear_gap: the plate starts 0.05 m from the left "
@@ -449,8 +446,7 @@ TEST(BadSceneTest, PlateCloseToTheLeftWallIsWarned) {
 TEST(BadSceneTest, BulldozerBladeNeedsRoomBehindIt) {
   // At A = 120 deg the upper edge is the rearmost point: with the default rear gap the
   // lower edge starts at 0.12 + 0.18 / tan(60 deg) = 0.224 m and fits.
-  const std::string text =
-      "name = \"blade\"\n[plate]\nangle = 120\ndepth = 0.08\nspeed = 0.1\n";
+  const std::string text = "name = \"blade\"\n[plate]\nangle = 120\ndepth = 0.08\nspeed = 0.1\n";
   const SceneLoad load = ParseSceneText(text, "blade.toml");
   EXPECT_TRUE(load.scene.has_value()) << Joined(load.errors);
 }

@@ -254,7 +254,8 @@ class SceneValidator {
 
   void RangeError(const KeySpec& spec, const std::string& dotted, const toml::node& node) {
     Error(At(node.source()), dotted,
-          ValueText(node) + " is out of range; allowed: " + DescribeAllowed(spec));
+          ValueText(node) + " is out of range; allowed: " + DescribeAllowed(spec) +
+              (spec.range_reason.empty() ? "" : " (" + std::string(spec.range_reason) + ")"));
   }
 
   // A string that must be one of spec.choices; reports and returns false if not.

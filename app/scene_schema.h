@@ -64,6 +64,7 @@ struct KeySpec {
   DefaultFrom origin = DefaultFrom::kNone;
   std::string_view default_text = "";  // docs: shown instead of the Scene's default
   std::string_view meaning = "";
+  std::string_view range_reason = "";  // why the range, appended to out-of-range errors
 };
 
 struct TableSpec {

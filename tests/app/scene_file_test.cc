@@ -276,6 +276,13 @@ TEST(BadSceneTest, PlateOutsideTheBox) {
                         "at the start it spans x = 0.12 .. 1.14 m"));
 }
 
+TEST(BadSceneTest, PlateBehindTheLeftWall) {
+  EXPECT_THAT(ErrorsOf("plate_behind_left_wall.toml"),
+              HasSubstr("plate_behind_left_wall.toml:8:12: plate.rear_gap: -0.02 is out of "
+                        "range; allowed: rear_gap >= 0 m (a negative gap puts the plate behind "
+                        "the left wall, outside the box)"));
+}
+
 TEST(BadSceneTest, PlateTopAboveTheBox) {
   EXPECT_THAT(ErrorsOf("plate_top_above_box.toml"),
               HasSubstr("plate_top_above_box.toml:8:24: plate.height_above_surface: plate "

@@ -39,7 +39,7 @@ std::vector<TableSpec> BuildSchema() {
 
   schema.push_back(TableSpec{"", "the whole run, outside any table", {
       {.name = "name", .field = FURROW_FIELD(std::string, name), .required = true,
-       .meaning = "name of the run (used in reports and output folders)"},
+       .meaning = "name of the run, shown in reports"},
       {.name = "seed", .field = FURROW_FIELD(uint64_t, seed), .range = AtLeast(0),
        .origin = ours,
        .meaning = "random seed of the bed; scenes with the same seed and bed share a prepared bed"},

@@ -92,7 +92,7 @@ std::vector<TableSpec> BuildSchema() {
        .meaning = "sets the number of grains: phi * width * depth / <pi r^2>"},
       {.name = "settle_friction", .field = FURROW_FIELD(double, bed.settle_friction),
        .range = AtLeast(0), .origin = ours,
-       .meaning = "mu_p while settling (frictionless settling packs densely)"},
+       .meaning = "mu_p while settling: 0.46 packs the soft bed to 0.84, 0 to ~0.88"},
       {.name = "settle_time_max", .field = FURROW_FIELD(double, bed.settle_time_max),
        .unit = "s", .range = Above(0), .origin = ours,
        .meaning = "simulated time before settling gives up"},
@@ -164,10 +164,11 @@ std::vector<TableSpec> BuildSchema() {
   schema.push_back(TableSpec{"watchdog", "bounds that stop an unstable run", {
       {.name = "max_overlap", .field = FURROW_FIELD(double, watchdog.max_overlap),
        .unit = "of the radius", .range = Between(0, 1, true, false), .origin = ours,
-       .meaning = "largest overlap / radius before the run stops"},
-      {.name = "energy_growth", .field = FURROW_FIELD(double, watchdog.energy_growth),
-       .range = Above(1), .origin = ours,
-       .meaning = "kinetic energy may not exceed this times (work done + initial energy)"},
+       .meaning = "largest overlap / radius before the run stops (pouring reaches ~0.4)"},
+      {.name = "energy_tolerance", .field = FURROW_FIELD(double, watchdog.energy_tolerance),
+       .range = Above(0), .origin = ours,
+       .meaning = "stop when energy appears beyond the plate's work by more than this times the "
+                  "energy scale (kinetic + elastic + lifting every grain one radius)"},
   }});
 
   schema.push_back(TableSpec{"analysis", "what is computed from the run (only when asked)", {

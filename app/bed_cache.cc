@@ -1,0 +1,179 @@
+#include "app/bed_cache.h"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <system_error>
+
+#include "app/run_file.h"
+
+namespace furrow {
+namespace {
+
+// Bumped whenever the saved layout or the meaning of a cached bed changes.
+constexpr const char* kBedCacheFormat = "furrow bed v1";
+
+void Line(std::string& out, const char* name, double value) {
+  char text[64];
+  std::snprintf(text, sizeof(text), "%.17g", value);
+  out += name;
+  out += " = ";
+  out += text;
+  out += '\n';
+}
+
+void Line(std::string& out, const char* name, const std::string& value) {
+  out += name;
+  out += " = \"";
+  out += value;
+  out += "\"\n";
+}
+
+void Line(std::string& out, const char* name, uint64_t value) {
+  out += name;
+  out += " = ";
+  out += std::to_string(value);
+  out += '\n';
+}
+
+// What makes a cached bed usable: arrays of one length, finite, positive radii and masses.
+std::string CheckBed(const Snapshot& bed) {
+  const size_t n = bed.x.size();
+  if (n == 0) return "no grains";
+  for (size_t k = 0; k < n; ++k) {
+    if (!std::isfinite(bed.x[k]) || !std::isfinite(bed.y[k]) || !std::isfinite(bed.vx[k]) ||
+        !std::isfinite(bed.vy[k]) || !std::isfinite(bed.omega[k])) {
+      return "grain " + std::to_string(k) + " has a non-finite position or velocity";
+    }
+    if (!(bed.radius[k] > 0.0) || !(bed.mass[k] > 0.0)) {
+      return "grain " + std::to_string(k) + " has a radius or mass <= 0";
+    }
+  }
+  return "";
+}
+
+}  // namespace
+
+uint64_t Fnv1a64(const std::string& bytes) {
+  uint64_t hash = 14695981039346656037ull;
+  for (unsigned char c : bytes) {
+    hash ^= c;
+    hash *= 1099511628211ull;
+  }
+  return hash;
+}
+
+std::string BedCacheCanonicalText(const Scene& s) {
+  std::string text;
+  Line(text, "format", std::string(kBedCacheFormat));
+  Line(text, "version", std::string(FURROW_VERSION));
+  Line(text, "seed", s.seed);
+  Line(text, "grains.mean_radius", s.grains.mean_radius);
+  Line(text, "grains.polydispersity", s.grains.polydispersity);
+  Line(text, "grains.density", s.grains.density);
+  Line(text, "contact.law", s.contact.law);
+  Line(text, "contact.normal_stiffness", s.contact.normal_stiffness);
+  Line(text, "contact.tangential_stiffness_ratio", s.contact.tangential_stiffness_ratio);
+  Line(text, "contact.restitution", s.contact.restitution);
+  Line(text, "contact.friction", s.contact.friction);
+  Line(text, "container.width", s.container.width);
+  Line(text, "container.height", s.container.height);
+  Line(text, "bed.depth", s.bed.depth);
+  Line(text, "bed.packing_fraction", s.bed.packing_fraction);
+  Line(text, "bed.settle_friction", s.bed.settle_friction);
+  Line(text, "bed.settle_time_max", s.bed.settle_time_max);
+  Line(text, "bed.settle_kinetic_energy", s.bed.settle_kinetic_energy);
+  Line(text, "time.dt", s.time.dt);
+  Line(text, "time.dt_fraction", s.time.dt_fraction);
+  return text;
+}
+
+std::string BedCacheKey(const Scene& scene) {
+  char text[24];
+  std::snprintf(text, sizeof(text), "%016llx",
+                static_cast<unsigned long long>(Fnv1a64(BedCacheCanonicalText(scene))));
+  return text;
+}
+
+std::string BedCacheDir(const Scene& scene) {
+  if (!scene.bed.cache_dir.empty()) return scene.bed.cache_dir;
+  // XDG base directory spec: a relative XDG_CACHE_HOME is invalid and ignored.
+  const char* xdg = std::getenv("XDG_CACHE_HOME");
+  if (xdg && xdg[0] == '/') return std::string(xdg) + "/furrow";
+  const char* home = std::getenv("HOME");
+  if (home && home[0] != '\0') return std::string(home) + "/.cache/furrow";
+  return "";
+}
+
+std::string BedCachePath(const std::string& dir, const std::string& key) {
+  return (std::filesystem::path(dir) / ("bed-" + key + ".h5")).string();
+}
+
+std::optional<Snapshot> LoadCachedBed(const std::string& dir, const std::string& key,
+                                      std::ostream& warnings) {
+  if (dir.empty()) return std::nullopt;
+  const std::string path = BedCachePath(dir, key);
+  std::error_code error;
+  if (!std::filesystem::exists(path, error)) return std::nullopt;
+  try {
+    std::map<std::string, std::string> attributes;
+    Snapshot bed = ReadSnapshotFile(path, &attributes);
+    if (attributes["format"] != kBedCacheFormat) {
+      warnings << "furrow: warning: ignoring the cached bed " << path << ": format '"
+               << attributes["format"] << "', expected '" << kBedCacheFormat
+               << "'; the bed is rebuilt\n";
+      return std::nullopt;
+    }
+    if (attributes["key"] != key) {
+      warnings << "furrow: warning: ignoring the cached bed " << path << ": it was saved under key "
+               << attributes["key"] << "; the bed is rebuilt\n";
+      return std::nullopt;
+    }
+    if (std::string problem = CheckBed(bed); !problem.empty()) {
+      warnings << "furrow: warning: ignoring the cached bed " << path << ": " << problem
+               << "; the bed is rebuilt\n";
+      return std::nullopt;
+    }
+    return bed;
+  } catch (const std::exception& e) {
+    warnings << "furrow: warning: ignoring the unreadable cached bed (" << e.what()
+             << "); the bed is rebuilt\n";
+    return std::nullopt;
+  }
+}
+
+bool SaveCachedBed(const std::string& dir, const std::string& key, const Snapshot& bed,
+                   std::ostream& warnings) {
+  if (dir.empty()) {
+    warnings << "furrow: warning: no cache directory (set bed.cache_dir, XDG_CACHE_HOME or "
+                "HOME); the prepared bed is not cached\n";
+    return false;
+  }
+  static std::atomic<int> counter{0};
+  const std::string path = BedCachePath(dir, key);
+  const std::string temporary = path + ".tmp." + std::to_string(::getpid()) + "." +
+                                std::to_string(counter.fetch_add(1));
+  try {
+    std::error_code error;
+    std::filesystem::create_directories(dir, error);
+    if (error) throw IoError(dir + ": cannot create the cache directory: " + error.message());
+    WriteSnapshotFile(temporary, bed,
+                      {{"format", kBedCacheFormat}, {"key", key}, {"version", FURROW_VERSION}});
+    // rename() is atomic on one file system: readers see the old file or the whole new one.
+    std::filesystem::rename(temporary, path, error);
+    if (error) throw IoError(path + ": cannot rename the cache file: " + error.message());
+    return true;
+  } catch (const std::exception& e) {
+    std::error_code ignored;
+    std::filesystem::remove(temporary, ignored);
+    warnings << "furrow: warning: the prepared bed is not cached: " << e.what() << "\n";
+    return false;
+  }
+}
+
+}  // namespace furrow

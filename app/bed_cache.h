@@ -1,0 +1,44 @@
+// The prepared-bed cache: a settled bed (a Snapshot of the grains, before the plate goes in)
+// saved in HDF5 under a key that hashes every parameter the bed depends on, so the nine paper
+// cases that share a seed settle their bed once.
+//
+// Key: FNV-1a 64 over a canonical text of the values (doubles printed %.17g), stable across runs
+// and machines. It covers grains, contact, container, bed settings (not bed.cache and
+// bed.cache_dir), seed, time step and furrow's version; not the plate, output, render, analysis
+// or thread count (results do not depend on the thread count).
+#pragma once
+
+#include <iostream>
+#include <optional>
+#include <string>
+
+#include "engine/scene.h"
+#include "engine/snapshot.h"
+
+namespace furrow {
+
+// The text the key hashes, one "name = value" per line (for logs and debugging).
+std::string BedCacheCanonicalText(const Scene& scene);
+// 16 lower-case hex digits.
+std::string BedCacheKey(const Scene& scene);
+// 64-bit FNV-1a of the bytes.
+uint64_t Fnv1a64(const std::string& bytes);
+
+// bed.cache_dir if set, else $XDG_CACHE_HOME/furrow (when absolute), else $HOME/.cache/furrow;
+// "" when none can be found (then nothing is cached).
+std::string BedCacheDir(const Scene& scene);
+// dir/bed-<key>.h5
+std::string BedCachePath(const std::string& dir, const std::string& key);
+
+// The cached bed, or nullopt when there is none. A file that cannot be read, is not a consistent
+// snapshot or was written under another key is ignored with a warning (the bed is rebuilt).
+std::optional<Snapshot> LoadCachedBed(const std::string& dir, const std::string& key,
+                                      std::ostream& warnings = std::cerr);
+
+// Saves the bed: written to a temporary file in dir, then renamed into place, so a parallel run
+// never reads half a file. Creates dir. A failure is a warning (the run goes on without a
+// cache); returns whether the bed was saved.
+bool SaveCachedBed(const std::string& dir, const std::string& key, const Snapshot& bed,
+                   std::ostream& warnings = std::cerr);
+
+}  // namespace furrow

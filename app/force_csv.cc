@@ -1,0 +1,170 @@
+#include "app/force_csv.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cstring>
+#include <fstream>
+#include <utility>
+
+#include "app/run_file.h"  // IoError
+
+namespace furrow {
+namespace {
+
+void AppendDouble(std::string& out, double value) {
+  char buffer[32];
+  // Shortest text that parses back to the same double.
+  auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
+  out.append(buffer, result.ptr);
+}
+
+void AppendInt(std::string& out, int64_t value) {
+  char buffer[24];
+  auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
+  out.append(buffer, result.ptr);
+}
+
+std::string SystemError() { return std::strerror(errno); }
+
+template <class T>
+bool ParseField(const char*& begin, const char* end, T& value) {
+  const char* stop = std::find(begin, end, ',');
+  auto result = std::from_chars(begin, stop, value);
+  if (result.ec != std::errc() || result.ptr != stop) return false;
+  begin = stop == end ? end : stop + 1;
+  return true;
+}
+
+}  // namespace
+
+std::string FormatForceCsvRow(const ForceLogRow& row) {
+  std::string line;
+  line.reserve(160);
+  AppendDouble(line, row.time);
+  line += ',';
+  AppendDouble(line, row.plate_x);
+  line += ',';
+  AppendDouble(line, row.drag);
+  line += ',';
+  AppendDouble(line, row.lift);
+  line += ',';
+  AppendDouble(line, row.kinetic_energy);
+  line += ',';
+  AppendDouble(line, row.max_overlap_ratio);
+  line += ',';
+  AppendInt(line, row.contacts);
+  line += ',';
+  AppendInt(line, row.step);
+  return line;
+}
+
+ForceCsv ForceCsv::Create(const std::string& path, const ForceCsvHeader& header) {
+  std::FILE* file = std::fopen(path.c_str(), "w");
+  if (!file) throw IoError(path + ": cannot create the CSV file: " + SystemError());
+  std::setvbuf(file, nullptr, _IOLBF, 1 << 14);
+  ForceCsv csv(path, file);
+  std::string text;
+  text += "# furrow force log\n";
+  text += "# scene: " + header.scene_name + "\n";
+  text += "# seed: " + std::to_string(header.seed) + "\n";
+  text += "# version: " + header.version + "\n";
+  text +=
+      "# time_s: s since the plate started moving (negative during the relaxation before)\n"
+      "# plate_x_m: m, plate displacement along +x since it started moving\n"
+      "# drag_N_per_m: N per m of cylinder length, horizontal force on the plate opposing its "
+      "motion (positive = resisting)\n"
+      "# lift_N_per_m: N per m of cylinder length, vertical force on the plate (positive = up)\n"
+      "# kinetic_energy_J_per_m: J per m, kinetic energy of all grains\n"
+      "# max_overlap_ratio: largest contact overlap / grain radius\n"
+      "# contacts: number of active contacts; step: integration step index\n";
+  for (const std::string& line : header.extra_lines) text += "# " + line + "\n";
+  text += kForceCsvHeaderRow;
+  text += '\n';
+  csv.Write(text);
+  return csv;
+}
+
+ForceCsv::ForceCsv(ForceCsv&& other) noexcept
+    : path_(std::move(other.path_)), file_(std::exchange(other.file_, nullptr)) {}
+
+ForceCsv& ForceCsv::operator=(ForceCsv&& other) noexcept {
+  if (this != &other) {
+    try {
+      Close();
+    } catch (...) {
+    }
+    path_ = std::move(other.path_);
+    file_ = std::exchange(other.file_, nullptr);
+  }
+  return *this;
+}
+
+ForceCsv::~ForceCsv() {
+  try {
+    Close();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "furrow: warning: %s\n", e.what());
+  }
+}
+
+void ForceCsv::Write(const std::string& text) {
+  if (!file_) throw IoError(path_ + ": file is closed");
+  if (std::fwrite(text.data(), 1, text.size(), file_) != text.size()) {
+    throw IoError(path_ + ": cannot write: " + SystemError());
+  }
+}
+
+void ForceCsv::Append(const ForceLogRow& row) {
+  std::string line = FormatForceCsvRow(row);
+  line += '\n';
+  Write(line);
+}
+
+void ForceCsv::Flush() {
+  if (file_ && std::fflush(file_) != 0) throw IoError(path_ + ": cannot write: " + SystemError());
+}
+
+void ForceCsv::Close() {
+  if (!file_) return;
+  std::FILE* file = std::exchange(file_, nullptr);
+  if (std::fclose(file) != 0) throw IoError(path_ + ": cannot write: " + SystemError());
+}
+
+std::vector<ForceLogRow> ForceCsv::Read(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw IoError(path + ": cannot open: " + SystemError());
+  std::vector<ForceLogRow> rows;
+  std::string line;
+  int line_number = 0;
+  bool header_seen = false;
+  while (std::getline(in, line)) {
+    ++line_number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    if (!header_seen) {
+      if (line != kForceCsvHeaderRow) {
+        throw IoError(path + ":" + std::to_string(line_number) + ": unexpected header row");
+      }
+      header_seen = true;
+      continue;
+    }
+    ForceLogRow row;
+    const char* p = line.data();
+    const char* end = p + line.size();
+    bool ok = std::count(line.begin(), line.end(), ',') == 7 && ParseField(p, end, row.time) && ParseField(p, end, row.plate_x) &&
+              ParseField(p, end, row.drag) && ParseField(p, end, row.lift) &&
+              ParseField(p, end, row.kinetic_energy) &&
+              ParseField(p, end, row.max_overlap_ratio) && ParseField(p, end, row.contacts) &&
+              ParseField(p, end, row.step) && p == end;
+    if (!ok) {
+      throw IoError(path + ":" + std::to_string(line_number) + ": malformed row '" + line +
+                    "' (expected 8 comma-separated numbers)");
+    }
+    rows.push_back(row);
+  }
+  if (!header_seen) throw IoError(path + ": no header row");
+  return rows;
+}
+
+}  // namespace furrow

@@ -1,0 +1,61 @@
+// forces.csv: the force log as text for a spreadsheet. '#' comment lines first (units, sign
+// conventions, scene name, seed, version), then a header row, then one row per log entry with
+// doubles printed shortest round-trip (they parse back to the same bits).
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "app/force_log_row.h"
+
+namespace furrow {
+
+inline constexpr const char* kForceCsvHeaderRow =
+    "time_s,plate_x_m,drag_N_per_m,lift_N_per_m,kinetic_energy_J_per_m,max_overlap_ratio,"
+    "contacts,step";
+
+struct ForceCsvHeader {
+  std::string scene_name;
+  uint64_t seed = 0;
+  std::string version;
+  std::vector<std::string> extra_lines;  // more comment lines (written after '# ')
+};
+
+class ForceCsv {
+ public:
+  // Creates (truncates) the file and writes the comment lines and the header row.
+  // Throws IoError naming the path.
+  static ForceCsv Create(const std::string& path, const ForceCsvHeader& header);
+
+  ForceCsv(ForceCsv&& other) noexcept;
+  ForceCsv& operator=(ForceCsv&& other) noexcept;
+  ForceCsv(const ForceCsv&) = delete;
+  ForceCsv& operator=(const ForceCsv&) = delete;
+  ~ForceCsv();  // closes; errors are reported on stderr (call Close() to get them)
+
+  // Writes one row. The stream is line-buffered: each row reaches the OS as it is written.
+  void Append(const ForceLogRow& row);
+  void Flush();
+  // Safe to call more than once. Throws IoError if the final write fails.
+  void Close();
+
+  bool is_open() const { return file_ != nullptr; }
+  const std::string& path() const { return path_; }
+
+  // Reads a forces.csv back (comment lines and the header row skipped). Throws IoError with
+  // path:line on a malformed row.
+  static std::vector<ForceLogRow> Read(const std::string& path);
+
+ private:
+  ForceCsv(std::string path, std::FILE* file) : path_(std::move(path)), file_(file) {}
+  void Write(const std::string& text);
+  std::string path_;
+  std::FILE* file_ = nullptr;
+};
+
+// One data row as written (no newline), exposed for tests.
+std::string FormatForceCsvRow(const ForceLogRow& row);
+
+}  // namespace furrow

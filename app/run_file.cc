@@ -1,0 +1,720 @@
+#include "app/run_file.h"
+
+#include <H5Cpp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <type_traits>
+
+namespace furrow {
+namespace {
+
+constexpr const char* kSignConvention =
+    "drag: horizontal force on the plate opposing its motion (+x), positive when it resists; "
+    "lift: vertical force on the plate, positive up; forces per m of cylinder length (N/m); "
+    "time: s since the plate started moving, negative during relaxation";
+
+// The series columns, in ForceLogRow order.
+struct SeriesColumn {
+  const char* name;
+  const char* units;
+  const char* description;
+  bool integer;
+};
+constexpr SeriesColumn kSeriesColumns[] = {
+    {"time", "s", "time since the plate started moving; negative during the relaxation before",
+     false},
+    {"plate_x", "m", "plate displacement along +x since it started moving", false},
+    {"drag", "N/m",
+     "horizontal force on the plate per m of cylinder length, opposing its motion: positive "
+     "when the grains resist the plate",
+     false},
+    {"lift", "N/m", "vertical force on the plate per m of cylinder length, positive up", false},
+    {"kinetic_energy", "J/m", "kinetic energy of all grains (translation + rotation) per m",
+     false},
+    {"max_overlap_ratio", "1", "largest contact overlap divided by the grain radius", false},
+    {"contacts", "1", "number of active contacts", true},
+    {"step", "1", "integration step index", true},
+};
+constexpr int kSeriesColumnCount = sizeof(kSeriesColumns) / sizeof(kSeriesColumns[0]);
+constexpr hsize_t kSeriesChunk = 1024;
+constexpr hsize_t kSnapshotChunk = 16384;
+
+// HDF5 prints its error stack to stderr by default; we turn errors into IoError instead.
+void SilenceHdf5() {
+  static const bool silenced = [] {
+    H5::Exception::dontPrint();
+    return true;
+  }();
+  (void)silenced;
+}
+
+[[noreturn]] void ThrowIo(const std::string& path, const std::string& what,
+                          const H5::Exception& e) {
+  std::string detail = e.getDetailMsg();
+  throw IoError(path + ": " + what + (detail.empty() ? "" : ": " + detail));
+}
+
+// Runs f, turning an HDF5 exception into an IoError that names the path and the action.
+template <class F>
+auto Guarded(const std::string& path, const std::string& what, F&& f) -> decltype(f()) {
+  SilenceHdf5();
+  try {
+    return f();
+  } catch (const H5::Exception& e) {
+    ThrowIo(path, what, e);
+  }
+}
+
+bool LinkExists(hid_t loc, const std::string& name) {
+  return H5Lexists(loc, name.c_str(), H5P_DEFAULT) > 0;
+}
+
+// Locking stays on, but a file system without flock (NFS, Lustre under Slurm) does not make
+// every open fail.
+H5::FileAccPropList AccessList() {
+  H5::FileAccPropList list;
+  H5Pset_file_locking(list.getId(), true, true);
+  return list;
+}
+
+H5::H5File OpenFile(const std::string& path, unsigned flags) {
+  return H5::H5File(path, flags, H5::FileCreatPropList::DEFAULT, AccessList());
+}
+
+H5::StrType VarString() { return H5::StrType(H5::PredType::C_S1, H5T_VARIABLE); }
+
+void RemoveAttributeIfAny(H5::H5Object& object, const std::string& name) {
+  if (object.attrExists(name)) object.removeAttr(name);
+}
+
+void WriteStringAttribute(H5::H5Object& object, const std::string& name,
+                          const std::string& value) {
+  RemoveAttributeIfAny(object, name);
+  H5::StrType type = VarString();
+  H5::Attribute attribute = object.createAttribute(name, type, H5::DataSpace(H5S_SCALAR));
+  attribute.write(type, value);
+}
+
+void WriteDoubleAttribute(H5::H5Object& object, const std::string& name, double value) {
+  RemoveAttributeIfAny(object, name);
+  H5::Attribute attribute =
+      object.createAttribute(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(H5S_SCALAR));
+  attribute.write(H5::PredType::NATIVE_DOUBLE, &value);
+}
+
+void WriteInt64Attribute(H5::H5Object& object, const std::string& name, int64_t value) {
+  RemoveAttributeIfAny(object, name);
+  H5::Attribute attribute =
+      object.createAttribute(name, H5::PredType::NATIVE_INT64, H5::DataSpace(H5S_SCALAR));
+  attribute.write(H5::PredType::NATIVE_INT64, &value);
+}
+
+void WriteUint64Attribute(H5::H5Object& object, const std::string& name, uint64_t value) {
+  RemoveAttributeIfAny(object, name);
+  H5::Attribute attribute =
+      object.createAttribute(name, H5::PredType::NATIVE_UINT64, H5::DataSpace(H5S_SCALAR));
+  attribute.write(H5::PredType::NATIVE_UINT64, &value);
+}
+
+void WriteAttribute(H5::H5Object& object, const std::string& name, const AttributeValue& value) {
+  if (const auto* s = std::get_if<std::string>(&value)) {
+    WriteStringAttribute(object, name, *s);
+  } else if (const auto* d = std::get_if<double>(&value)) {
+    WriteDoubleAttribute(object, name, *d);
+  } else {
+    WriteInt64Attribute(object, name, std::get<int64_t>(value));
+  }
+}
+
+AttributeValue ReadAttributeValue(const H5::Attribute& attribute) {
+  H5T_class_t type_class = attribute.getTypeClass();
+  if (type_class == H5T_STRING) {
+    std::string value;
+    attribute.read(attribute.getStrType(), value);
+    return value;
+  }
+  if (type_class == H5T_FLOAT) {
+    double value = 0.0;
+    attribute.read(H5::PredType::NATIVE_DOUBLE, &value);
+    return value;
+  }
+  if (type_class == H5T_INTEGER) {
+    // An unsigned 64-bit attribute (the seed) comes back with its bits unchanged.
+    if (attribute.getIntType().getSign() == H5T_SGN_NONE) {
+      uint64_t value = 0;
+      attribute.read(H5::PredType::NATIVE_UINT64, &value);
+      return static_cast<int64_t>(value);
+    }
+    int64_t value = 0;
+    attribute.read(H5::PredType::NATIVE_INT64, &value);
+    return value;
+  }
+  throw H5::AttributeIException("ReadAttributeValue", "unsupported attribute type");
+}
+
+double ReadDoubleAttribute(const H5::H5Object& object, const std::string& name) {
+  double value = 0.0;
+  object.openAttribute(name).read(H5::PredType::NATIVE_DOUBLE, &value);
+  return value;
+}
+
+int64_t ReadInt64Attribute(const H5::H5Object& object, const std::string& name) {
+  int64_t value = 0;
+  object.openAttribute(name).read(H5::PredType::NATIVE_INT64, &value);
+  return value;
+}
+
+std::string ReadStringAttribute(const H5::H5Object& object, const std::string& name) {
+  H5::Attribute attribute = object.openAttribute(name);
+  std::string value;
+  attribute.read(attribute.getStrType(), value);
+  return value;
+}
+
+template <class T>
+const H5::PredType& NativeType() {
+  if constexpr (std::is_same_v<T, double>) return H5::PredType::NATIVE_DOUBLE;
+  if constexpr (std::is_same_v<T, int64_t>) return H5::PredType::NATIVE_INT64;
+  if constexpr (std::is_same_v<T, uint32_t>) return H5::PredType::NATIVE_UINT32;
+  if constexpr (std::is_same_v<T, int32_t>) return H5::PredType::NATIVE_INT32;
+}
+
+H5::CompType ContactType() {
+  H5::CompType type(sizeof(ContactForce));
+  type.insertMember("i", HOFFSET(ContactForce, i), H5::PredType::NATIVE_INT32);
+  type.insertMember("j", HOFFSET(ContactForce, j), H5::PredType::NATIVE_INT32);
+  type.insertMember("fx", HOFFSET(ContactForce, fx), H5::PredType::NATIVE_DOUBLE);
+  type.insertMember("fy", HOFFSET(ContactForce, fy), H5::PredType::NATIVE_DOUBLE);
+  type.insertMember("cx", HOFFSET(ContactForce, cx), H5::PredType::NATIVE_DOUBLE);
+  type.insertMember("cy", HOFFSET(ContactForce, cy), H5::PredType::NATIVE_DOUBLE);
+  return type;
+}
+
+// A 1-D dataset of n elements, chunked and compressed (shuffle + deflate 4) when n > 0.
+H5::DataSet CreateArray(H5::Group& group, const std::string& name, const H5::DataType& type,
+                        size_t n, const char* units, const char* description) {
+  hsize_t dims[1] = {static_cast<hsize_t>(n)};
+  H5::DataSpace space(1, dims);
+  H5::DSetCreatPropList plist;
+  if (n > 0) {
+    hsize_t chunk[1] = {std::min<hsize_t>(n, kSnapshotChunk)};
+    plist.setChunk(1, chunk);
+    plist.setShuffle();
+    plist.setDeflate(4);
+  }
+  H5::DataSet dataset = group.createDataSet(name, type, space, plist);
+  WriteStringAttribute(dataset, "units", units);
+  WriteStringAttribute(dataset, "description", description);
+  return dataset;
+}
+
+template <class T>
+void WriteArray(H5::Group& group, const std::string& name, const std::vector<T>& values,
+                const char* units, const char* description) {
+  H5::DataSet dataset =
+      CreateArray(group, name, NativeType<T>(), values.size(), units, description);
+  if (!values.empty()) dataset.write(values.data(), NativeType<T>());
+}
+
+size_t DatasetLength(const H5::DataSet& dataset) {
+  H5::DataSpace space = dataset.getSpace();
+  if (space.getSimpleExtentNdims() != 1) {
+    throw H5::DataSetIException("DatasetLength", "dataset is not one-dimensional");
+  }
+  hsize_t dims[1] = {0};
+  space.getSimpleExtentDims(dims);
+  return static_cast<size_t>(dims[0]);
+}
+
+template <class T>
+std::vector<T> ReadArray(const H5::Group& group, const std::string& name) {
+  H5::DataSet dataset = group.openDataSet(name);
+  std::vector<T> values(DatasetLength(dataset));
+  if (!values.empty()) dataset.read(values.data(), NativeType<T>());
+  return values;
+}
+
+void WriteSnapshotGroup(H5::Group& group, const Snapshot& s) {
+  const size_t n = s.x.size();
+  const std::pair<const char*, size_t> sizes[] = {
+      {"id", s.id.size()},       {"y", s.y.size()},         {"vx", s.vx.size()},
+      {"vy", s.vy.size()},       {"omega", s.omega.size()}, {"radius", s.radius.size()},
+      {"mass", s.mass.size()},   {"dx", s.dx.size()},       {"dy", s.dy.size()}};
+  for (const auto& [name, size] : sizes) {
+    if (size != n) {
+      throw std::invalid_argument(std::string("snapshot array '") + name + "' has " +
+                                  std::to_string(size) + " values, x has " +
+                                  std::to_string(n));
+    }
+  }
+  WriteDoubleAttribute(group, "time", s.time);
+  WriteDoubleAttribute(group, "plate_displacement", s.plate_displacement);
+  WriteDoubleAttribute(group, "drag", s.drag);
+  WriteDoubleAttribute(group, "lift", s.lift);
+  WriteDoubleAttribute(group, "plate_x0", s.plate.x0);
+  WriteDoubleAttribute(group, "plate_y0", s.plate.y0);
+  WriteDoubleAttribute(group, "plate_x1", s.plate.x1);
+  WriteDoubleAttribute(group, "plate_y1", s.plate.y1);
+  WriteDoubleAttribute(group, "plate_thickness", s.plate.thickness);
+  WriteDoubleAttribute(group, "container_width", s.container_width);
+  WriteDoubleAttribute(group, "container_height", s.container_height);
+  WriteDoubleAttribute(group, "free_surface", s.free_surface);
+  WriteDoubleAttribute(group, "grain_density", s.grain_density);
+  WriteInt64Attribute(group, "grain_count", static_cast<int64_t>(n));
+  WriteStringAttribute(group, "sign_convention", kSignConvention);
+
+  WriteArray(group, "id", s.id, "1", "stable grain id (array order is the grain index)");
+  WriteArray(group, "x", s.x, "m", "grain centre x (left wall at x = 0)");
+  WriteArray(group, "y", s.y, "m", "grain centre y (bottom at y = 0)");
+  WriteArray(group, "vx", s.vx, "m/s", "grain velocity x");
+  WriteArray(group, "vy", s.vy, "m/s", "grain velocity y");
+  WriteArray(group, "omega", s.omega, "rad/s", "grain angular velocity, counter-clockwise +");
+  WriteArray(group, "radius", s.radius, "m", "grain radius");
+  WriteArray(group, "mass", s.mass, "kg", "grain mass (disk standing for a 1 m cylinder)");
+  WriteArray(group, "dx", s.dx, "m", "displacement x since the plate started moving");
+  WriteArray(group, "dy", s.dy, "m", "displacement y since the plate started moving");
+  if (!s.contacts.empty()) {
+    H5::CompType type = ContactType();
+    H5::DataSet dataset = CreateArray(
+        group, "contacts", type, s.contacts.size(), "i, j: 1; fx, fy: N; cx, cy: m",
+        "contact forces on grain i (array index); j >= 0 another grain's index, "
+        "j < 0 a wall or the plate: -1 left wall, -2 right wall, -3 bottom, -4 plate");
+    dataset.write(s.contacts.data(), type);
+  }
+}
+
+Snapshot ReadSnapshotGroup(const H5::Group& group) {
+  Snapshot s;
+  s.time = ReadDoubleAttribute(group, "time");
+  s.plate_displacement = ReadDoubleAttribute(group, "plate_displacement");
+  s.drag = ReadDoubleAttribute(group, "drag");
+  s.lift = ReadDoubleAttribute(group, "lift");
+  s.plate.x0 = ReadDoubleAttribute(group, "plate_x0");
+  s.plate.y0 = ReadDoubleAttribute(group, "plate_y0");
+  s.plate.x1 = ReadDoubleAttribute(group, "plate_x1");
+  s.plate.y1 = ReadDoubleAttribute(group, "plate_y1");
+  s.plate.thickness = ReadDoubleAttribute(group, "plate_thickness");
+  s.container_width = ReadDoubleAttribute(group, "container_width");
+  s.container_height = ReadDoubleAttribute(group, "container_height");
+  s.free_surface = ReadDoubleAttribute(group, "free_surface");
+  s.grain_density = ReadDoubleAttribute(group, "grain_density");
+  s.id = ReadArray<uint32_t>(group, "id");
+  s.x = ReadArray<double>(group, "x");
+  s.y = ReadArray<double>(group, "y");
+  s.vx = ReadArray<double>(group, "vx");
+  s.vy = ReadArray<double>(group, "vy");
+  s.omega = ReadArray<double>(group, "omega");
+  s.radius = ReadArray<double>(group, "radius");
+  s.mass = ReadArray<double>(group, "mass");
+  s.dx = ReadArray<double>(group, "dx");
+  s.dy = ReadArray<double>(group, "dy");
+  const size_t n = s.x.size();
+  for (size_t size : {s.id.size(), s.y.size(), s.vx.size(), s.vy.size(), s.omega.size(),
+                      s.radius.size(), s.mass.size(), s.dx.size(), s.dy.size()}) {
+    if (size != n) {
+      throw H5::GroupIException("ReadSnapshot", "snapshot arrays have different lengths");
+    }
+  }
+  if (LinkExists(group.getId(), "contacts")) {
+    H5::DataSet dataset = group.openDataSet("contacts");
+    s.contacts.resize(DatasetLength(dataset));
+    if (!s.contacts.empty()) dataset.read(s.contacts.data(), ContactType());
+  }
+  return s;
+}
+
+}  // namespace
+
+std::string SnapshotGroupName(int index) {
+  char name[16];
+  std::snprintf(name, sizeof(name), "%05d", index);
+  return name;
+}
+
+struct RunFile::Impl {
+  std::string path;
+  RunFileOptions options;
+  H5::H5File file;
+  H5::DataSet series[kSeriesColumnCount];
+  std::vector<ForceLogRow> buffer;
+  hsize_t rows_on_disk = 0;
+  int64_t rows_appended = 0;
+  int snapshots = 0;
+  bool open = false;
+  std::chrono::steady_clock::time_point last_flush;
+};
+
+RunFile::RunFile(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+RunFile::RunFile(RunFile&&) noexcept = default;
+RunFile& RunFile::operator=(RunFile&& other) noexcept {
+  if (this != &other) {
+    try {
+      Close();
+    } catch (...) {
+    }
+    impl_ = std::move(other.impl_);
+  }
+  return *this;
+}
+
+RunFile::~RunFile() {
+  try {
+    Close();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "furrow: warning: %s\n", e.what());
+  }
+}
+
+RunFile RunFile::Create(const std::string& path, const RunMeta& meta,
+                        const RunFileOptions& options) {
+  auto impl = std::make_unique<Impl>();
+  impl->path = path;
+  impl->options = options;
+  if (impl->options.buffer_rows == 0) impl->options.buffer_rows = 1;
+  impl->buffer.reserve(impl->options.buffer_rows);
+  Guarded(path, "cannot create the HDF5 file", [&] {
+    impl->file = OpenFile(path, H5F_ACC_TRUNC);
+  });
+  impl->open = true;
+  Guarded(path, "cannot write /meta", [&] {
+    H5::Group group = impl->file.createGroup("/meta");
+    WriteStringAttribute(group, "format", "furrow run v1");
+    WriteStringAttribute(group, "scene_name", meta.scene_name);
+    WriteStringAttribute(group, "scene_path", meta.scene_path);
+    WriteStringAttribute(group, "scene_text", meta.scene_text);
+    WriteStringAttribute(group, "version", meta.version);
+    WriteUint64Attribute(group, "seed", meta.seed);
+    WriteInt64Attribute(group, "threads", meta.threads);
+    WriteDoubleAttribute(group, "dt", meta.dt);
+    WriteInt64Attribute(group, "grain_count", meta.grain_count);
+    WriteStringAttribute(group, "sign_convention", kSignConvention);
+    H5::Group settings = group.createGroup("settings");
+    for (const auto& [key, value] : meta.settings) WriteAttribute(settings, key, value);
+
+    H5::Group series = impl->file.createGroup("/series");
+    hsize_t dims[1] = {0};
+    hsize_t max_dims[1] = {H5S_UNLIMITED};
+    hsize_t chunk[1] = {kSeriesChunk};
+    H5::DataSpace space(1, dims, max_dims);
+    H5::DSetCreatPropList plist;
+    plist.setChunk(1, chunk);
+    // Shuffle first: deflate alone barely compresses doubles (PLATFORM.md section 6).
+    plist.setShuffle();
+    plist.setDeflate(4);
+    for (int c = 0; c < kSeriesColumnCount; ++c) {
+      const SeriesColumn& column = kSeriesColumns[c];
+      const H5::PredType& type =
+          column.integer ? H5::PredType::NATIVE_INT64 : H5::PredType::NATIVE_DOUBLE;
+      impl->series[c] = series.createDataSet(column.name, type, space, plist);
+      WriteStringAttribute(impl->series[c], "units", column.units);
+      WriteStringAttribute(impl->series[c], "description", column.description);
+    }
+    impl->file.createGroup("/snapshots");
+    impl->file.createGroup("/fields");
+    impl->file.flush(H5F_SCOPE_GLOBAL);
+  });
+  impl->last_flush = std::chrono::steady_clock::now();
+  return RunFile(std::move(impl));
+}
+
+bool RunFile::is_open() const { return impl_ && impl_->open; }
+const std::string& RunFile::path() const { return impl_->path; }
+int64_t RunFile::rows_written() const { return impl_ ? impl_->rows_appended : 0; }
+int RunFile::snapshot_count() const { return impl_ ? impl_->snapshots : 0; }
+
+void RunFile::RequireOpen() const {
+  if (!is_open()) throw IoError((impl_ ? impl_->path : std::string("run.h5")) + ": file is closed");
+}
+
+void RunFile::Append(const ForceLogRow& row) {
+  RequireOpen();
+  impl_->buffer.push_back(row);
+  ++impl_->rows_appended;
+  if (impl_->buffer.size() >= impl_->options.buffer_rows) {
+    Flush();
+    return;
+  }
+  auto now = std::chrono::steady_clock::now();
+  if (std::chrono::duration<double>(now - impl_->last_flush).count() >=
+      impl_->options.flush_seconds) {
+    Flush();
+  }
+}
+
+void RunFile::WriteBuffer() {
+  Impl& m = *impl_;
+  if (m.buffer.empty()) return;
+  const hsize_t n = m.buffer.size();
+  Guarded(m.path, "cannot write the force series", [&] {
+    std::vector<double> doubles(n);
+    std::vector<int64_t> integers(n);
+    hsize_t new_size[1] = {m.rows_on_disk + n};
+    hsize_t offset[1] = {m.rows_on_disk};
+    hsize_t count[1] = {n};
+    H5::DataSpace memory(1, count);
+    for (int c = 0; c < kSeriesColumnCount; ++c) {
+      for (hsize_t k = 0; k < n; ++k) {
+        const ForceLogRow& r = m.buffer[k];
+        switch (c) {
+          case 0: doubles[k] = r.time; break;
+          case 1: doubles[k] = r.plate_x; break;
+          case 2: doubles[k] = r.drag; break;
+          case 3: doubles[k] = r.lift; break;
+          case 4: doubles[k] = r.kinetic_energy; break;
+          case 5: doubles[k] = r.max_overlap_ratio; break;
+          case 6: integers[k] = r.contacts; break;
+          default: integers[k] = r.step; break;
+        }
+      }
+      m.series[c].extend(new_size);
+      H5::DataSpace file_space = m.series[c].getSpace();
+      file_space.selectHyperslab(H5S_SELECT_SET, count, offset);
+      if (kSeriesColumns[c].integer) {
+        m.series[c].write(integers.data(), H5::PredType::NATIVE_INT64, memory, file_space);
+      } else {
+        m.series[c].write(doubles.data(), H5::PredType::NATIVE_DOUBLE, memory, file_space);
+      }
+    }
+  });
+  m.rows_on_disk += n;
+  m.buffer.clear();
+}
+
+void RunFile::Flush() {
+  if (!is_open()) return;
+  WriteBuffer();
+  Guarded(impl_->path, "cannot flush the file to disk",
+          [&] { impl_->file.flush(H5F_SCOPE_GLOBAL); });
+  impl_->last_flush = std::chrono::steady_clock::now();
+}
+
+int RunFile::WriteSnapshot(const Snapshot& snapshot) {
+  RequireOpen();
+  const int index = impl_->snapshots;
+  const std::string name = "/snapshots/" + SnapshotGroupName(index);
+  Guarded(impl_->path, "cannot write snapshot " + name, [&] {
+    H5::Group group = impl_->file.createGroup(name);
+    WriteSnapshotGroup(group, snapshot);
+  });
+  ++impl_->snapshots;
+  Flush();
+  return index;
+}
+
+void RunFile::WriteField(int snapshot_index, const std::string& name, const FieldGrid& grid,
+                         const std::vector<double>& values, const std::string& units) {
+  RequireOpen();
+  if (grid.nx <= 0 || grid.ny <= 0 || !(grid.cell > 0.0) || !std::isfinite(grid.cell)) {
+    throw std::invalid_argument("field '" + name + "': grid must have nx, ny > 0 and cell > 0");
+  }
+  const size_t expected = static_cast<size_t>(grid.nx) * static_cast<size_t>(grid.ny);
+  if (values.size() != expected) {
+    throw std::invalid_argument("field '" + name + "': " + std::to_string(values.size()) +
+                                " values for a " + std::to_string(grid.nx) + " x " +
+                                std::to_string(grid.ny) + " grid");
+  }
+  if (name.empty() || name.find('/') != std::string::npos) {
+    throw std::invalid_argument("field name '" + name + "' must be non-empty without '/'");
+  }
+  const std::string group_name = "/fields/" + SnapshotGroupName(snapshot_index);
+  Guarded(impl_->path, "cannot write field " + group_name + "/" + name, [&] {
+    H5::Group group = LinkExists(impl_->file.getId(), group_name)
+                          ? impl_->file.openGroup(group_name)
+                          : impl_->file.createGroup(group_name);
+    hsize_t dims[2] = {static_cast<hsize_t>(grid.ny), static_cast<hsize_t>(grid.nx)};
+    hsize_t chunk[2] = {std::min<hsize_t>(dims[0], 256), std::min<hsize_t>(dims[1], 256)};
+    H5::DSetCreatPropList plist;
+    plist.setChunk(2, chunk);
+    plist.setShuffle();
+    plist.setDeflate(4);
+    H5::DataSet dataset =
+        group.createDataSet(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(2, dims), plist);
+    dataset.write(values.data(), H5::PredType::NATIVE_DOUBLE);
+    WriteStringAttribute(dataset, "units", units);
+    WriteStringAttribute(dataset, "description",
+                         "cell (iy, ix) is centred at (x0 + (ix + 0.5) cell, "
+                         "y0 + (iy + 0.5) cell); rows are y");
+    WriteDoubleAttribute(dataset, "x0", grid.x0);
+    WriteDoubleAttribute(dataset, "y0", grid.y0);
+    WriteDoubleAttribute(dataset, "cell", grid.cell);
+    WriteInt64Attribute(dataset, "nx", grid.nx);
+    WriteInt64Attribute(dataset, "ny", grid.ny);
+  });
+  Flush();
+}
+
+void RunFile::SetAttribute(const std::string& name, const AttributeValue& value) {
+  RequireOpen();
+  Guarded(impl_->path, "cannot set /meta attribute '" + name + "'", [&] {
+    H5::Group group = impl_->file.openGroup("/meta");
+    WriteAttribute(group, name, value);
+  });
+  Flush();
+}
+
+void RunFile::Close() {
+  if (!is_open()) return;
+  // Whatever happens below, the file is closed exactly once.
+  struct Closer {
+    Impl& m;
+    ~Closer() {
+      m.open = false;
+      try {
+        for (H5::DataSet& d : m.series) d.close();
+        m.file.close();
+      } catch (const H5::Exception&) {
+      }
+    }
+  } closer{*impl_};
+  Flush();
+}
+
+std::vector<ForceLogRow> RunFile::ReadSeries(const std::string& path) {
+  return Guarded(path, "cannot read /series", [&] {
+    H5::H5File file = OpenFile(path, H5F_ACC_RDONLY);
+    H5::Group series = file.openGroup("/series");
+    std::vector<double> columns[6];
+    std::vector<int64_t> integer_columns[2];
+    for (int c = 0; c < kSeriesColumnCount; ++c) {
+      if (kSeriesColumns[c].integer) {
+        integer_columns[c - 6] = ReadArray<int64_t>(series, kSeriesColumns[c].name);
+      } else {
+        columns[c] = ReadArray<double>(series, kSeriesColumns[c].name);
+      }
+    }
+    // Columns are extended one after another: a run killed mid-write may leave one longer.
+    size_t n = columns[0].size();
+    for (const auto& column : columns) n = std::min(n, column.size());
+    for (const auto& column : integer_columns) n = std::min(n, column.size());
+    std::vector<ForceLogRow> rows(n);
+    for (size_t k = 0; k < n; ++k) {
+      rows[k] = ForceLogRow{columns[0][k],         columns[1][k], columns[2][k],
+                            columns[3][k],         columns[4][k], columns[5][k],
+                            integer_columns[0][k], integer_columns[1][k]};
+    }
+    return rows;
+  });
+}
+
+int RunFile::SnapshotCount(const std::string& path) {
+  return Guarded(path, "cannot read /snapshots", [&] {
+    H5::H5File file = OpenFile(path, H5F_ACC_RDONLY);
+    if (!LinkExists(file.getId(), "/snapshots")) return 0;
+    return static_cast<int>(file.openGroup("/snapshots").getNumObjs());
+  });
+}
+
+Snapshot RunFile::ReadSnapshot(const std::string& path, int index) {
+  const std::string name = "/snapshots/" + SnapshotGroupName(index);
+  return Guarded(path, "cannot read snapshot " + name, [&] {
+    H5::H5File file = OpenFile(path, H5F_ACC_RDONLY);
+    if (!LinkExists(file.getId(), "/snapshots") || !LinkExists(file.getId(), name)) {
+      throw IoError(path + ": no snapshot " + name);
+    }
+    return ReadSnapshotGroup(file.openGroup(name));
+  });
+}
+
+std::vector<Snapshot> RunFile::ReadSnapshots(const std::string& path) {
+  const int count = SnapshotCount(path);
+  std::vector<Snapshot> snapshots;
+  snapshots.reserve(count);
+  for (int i = 0; i < count; ++i) snapshots.push_back(ReadSnapshot(path, i));
+  return snapshots;
+}
+
+StoredField RunFile::ReadField(const std::string& path, int snapshot_index,
+                               const std::string& name) {
+  const std::string full = "/fields/" + SnapshotGroupName(snapshot_index) + "/" + name;
+  return Guarded(path, "cannot read field " + full, [&] {
+    H5::H5File file = OpenFile(path, H5F_ACC_RDONLY);
+    const std::string group_name = "/fields/" + SnapshotGroupName(snapshot_index);
+    if (!LinkExists(file.getId(), "/fields") || !LinkExists(file.getId(), group_name) ||
+        !LinkExists(file.getId(), full)) {
+      throw IoError(path + ": no field " + full);
+    }
+    H5::DataSet dataset = file.openDataSet(full);
+    StoredField field;
+    field.grid.x0 = ReadDoubleAttribute(dataset, "x0");
+    field.grid.y0 = ReadDoubleAttribute(dataset, "y0");
+    field.grid.cell = ReadDoubleAttribute(dataset, "cell");
+    field.grid.nx = static_cast<int>(ReadInt64Attribute(dataset, "nx"));
+    field.grid.ny = static_cast<int>(ReadInt64Attribute(dataset, "ny"));
+    field.units = ReadStringAttribute(dataset, "units");
+    H5::DataSpace space = dataset.getSpace();
+    hsize_t dims[2] = {0, 0};
+    if (space.getSimpleExtentNdims() != 2) throw IoError(path + ": " + full + " is not 2-D");
+    space.getSimpleExtentDims(dims);
+    if (dims[0] != static_cast<hsize_t>(field.grid.ny) ||
+        dims[1] != static_cast<hsize_t>(field.grid.nx)) {
+      throw IoError(path + ": " + full + " shape does not match its nx, ny attributes");
+    }
+    field.values.resize(dims[0] * dims[1]);
+    dataset.read(field.values.data(), H5::PredType::NATIVE_DOUBLE);
+    return field;
+  });
+}
+
+std::vector<std::string> RunFile::FieldNames(const std::string& path, int snapshot_index) {
+  return Guarded(path, "cannot list fields", [&] {
+    H5::H5File file = OpenFile(path, H5F_ACC_RDONLY);
+    const std::string group_name = "/fields/" + SnapshotGroupName(snapshot_index);
+    std::vector<std::string> names;
+    if (!LinkExists(file.getId(), "/fields") || !LinkExists(file.getId(), group_name)) {
+      return names;
+    }
+    H5::Group group = file.openGroup(group_name);
+    for (hsize_t k = 0; k < group.getNumObjs(); ++k) names.push_back(group.getObjnameByIdx(k));
+    return names;
+  });
+}
+
+std::optional<AttributeValue> RunFile::ReadMetaAttribute(const std::string& path,
+                                                         const std::string& name,
+                                                         bool settings) {
+  return Guarded(path, "cannot read /meta attribute '" + name + "'",
+                 [&]() -> std::optional<AttributeValue> {
+                   H5::H5File file = OpenFile(path, H5F_ACC_RDONLY);
+                   H5::Group group = file.openGroup(settings ? "/meta/settings" : "/meta");
+                   if (!group.attrExists(name)) return std::nullopt;
+                   return ReadAttributeValue(group.openAttribute(name));
+                 });
+}
+
+void WriteSnapshotFile(const std::string& path, const Snapshot& snapshot,
+                       const std::map<std::string, std::string>& attributes) {
+  Guarded(path, "cannot write the snapshot file", [&] {
+    H5::H5File file = OpenFile(path, H5F_ACC_TRUNC);
+    H5::Group root = file.openGroup("/");
+    for (const auto& [key, value] : attributes) WriteStringAttribute(root, key, value);
+    H5::Group group = file.createGroup("/snapshot");
+    WriteSnapshotGroup(group, snapshot);
+    file.flush(H5F_SCOPE_GLOBAL);
+    file.close();
+  });
+}
+
+Snapshot ReadSnapshotFile(const std::string& path,
+                          std::map<std::string, std::string>* attributes) {
+  return Guarded(path, "cannot read the snapshot file", [&] {
+    if (H5Fis_hdf5(path.c_str()) <= 0) throw IoError(path + ": not an HDF5 file");
+    H5::H5File file = OpenFile(path, H5F_ACC_RDONLY);
+    if (attributes) {
+      attributes->clear();
+      H5::Group root = file.openGroup("/");
+      const int count = root.getNumAttrs();
+      for (int k = 0; k < count; ++k) {
+        H5::Attribute attribute = root.openAttribute(static_cast<unsigned>(k));
+        if (attribute.getTypeClass() != H5T_STRING) continue;
+        std::string value;
+        attribute.read(attribute.getStrType(), value);
+        (*attributes)[attribute.getName()] = value;
+      }
+    }
+    return ReadSnapshotGroup(file.openGroup("/snapshot"));
+  });
+}
+
+}  // namespace furrow

@@ -1,0 +1,171 @@
+#include "app/force_csv.h"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "app/run_file.h"  // IoError
+
+namespace furrow {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+class ForceCsvTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = std::filesystem::temp_directory_path() /
+           ("furrow_force_csv_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
+  std::filesystem::path dir_;
+};
+
+std::vector<std::string> Lines(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+ForceCsvHeader TestHeader() {
+  ForceCsvHeader header;
+  header.scene_name = "paper_A30_V0.02";
+  header.seed = 17;
+  header.version = "0.1.0";
+  header.extra_lines = {"plate angle 30 deg, speed 0.02 m/s"};
+  return header;
+}
+
+// Doubles whose shortest text is long or unusual.
+std::vector<ForceLogRow> TrickyRows() {
+  return {
+      {-0.1, 0.0, 0.1, -0.2, 1.0 / 3.0, 0.0, 0, 0},
+      {0.0, 1e-310, 12.345678901234567, 2.0 / 3.0, 1e300, 0.05, 123, 4567},
+      {6.2e-5, -0.0, std::numeric_limits<double>::max(), std::numeric_limits<double>::min(),
+       5e-324, 0.25, int64_t{1} << 40, int64_t{1} << 50},
+  };
+}
+
+TEST_F(ForceCsvTest, HeaderCommentsGiveUnitsSignsAndProvenance) {
+  const std::string path = Path("forces.csv");
+  ForceCsv::Create(path, TestHeader()).Close();
+  std::vector<std::string> lines = Lines(path);
+  ASSERT_GE(lines.size(), 2u);
+  // Every line before the header row is a comment.
+  size_t header_index = 0;
+  while (header_index < lines.size() && lines[header_index].rfind('#', 0) == 0) ++header_index;
+  ASSERT_LT(header_index, lines.size());
+  EXPECT_EQ(lines[header_index],
+            "time_s,plate_x_m,drag_N_per_m,lift_N_per_m,kinetic_energy_J_per_m,"
+            "max_overlap_ratio,contacts,step");
+  EXPECT_EQ(header_index + 1, lines.size()) << "no rows yet";
+  std::string comments;
+  for (size_t k = 0; k < header_index; ++k) comments += lines[k] + "\n";
+  EXPECT_THAT(comments, HasSubstr("# scene: paper_A30_V0.02\n"));
+  EXPECT_THAT(comments, HasSubstr("# seed: 17\n"));
+  EXPECT_THAT(comments, HasSubstr("# version: 0.1.0\n"));
+  EXPECT_THAT(comments, HasSubstr("opposing its motion"));
+  EXPECT_THAT(comments, HasSubstr("positive = up"));
+  EXPECT_THAT(comments, HasSubstr("negative during the relaxation"));
+  EXPECT_THAT(comments, HasSubstr("# plate angle 30 deg, speed 0.02 m/s\n"));
+}
+
+TEST_F(ForceCsvTest, ValuesParseBackToTheSameBits) {
+  const std::string path = Path("forces.csv");
+  const std::vector<ForceLogRow> rows = TrickyRows();
+  {
+    ForceCsv csv = ForceCsv::Create(path, TestHeader());
+    for (const ForceLogRow& row : rows) csv.Append(row);
+  }
+  // Our reader.
+  std::vector<ForceLogRow> back = ForceCsv::Read(path);
+  ASSERT_EQ(back.size(), rows.size());
+  for (size_t k = 0; k < rows.size(); ++k) {
+    EXPECT_EQ(back[k].time, rows[k].time);
+    EXPECT_EQ(back[k].plate_x, rows[k].plate_x);
+    EXPECT_EQ(std::signbit(back[k].plate_x), std::signbit(rows[k].plate_x));
+    EXPECT_EQ(back[k].drag, rows[k].drag);
+    EXPECT_EQ(back[k].lift, rows[k].lift);
+    EXPECT_EQ(back[k].kinetic_energy, rows[k].kinetic_energy);
+    EXPECT_EQ(back[k].max_overlap_ratio, rows[k].max_overlap_ratio);
+    EXPECT_EQ(back[k].contacts, rows[k].contacts);
+    EXPECT_EQ(back[k].step, rows[k].step);
+  }
+  // An independent reader (strtod, as a spreadsheet or numpy would), on the last data line.
+  std::vector<std::string> lines = Lines(path);
+  std::stringstream last(lines.back());
+  std::vector<double> values;
+  for (std::string cell; std::getline(last, cell, ',');) values.push_back(std::strtod(cell.c_str(), nullptr));
+  ASSERT_EQ(values.size(), 8u);
+  EXPECT_EQ(values[2], std::numeric_limits<double>::max());
+  EXPECT_EQ(values[3], std::numeric_limits<double>::min());
+  EXPECT_EQ(values[4], 5e-324);
+  EXPECT_EQ(values[7], static_cast<double>(int64_t{1} << 50));
+}
+
+TEST_F(ForceCsvTest, RowsReachTheFileBeforeClose) {
+  const std::string path = Path("forces.csv");
+  ForceCsv csv = ForceCsv::Create(path, TestHeader());
+  csv.Append(TrickyRows()[1]);
+  // Still open: a run killed now must not lose the row.
+  std::vector<std::string> lines = Lines(path);
+  EXPECT_EQ(lines.back(), FormatForceCsvRow(TrickyRows()[1]));
+  EXPECT_EQ(lines.back(), "0,1e-310,12.345678901234567,0.6666666666666666,1e+300,0.05,123,4567");
+}
+
+TEST_F(ForceCsvTest, MalformedRowNamesTheLine) {
+  const std::string path = Path("forces.csv");
+  {
+    std::ofstream out(path);
+    out << "# comment\n" << kForceCsvHeaderRow << "\n0,0,1,2,3,4,5,6\n0,0,1,x,3,4,5,6\n";
+  }
+  try {
+    ForceCsv::Read(path);
+    FAIL() << "expected IoError";
+  } catch (const IoError& e) {
+    EXPECT_THAT(e.what(), HasSubstr(path + ":4:"));
+  }
+  {
+    std::ofstream out(path);
+    out << kForceCsvHeaderRow << "\n0,0,1,2,3,4,5,6,\n";
+  }
+  EXPECT_THROW(ForceCsv::Read(path), IoError) << "a trailing ninth field";
+}
+
+TEST_F(ForceCsvTest, CannotCreateNamesThePath) {
+  const std::string path = Path("missing/forces.csv");
+  try {
+    ForceCsv::Create(path, TestHeader());
+    FAIL() << "expected IoError";
+  } catch (const IoError& e) {
+    EXPECT_THAT(e.what(), StartsWith(path + ": cannot create"));
+  }
+}
+
+TEST_F(ForceCsvTest, DiskFullIsAnError) {
+  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  EXPECT_THROW(
+      {
+        ForceCsv csv = ForceCsv::Create("/dev/full", TestHeader());
+        csv.Append(TrickyRows()[0]);
+        csv.Close();
+      },
+      IoError);
+}
+
+}  // namespace
+}  // namespace furrow

@@ -69,7 +69,8 @@ void ProgressReporter::BeginPhase(const std::string& name, int64_t total_steps) 
   }
   phase_start_ = last_check_time_ = last_print_time_ = Now();
   last_check_step_ = 0;
-  check_interval_ = 64;
+  // The first checks come early: a slow phase (seconds per step) must still report.
+  check_interval_ = 1;
   next_check_ = check_interval_;
   next_plain_fraction_ = options_.plain_fraction;
 }

@@ -57,7 +57,7 @@ class ProgressReporter {
   std::string phase_;
   int64_t total_ = 0;
   int64_t next_check_ = INT64_MAX;
-  int64_t check_interval_ = 64;
+  int64_t check_interval_ = 1;
   int64_t last_check_step_ = 0;
   double last_check_time_ = 0.0;
   double phase_start_ = 0.0;

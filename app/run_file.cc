@@ -83,7 +83,12 @@ H5::H5File OpenFile(const std::string& path, unsigned flags) {
   return H5::H5File(path, flags, H5::FileCreatPropList::DEFAULT, AccessList());
 }
 
-H5::StrType VarString() { return H5::StrType(H5::PredType::C_S1, H5T_VARIABLE); }
+// UTF-8 so that a scene file's non-ASCII comments read back as text (h5py decodes by charset).
+H5::StrType VarString() {
+  H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
+  type.setCset(H5T_CSET_UTF8);
+  return type;
+}
 
 void RemoveAttributeIfAny(H5::H5Object& object, const std::string& name) {
   if (object.attrExists(name)) object.removeAttr(name);
@@ -327,6 +332,89 @@ Snapshot ReadSnapshotGroup(const H5::Group& group) {
 
 }  // namespace
 
+RunMeta MakeRunMeta(const Scene& scene, const std::string& version, double dt,
+                    int64_t grain_count) {
+  RunMeta meta;
+  meta.scene_name = scene.name;
+  meta.scene_path = scene.source_path;
+  meta.scene_text = scene.source_text;
+  meta.version = version;
+  meta.seed = scene.seed;
+  meta.threads = scene.threads;
+  meta.dt = dt;
+  meta.grain_count = grain_count;
+  auto& out = meta.settings;
+  auto number = [&](const char* key, double value) { out.emplace_back(key, value); };
+  auto integer = [&](const char* key, int64_t value) { out.emplace_back(key, value); };
+  auto text = [&](const char* key, const std::string& value) { out.emplace_back(key, value); };
+  auto list = [&](const char* key, const std::vector<std::string>& values) {
+    std::string joined;
+    for (const std::string& v : values) joined += (joined.empty() ? "" : ",") + v;
+    out.emplace_back(key, joined);
+  };
+  constexpr double kDeg = 180.0 / 3.14159265358979323846;
+  number("grains.mean_radius", scene.grains.mean_radius);
+  number("grains.polydispersity", scene.grains.polydispersity);
+  number("grains.density", scene.grains.density);
+  text("contact.law", scene.contact.law);
+  number("contact.normal_stiffness", scene.contact.normal_stiffness);
+  number("contact.tangential_stiffness_ratio", scene.contact.tangential_stiffness_ratio);
+  number("contact.restitution", scene.contact.restitution);
+  number("contact.friction", scene.contact.friction);
+  number("container.width", scene.container.width);
+  number("container.height", scene.container.height);
+  number("bed.depth", scene.bed.depth);
+  number("bed.packing_fraction", scene.bed.packing_fraction);
+  number("bed.settle_friction", scene.bed.settle_friction);
+  number("bed.settle_time_max", scene.bed.settle_time_max);
+  number("bed.settle_kinetic_energy", scene.bed.settle_kinetic_energy);
+  integer("bed.cache", scene.bed.cache);
+  text("bed.cache_dir", scene.bed.cache_dir);
+  number("plate.angle_deg", scene.plate.angle * kDeg);
+  number("plate.depth", scene.plate.depth);
+  number("plate.speed", scene.plate.speed);
+  number("plate.travel", scene.plate.travel);
+  number("plate.rear_gap", scene.plate.rear_gap);
+  number("plate.height_above_surface", scene.plate.height_above_surface);
+  number("plate.thickness", scene.plate.thickness);
+  number("plate.stiffness_factor", scene.plate.stiffness_factor);
+  number("plate.friction", scene.plate.friction);
+  integer("plate.relax_steps", scene.plate.relax_steps);
+  number("time.dt", scene.time.dt);
+  number("time.dt_fraction", scene.time.dt_fraction);
+  number("output.log_interval", scene.output.log_interval);
+  number("output.snapshot_interval", scene.output.snapshot_interval);
+  integer("output.windows", scene.output.windows);
+  integer("output.csv", scene.output.csv);
+  integer("output.hdf5", scene.output.hdf5);
+  number("watchdog.max_overlap", scene.watchdog.max_overlap);
+  number("watchdog.energy_growth", scene.watchdog.energy_growth);
+  list("analysis.fields", scene.analysis.fields);
+  text("analysis.kernel", scene.analysis.kernel);
+  number("analysis.kernel_width", scene.analysis.kernel_width);
+  number("analysis.kernel_cutoff", scene.analysis.kernel_cutoff);
+  integer("analysis.grid_nx", scene.analysis.grid_nx);
+  integer("analysis.grid_ny", scene.analysis.grid_ny);
+  number("analysis.time_window", scene.analysis.time_window);
+  integer("analysis.shear_band", scene.analysis.shear_band);
+  integer("analysis.pile", scene.analysis.pile);
+  integer("analysis.wedge_model", scene.analysis.wedge_model);
+  integer("analysis.fit", scene.analysis.fit);
+  integer("analysis.printed_form", scene.analysis.printed_form);
+  integer("render.enabled", scene.render.enabled);
+  list("render.layers", scene.render.layers);
+  integer("render.width", scene.render.width);
+  integer("render.height", scene.render.height);
+  number("render.frames_per_mm", scene.render.frames_per_mm);
+  number("render.frames_per_second", scene.render.frames_per_second);
+  text("render.colormap", scene.render.colormap);
+  text("render.grain_color", scene.render.grain_color);
+  number("render.arrow_scale", scene.render.arrow_scale);
+  integer("render.video", scene.render.video);
+  number("render.video_fps", scene.render.video_fps);
+  return meta;
+}
+
 std::string SnapshotGroupName(int index) {
   char name[16];
   std::snprintf(name, sizeof(name), "%05d", index);
@@ -420,7 +508,10 @@ RunFile RunFile::Create(const std::string& path, const RunMeta& meta,
 }
 
 bool RunFile::is_open() const { return impl_ && impl_->open; }
-const std::string& RunFile::path() const { return impl_->path; }
+const std::string& RunFile::path() const {
+  static const std::string kNone;
+  return impl_ ? impl_->path : kNone;
+}
 int64_t RunFile::rows_written() const { return impl_ ? impl_->rows_appended : 0; }
 int RunFile::snapshot_count() const { return impl_ ? impl_->snapshots : 0; }
 

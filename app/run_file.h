@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "app/force_log_row.h"
+#include "engine/scene.h"
 #include "engine/snapshot.h"
 
 namespace furrow {
@@ -52,6 +53,11 @@ struct RunMeta {
   // Settings as key/values (e.g. {"plate.angle_deg", 45.0}), written under /meta/settings.
   std::vector<std::pair<std::string, AttributeValue>> settings;
 };
+
+// RunMeta for a scene: name, path, text, seed, threads, and every setting of the scene flattened
+// to "section.key" (plate.angle_deg in degrees; lists comma-joined; booleans 0/1).
+RunMeta MakeRunMeta(const Scene& scene, const std::string& version, double dt,
+                    int64_t grain_count);
 
 struct RunFileOptions {
   size_t buffer_rows = 256;    // rows kept in memory before they are written and flushed

@@ -392,6 +392,29 @@ TEST_F(RunFileTest, CloseIsIdempotentAndWritesAfterCloseThrow) {
   EXPECT_EQ(RunFile::ReadSeries(Path("run.h5")).size(), 1u);
 }
 
+TEST_F(RunFileTest, MakeRunMetaFlattensTheScene) {
+  Scene scene;
+  scene.name = "demo";
+  scene.seed = 42;
+  scene.plate.angle = std::acos(-1.0) / 4.0;
+  scene.analysis.fields = {"density", "inertial_number"};
+  const std::string path = Path("run.h5");
+  RunFile::Create(path, MakeRunMeta(scene, "0.1.0", 6.2e-5, 3000)).Close();
+  EXPECT_EQ(RunFile::ReadMetaAttribute(path, "scene_name"), AttributeValue("demo"));
+  EXPECT_EQ(RunFile::ReadMetaAttribute(path, "seed"), AttributeValue(int64_t{42}));
+  EXPECT_EQ(RunFile::ReadMetaAttribute(path, "grain_count"), AttributeValue(int64_t{3000}));
+  // Degrees at the edge: pi/4 rad is 45 deg within a rounding or two.
+  auto angle = RunFile::ReadMetaAttribute(path, "plate.angle_deg", true);
+  ASSERT_TRUE(angle && std::holds_alternative<double>(*angle));
+  EXPECT_NEAR(std::get<double>(*angle), 45.0, 1e-12);
+  EXPECT_EQ(RunFile::ReadMetaAttribute(path, "contact.normal_stiffness", true),
+            AttributeValue(1e5));
+  EXPECT_EQ(RunFile::ReadMetaAttribute(path, "analysis.fields", true),
+            AttributeValue("density,inertial_number"));
+  EXPECT_EQ(RunFile::ReadMetaAttribute(path, "plate.relax_steps", true),
+            AttributeValue(int64_t{2000}));
+}
+
 TEST_F(RunFileTest, SnapshotFileRoundTripsWithAttributes) {
   const std::string path = Path("bed.h5");
   const Snapshot bed = TestSnapshot(50, false, 0.0);

@@ -1,10 +1,14 @@
 #include "app/run_file.h"
 
 #include <H5Cpp.h>
+#include <fcntl.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <type_traits>
 
 namespace furrow {
@@ -71,11 +75,14 @@ bool LinkExists(hid_t loc, const std::string& name) {
   return H5Lexists(loc, name.c_str(), H5P_DEFAULT) > 0;
 }
 
-// Locking stays on, but a file system without flock (NFS, Lustre under Slurm) does not make
-// every open fail.
+// HDF5's own file locks are off (for every open, so that opens in one process agree): HDF5
+// would hold an exclusive flock while the run lasts and nobody could look at run.h5 (h5dump,
+// h5py) mid-run; and a file system without flock (NFS, Lustre under Slurm) would fail every
+// open. Every Flush() leaves the file consistent for such a reader. Two writers of one file are
+// kept apart by an fcntl record lock instead (TakeWriterLock), which flock readers do not see.
 H5::FileAccPropList AccessList() {
   H5::FileAccPropList list;
-  H5Pset_file_locking(list.getId(), true, true);
+  H5Pset_file_locking(list.getId(), false, true);
   return list;
 }
 
@@ -83,7 +90,31 @@ H5::H5File OpenFile(const std::string& path, unsigned flags) {
   return H5::H5File(path, flags, H5::FileCreatPropList::DEFAULT, AccessList());
 }
 
-// UTF-8 so that a scene file's non-ASCII comments read back as text (h5py decodes by charset).
+// An fcntl write lock on the whole file, held by the writer: a second furrow run writing the
+// same run.h5 is refused with a clear message. Where the file system has no locks, no guard.
+int TakeWriterLock(const std::string& path) {
+  int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+  if (fd < 0) {
+    throw IoError(path + ": cannot create the HDF5 file: " + std::strerror(errno));
+  }
+  struct flock lock {};
+  lock.l_type = F_WRLCK;
+  lock.l_whence = SEEK_SET;
+#ifdef F_OFD_SETLK
+  // An open-file-description lock: a classic POSIX lock would be dropped as soon as HDF5 closes
+  // any other descriptor of the file, which it does while creating it.
+  const int command = F_OFD_SETLK;
+#else
+  const int command = F_SETLK;
+#endif
+  if (::fcntl(fd, command, &lock) != 0 && (errno == EACCES || errno == EAGAIN)) {
+    ::close(fd);
+    throw IoError(path + ": another process is writing this file (a second run into the same "
+                  "folder?)");
+  }
+  return fd;
+}
+
 H5::StrType VarString() {
   H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
   type.setCset(H5T_CSET_UTF8);
@@ -431,6 +462,7 @@ struct RunFile::Impl {
   int64_t rows_appended = 0;
   int snapshots = 0;
   bool open = false;
+  int lock_fd = -1;  // holds the writer's record lock while the file is open
   std::chrono::steady_clock::time_point last_flush;
 };
 
@@ -462,9 +494,15 @@ RunFile RunFile::Create(const std::string& path, const RunMeta& meta,
   impl->options = options;
   if (impl->options.buffer_rows == 0) impl->options.buffer_rows = 1;
   impl->buffer.reserve(impl->options.buffer_rows);
-  Guarded(path, "cannot create the HDF5 file", [&] {
-    impl->file = OpenFile(path, H5F_ACC_TRUNC);
-  });
+  impl->lock_fd = TakeWriterLock(path);
+  try {
+    Guarded(path, "cannot create the HDF5 file", [&] {
+      impl->file = OpenFile(path, H5F_ACC_TRUNC);
+    });
+  } catch (...) {
+    ::close(impl->lock_fd);
+    throw;
+  }
   impl->open = true;
   Guarded(path, "cannot write /meta", [&] {
     H5::Group group = impl->file.createGroup("/meta");
@@ -657,6 +695,8 @@ void RunFile::Close() {
         m.file.close();
       } catch (const H5::Exception&) {
       }
+      if (m.lock_fd >= 0) ::close(m.lock_fd);
+      m.lock_fd = -1;
     }
   } closer{*impl_};
   Flush();

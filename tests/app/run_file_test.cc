@@ -6,7 +6,10 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <limits>
 
 #include <gmock/gmock.h>
@@ -345,6 +348,62 @@ TEST_F(RunFileTest, KilledRunWithDefaultFlushingKeepsAtLeastTheFlushedRows) {
   // timed flush, after 2 s, could only add rows).
   EXPECT_GE(rows.size(), 1268u);
   for (size_t k = 0; k < rows.size(); ++k) ExpectRowsEqual(rows[k], RowFor(k), k);
+}
+
+TEST_F(RunFileTest, AnotherProcessCanReadWhileTheRunIsWriting) {
+  // h5dump stands for any independent reader (h5py): its own HDF5 library, default locking.
+  if (std::system("h5dump --version > /dev/null 2>&1") != 0) GTEST_SKIP() << "no h5dump";
+  const std::string path = Path("live.h5");
+  const std::string out = Path("dump.txt");
+  RunFile file = RunFile::Create(path, TestMeta());
+  for (int k = 0; k < 100; ++k) file.Append(RowFor(k));
+  file.Flush();
+  const std::string command = "h5dump -H -d /series/step " + path + " > " + out + " 2>&1";
+  EXPECT_EQ(std::system(command.c_str()), 0);
+  std::ifstream in(out);
+  const std::string dump((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_THAT(dump, HasSubstr("( 100 ) / ( H5S_UNLIMITED )")) << dump;
+  file.Append(RowFor(100));
+  file.Close();
+  EXPECT_EQ(RunFile::ReadSeries(path).size(), 101u);
+}
+
+TEST_F(RunFileTest, ReadingInTheSameProcessWhileWritingWorks) {
+  const std::string path = Path("live.h5");
+  RunFile file = RunFile::Create(path, TestMeta());
+  for (int k = 0; k < 10; ++k) file.Append(RowFor(k));
+  file.Flush();
+  EXPECT_EQ(RunFile::ReadSeries(path).size(), 10u);
+  file.Append(RowFor(10));
+  file.Close();
+  EXPECT_EQ(RunFile::ReadSeries(path).size(), 11u);
+}
+
+TEST_F(RunFileTest, SecondWriterOfTheSameFileIsRefused) {
+  const std::string path = Path("run.h5");
+  RunFile first = RunFile::Create(path, TestMeta());
+  first.Append(RowFor(0));
+  first.Flush();
+  // Another process (record locks are per process) tries to write the same file.
+  pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    int code = 0;
+    try {
+      RunFile second = RunFile::Create(path, TestMeta());
+    } catch (const IoError& e) {
+      code = std::string(e.what()).find("another process is writing") != std::string::npos ? 3
+                                                                                           : 4;
+      if (code == 4) std::fprintf(stderr, "child: %s\n", e.what());
+    }
+    ::_exit(code);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 3) << "0: not refused, 4: refused with another message";
+  first.Close();
+  EXPECT_EQ(RunFile::ReadSeries(path).size(), 1u) << "the first run's file is untouched";
 }
 
 TEST_F(RunFileTest, CannotCreateNamesThePath) {

@@ -156,8 +156,8 @@ bool SaveCachedBed(const std::string& dir, const std::string& key, const Snapsho
   }
   static std::atomic<int> counter{0};
   const std::string path = BedCachePath(dir, key);
-  const std::string temporary = path + ".tmp." + std::to_string(::getpid()) + "." +
-                                std::to_string(counter.fetch_add(1));
+  const std::string temporary =
+      path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter.fetch_add(1));
   try {
     std::error_code error;
     std::filesystem::create_directories(dir, error);

@@ -152,9 +152,9 @@ std::vector<ForceLogRow> ForceCsv::Read(const std::string& path) {
     ForceLogRow row;
     const char* p = line.data();
     const char* end = p + line.size();
-    bool ok = std::count(line.begin(), line.end(), ',') == 7 && ParseField(p, end, row.time) && ParseField(p, end, row.plate_x) &&
-              ParseField(p, end, row.drag) && ParseField(p, end, row.lift) &&
-              ParseField(p, end, row.kinetic_energy) &&
+    bool ok = std::count(line.begin(), line.end(), ',') == 7 && ParseField(p, end, row.time) &&
+              ParseField(p, end, row.plate_x) && ParseField(p, end, row.drag) &&
+              ParseField(p, end, row.lift) && ParseField(p, end, row.kinetic_energy) &&
               ParseField(p, end, row.max_overlap_ratio) && ParseField(p, end, row.contacts) &&
               ParseField(p, end, row.step) && p == end;
     if (!ok) {

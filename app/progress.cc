@@ -43,12 +43,11 @@ ProgressReporter::~ProgressReporter() {
 
 double ProgressReporter::Now() const {
   if (options_.clock) return options_.clock();
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-std::string ProgressReporter::PlainLine(const std::string& phase, double fraction,
-                                        double sim_time, double elapsed, double eta) {
+std::string ProgressReporter::PlainLine(const std::string& phase, double fraction, double sim_time,
+                                        double elapsed, double eta) {
   char text[256];
   std::snprintf(text, sizeof(text), "%s %3.0f%% t=%.6f s  elapsed %s  ETA %s", phase.c_str(),
                 100.0 * std::clamp(fraction, 0.0, 1.0), sim_time, FormatDuration(elapsed).c_str(),
@@ -82,8 +81,8 @@ void ProgressReporter::Check(int64_t step, double sim_time) {
   const int64_t steps = step - last_check_step_;
   if (dt > 0.0 && steps > 0) {
     const double rate = steps / dt;
-    check_interval_ = std::clamp<int64_t>(static_cast<int64_t>(rate * options_.redraw_seconds),
-                                          1, int64_t{1} << 20);
+    check_interval_ = std::clamp<int64_t>(static_cast<int64_t>(rate * options_.redraw_seconds), 1,
+                                          int64_t{1} << 20);
   } else {
     check_interval_ = std::min<int64_t>(check_interval_ * 2, int64_t{1} << 20);
   }
@@ -94,8 +93,7 @@ void ProgressReporter::Check(int64_t step, double sim_time) {
   const double fraction = static_cast<double>(step) / static_cast<double>(total_);
   if (mode_ == ProgressOptions::Mode::kTerminal) {
     Print(step, sim_time, now, false);
-  } else if (fraction >= next_plain_fraction_ ||
-             now - last_print_time_ >= options_.plain_seconds) {
+  } else if (fraction >= next_plain_fraction_ || now - last_print_time_ >= options_.plain_seconds) {
     Print(step, sim_time, now, false);
     while (next_plain_fraction_ <= fraction) next_plain_fraction_ += options_.plain_fraction;
   }

@@ -14,11 +14,11 @@ namespace furrow {
 struct ProgressOptions {
   // Terminal mode; by default isatty(fileno(out)).
   enum class Mode { kAuto, kTerminal, kPlain, kSilent } mode = Mode::kAuto;
-  double redraw_seconds = 0.1;         // terminal: redraw at most this often
-  double plain_fraction = 0.1;         // plain: a line every this fraction of the phase ...
-  double plain_seconds = 10.0;         // ... or every this many seconds of wall time
-  int bar_width = 30;                  // terminal: characters of the bar
-  std::function<double()> clock;       // wall seconds; default steady_clock (tests inject one)
+  double redraw_seconds = 0.1;    // terminal: redraw at most this often
+  double plain_fraction = 0.1;    // plain: a line every this fraction of the phase ...
+  double plain_seconds = 10.0;    // ... or every this many seconds of wall time
+  int bar_width = 30;             // terminal: characters of the bar
+  std::function<double()> clock;  // wall seconds; default steady_clock (tests inject one)
 };
 
 class ProgressReporter {

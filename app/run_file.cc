@@ -35,8 +35,7 @@ constexpr SeriesColumn kSeriesColumns[] = {
      "when the grains resist the plate",
      false},
     {"lift", "N/m", "vertical force on the plate per m of cylinder length, positive up", false},
-    {"kinetic_energy", "J/m", "kinetic energy of all grains (translation + rotation) per m",
-     false},
+    {"kinetic_energy", "J/m", "kinetic energy of all grains (translation + rotation) per m", false},
     {"max_overlap_ratio", "1", "largest contact overlap divided by the grain radius", false},
     {"contacts", "1", "number of active contacts", true},
     {"step", "1", "integration step index", true},
@@ -109,7 +108,8 @@ int TakeWriterLock(const std::string& path) {
 #endif
   if (::fcntl(fd, command, &lock) != 0 && (errno == EACCES || errno == EAGAIN)) {
     ::close(fd);
-    throw IoError(path + ": another process is writing this file (a second run into the same "
+    throw IoError(path +
+                  ": another process is writing this file (a second run into the same "
                   "folder?)");
   }
   return fd;
@@ -125,8 +125,7 @@ void RemoveAttributeIfAny(H5::H5Object& object, const std::string& name) {
   if (object.attrExists(name)) object.removeAttr(name);
 }
 
-void WriteStringAttribute(H5::H5Object& object, const std::string& name,
-                          const std::string& value) {
+void WriteStringAttribute(H5::H5Object& object, const std::string& name, const std::string& value) {
   RemoveAttributeIfAny(object, name);
   H5::StrType type = VarString();
   H5::Attribute attribute = object.createAttribute(name, type, H5::DataSpace(H5S_SCALAR));
@@ -275,14 +274,13 @@ std::vector<T> ReadArray(const H5::Group& group, const std::string& name) {
 void WriteSnapshotGroup(H5::Group& group, const Snapshot& s) {
   const size_t n = s.x.size();
   const std::pair<const char*, size_t> sizes[] = {
-      {"id", s.id.size()},       {"y", s.y.size()},         {"vx", s.vx.size()},
-      {"vy", s.vy.size()},       {"omega", s.omega.size()}, {"radius", s.radius.size()},
-      {"mass", s.mass.size()},   {"dx", s.dx.size()},       {"dy", s.dy.size()}};
+      {"id", s.id.size()},     {"y", s.y.size()},         {"vx", s.vx.size()},
+      {"vy", s.vy.size()},     {"omega", s.omega.size()}, {"radius", s.radius.size()},
+      {"mass", s.mass.size()}, {"dx", s.dx.size()},       {"dy", s.dy.size()}};
   for (const auto& [name, size] : sizes) {
     if (size != n) {
       throw std::invalid_argument(std::string("snapshot array '") + name + "' has " +
-                                  std::to_string(size) + " values, x has " +
-                                  std::to_string(n));
+                                  std::to_string(size) + " values, x has " + std::to_string(n));
     }
   }
   WriteDoubleAttribute(group, "time", s.time);
@@ -313,10 +311,10 @@ void WriteSnapshotGroup(H5::Group& group, const Snapshot& s) {
   WriteArray(group, "dy", s.dy, "m", "displacement y since the plate started moving");
   if (!s.contacts.empty()) {
     H5::CompType type = ContactType();
-    H5::DataSet dataset = CreateArray(
-        group, "contacts", type, s.contacts.size(), "i, j: 1; fx, fy: N; cx, cy: m",
-        "contact forces on grain i (array index); j >= 0 another grain's index, "
-        "j < 0 a wall or the plate: -1 left wall, -2 right wall, -3 bottom, -4 plate");
+    H5::DataSet dataset =
+        CreateArray(group, "contacts", type, s.contacts.size(), "i, j: 1; fx, fy: N; cx, cy: m",
+                    "contact forces on grain i (array index); j >= 0 another grain's index, "
+                    "j < 0 a wall or the plate: -1 left wall, -2 right wall, -3 bottom, -4 plate");
     dataset.write(s.contacts.data(), type);
   }
 }
@@ -496,9 +494,8 @@ RunFile RunFile::Create(const std::string& path, const RunMeta& meta,
   impl->buffer.reserve(impl->options.buffer_rows);
   impl->lock_fd = TakeWriterLock(path);
   try {
-    Guarded(path, "cannot create the HDF5 file", [&] {
-      impl->file = OpenFile(path, H5F_ACC_TRUNC);
-    });
+    Guarded(path, "cannot create the HDF5 file",
+            [&] { impl->file = OpenFile(path, H5F_ACC_TRUNC); });
   } catch (...) {
     ::close(impl->lock_fd);
     throw;
@@ -587,14 +584,30 @@ void RunFile::WriteBuffer() {
       for (hsize_t k = 0; k < n; ++k) {
         const ForceLogRow& r = m.buffer[k];
         switch (c) {
-          case 0: doubles[k] = r.time; break;
-          case 1: doubles[k] = r.plate_x; break;
-          case 2: doubles[k] = r.drag; break;
-          case 3: doubles[k] = r.lift; break;
-          case 4: doubles[k] = r.kinetic_energy; break;
-          case 5: doubles[k] = r.max_overlap_ratio; break;
-          case 6: integers[k] = r.contacts; break;
-          default: integers[k] = r.step; break;
+          case 0:
+            doubles[k] = r.time;
+            break;
+          case 1:
+            doubles[k] = r.plate_x;
+            break;
+          case 2:
+            doubles[k] = r.drag;
+            break;
+          case 3:
+            doubles[k] = r.lift;
+            break;
+          case 4:
+            doubles[k] = r.kinetic_energy;
+            break;
+          case 5:
+            doubles[k] = r.max_overlap_ratio;
+            break;
+          case 6:
+            integers[k] = r.contacts;
+            break;
+          default:
+            integers[k] = r.step;
+            break;
         }
       }
       m.series[c].extend(new_size);
@@ -721,9 +734,9 @@ std::vector<ForceLogRow> RunFile::ReadSeries(const std::string& path) {
     for (const auto& column : integer_columns) n = std::min(n, column.size());
     std::vector<ForceLogRow> rows(n);
     for (size_t k = 0; k < n; ++k) {
-      rows[k] = ForceLogRow{columns[0][k],         columns[1][k], columns[2][k],
-                            columns[3][k],         columns[4][k], columns[5][k],
-                            integer_columns[0][k], integer_columns[1][k]};
+      rows[k] =
+          ForceLogRow{columns[0][k], columns[1][k], columns[2][k],         columns[3][k],
+                      columns[4][k], columns[5][k], integer_columns[0][k], integer_columns[1][k]};
     }
     return rows;
   });
@@ -803,8 +816,7 @@ std::vector<std::string> RunFile::FieldNames(const std::string& path, int snapsh
 }
 
 std::optional<AttributeValue> RunFile::ReadMetaAttribute(const std::string& path,
-                                                         const std::string& name,
-                                                         bool settings) {
+                                                         const std::string& name, bool settings) {
   return Guarded(path, "cannot read /meta attribute '" + name + "'",
                  [&]() -> std::optional<AttributeValue> {
                    H5::H5File file = OpenFile(path, H5F_ACC_RDONLY);
@@ -827,8 +839,7 @@ void WriteSnapshotFile(const std::string& path, const Snapshot& snapshot,
   });
 }
 
-Snapshot ReadSnapshotFile(const std::string& path,
-                          std::map<std::string, std::string>* attributes) {
+Snapshot ReadSnapshotFile(const std::string& path, std::map<std::string, std::string>* attributes) {
   return Guarded(path, "cannot read the snapshot file", [&] {
     if (H5Fis_hdf5(path.c_str()) <= 0) throw IoError(path + ": not an HDF5 file");
     H5::H5File file = OpenFile(path, H5F_ACC_RDONLY);

@@ -43,12 +43,12 @@ using AttributeValue = std::variant<std::string, double, int64_t>;
 
 struct RunMeta {
   std::string scene_name;
-  std::string scene_path;   // file the scene came from ("" when built in code)
-  std::string scene_text;   // the scene file's full text
-  std::string version;      // furrow's version
+  std::string scene_path;  // file the scene came from ("" when built in code)
+  std::string scene_text;  // the scene file's full text
+  std::string version;     // furrow's version
   uint64_t seed = 0;
   int threads = 1;
-  double dt = 0.0;          // s
+  double dt = 0.0;  // s
   int64_t grain_count = 0;
   // Settings as key/values (e.g. {"plate.angle_deg", 45.0}), written under /meta/settings.
   std::vector<std::pair<std::string, AttributeValue>> settings;
@@ -56,8 +56,7 @@ struct RunMeta {
 
 // RunMeta for a scene: name, path, text, seed, threads, and every setting of the scene flattened
 // to "section.key" (plate.angle_deg in degrees; lists comma-joined; booleans 0/1).
-RunMeta MakeRunMeta(const Scene& scene, const std::string& version, double dt,
-                    int64_t grain_count);
+RunMeta MakeRunMeta(const Scene& scene, const std::string& version, double dt, int64_t grain_count);
 
 struct RunFileOptions {
   size_t buffer_rows = 256;    // rows kept in memory before they are written and flushed

@@ -4,10 +4,9 @@
 #pragma once
 
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "app/force_log_row.h"
 
@@ -16,12 +15,12 @@ namespace furrow {
 // Averages of the force log over one slice [x_begin, x_end] of plate displacement.
 // Means are NaN (null in JSON) for a window without samples.
 struct TravelWindow {
-  double x_begin = 0.0;        // m
-  double x_end = 0.0;          // m
-  double mean_drag = 0.0;      // N/m
-  double mean_lift = 0.0;      // N/m
-  double drag_over_lift = 0.0; // mean_drag / mean_lift
-  double tan_angle = 0.0;      // tan A: what drag/lift is for a frictionless plate (Eqs. 7, 8)
+  double x_begin = 0.0;         // m
+  double x_end = 0.0;           // m
+  double mean_drag = 0.0;       // N/m
+  double mean_lift = 0.0;       // N/m
+  double drag_over_lift = 0.0;  // mean_drag / mean_lift
+  double tan_angle = 0.0;       // tan A: what drag/lift is for a frictionless plate (Eqs. 7, 8)
   int64_t samples = 0;
 };
 
@@ -44,14 +43,14 @@ struct RunSummary {
   std::string status = "complete";  // "complete", "interrupted" or "unstable"
   std::string status_message;       // why it stopped, when not complete
   int64_t grain_count = 0;
-  double packing_fraction = 0.0;    // of the prepared bed
-  double dt = 0.0;                  // s
-  double dt_over_tc = 0.0;          // dt / t_c
-  double plate_angle = 0.0;         // rad (written in degrees)
-  double plate_speed = 0.0;         // m/s
-  double travel = 0.0;              // m asked for
+  double packing_fraction = 0.0;  // of the prepared bed
+  double dt = 0.0;                // s
+  double dt_over_tc = 0.0;        // dt / t_c
+  double plate_angle = 0.0;       // rad (written in degrees)
+  double plate_speed = 0.0;       // m/s
+  double travel = 0.0;            // m asked for
   int64_t steps = 0;
-  double wall_time = 0.0;           // s
+  double wall_time = 0.0;  // s
   double particle_steps_per_second = 0.0;
   TravelAverages forces;
   nlohmann::json extra = nlohmann::json::object();

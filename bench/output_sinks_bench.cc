@@ -1,12 +1,11 @@
 // Cost of the run's output sinks per force-log row, and of one snapshot write.
 // Run: build/bench/furrow_benchmarks --benchmark_filter='RunFile|ForceCsv|Progress'
+#include <benchmark/benchmark.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <string>
-
-#include <benchmark/benchmark.h>
 
 #include "app/force_csv.h"
 #include "app/progress.h"
@@ -23,7 +22,7 @@ std::string TempPath(const std::string& name) {
 
 ForceLogRow Row(int64_t k) {
   return {k * 6.2e-5, k * 6.2e-6, 10.0 + std::sin(k * 1e-3), 3.0 + std::cos(k * 1e-3),
-          1e-3, 0.01, 6000 + (k & 63), k};
+          1e-3,       0.01,       6000 + (k & 63),           k};
 }
 
 // One run.h5 per iteration batch; rows buffered 256 at a time and flushed (H5Fflush) with them.

@@ -1,5 +1,7 @@
 #include "app/bed_cache.h"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -8,9 +10,6 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include "app/run_file.h"
 
@@ -81,7 +80,8 @@ TEST(BedCacheKey, IsSixteenHexDigitsAndStable) {
   EXPECT_EQ(key.find_first_not_of("0123456789abcdef"), std::string::npos);
   EXPECT_EQ(BedCacheKey(Scene{}), key);
   // The canonical text prints every double with 17 significant digits.
-  EXPECT_THAT(BedCacheCanonicalText(scene), HasSubstr("grains.mean_radius = 0.0050000000000000001\n"));
+  EXPECT_THAT(BedCacheCanonicalText(scene),
+              HasSubstr("grains.mean_radius = 0.0050000000000000001\n"));
   EXPECT_THAT(BedCacheCanonicalText(scene), HasSubstr("seed = 1\n"));
 }
 
@@ -210,8 +210,8 @@ TEST_F(BedCacheTest, UnwritableDirectoryIsAWarningNotAnError) {
   std::filesystem::create_directories(dir_);
   { std::ofstream out(dir_ / "file"); }
   std::ostringstream warnings;
-  EXPECT_FALSE(SaveCachedBed((dir_ / "file" / "cache").string(), "4444444444444444", TestBed(5),
-                             warnings));
+  EXPECT_FALSE(
+      SaveCachedBed((dir_ / "file" / "cache").string(), "4444444444444444", TestBed(5), warnings));
   EXPECT_THAT(warnings.str(), HasSubstr("not cached"));
 }
 

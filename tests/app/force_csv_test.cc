@@ -1,5 +1,7 @@
 #include "app/force_csv.h"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -8,9 +10,6 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include "app/run_file.h"  // IoError
 
@@ -55,8 +54,8 @@ std::vector<ForceLogRow> TrickyRows() {
   return {
       {-0.1, 0.0, 0.1, -0.2, 1.0 / 3.0, 0.0, 0, 0},
       {0.0, 1e-310, 12.345678901234567, 2.0 / 3.0, 1e300, 0.05, 123, 4567},
-      {6.2e-5, -0.0, std::numeric_limits<double>::max(), std::numeric_limits<double>::min(),
-       5e-324, 0.25, int64_t{1} << 40, int64_t{1} << 50},
+      {6.2e-5, -0.0, std::numeric_limits<double>::max(), std::numeric_limits<double>::min(), 5e-324,
+       0.25, int64_t{1} << 40, int64_t{1} << 50},
   };
 }
 
@@ -109,7 +108,8 @@ TEST_F(ForceCsvTest, ValuesParseBackToTheSameBits) {
   std::vector<std::string> lines = Lines(path);
   std::stringstream last(lines.back());
   std::vector<double> values;
-  for (std::string cell; std::getline(last, cell, ',');) values.push_back(std::strtod(cell.c_str(), nullptr));
+  for (std::string cell; std::getline(last, cell, ',');)
+    values.push_back(std::strtod(cell.c_str(), nullptr));
   ASSERT_EQ(values.size(), 8u);
   EXPECT_EQ(values[2], std::numeric_limits<double>::max());
   EXPECT_EQ(values[3], std::numeric_limits<double>::min());

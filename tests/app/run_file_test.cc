@@ -1,6 +1,8 @@
 #include "app/run_file.h"
 
 #include <H5Cpp.h>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -11,9 +13,6 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 namespace furrow {
 namespace {
@@ -106,8 +105,8 @@ Snapshot TestSnapshot(int n, bool with_contacts, double shift) {
   }
   if (with_contacts) {
     for (int k = 0; k + 1 < n; ++k) {
-      s.contacts.push_back({k, k % 3 == 0 ? kPlate : k + 1, 0.5 * k, -0.25 * k, 0.001 * k,
-                            0.002 * k});
+      s.contacts.push_back(
+          {k, k % 3 == 0 ? kPlate : k + 1, 0.5 * k, -0.25 * k, 0.001 * k, 0.002 * k});
     }
   }
   return s;
@@ -169,8 +168,8 @@ TEST_F(RunFileTest, SeriesDatasetsCarryUnitsAndAreCompressed) {
     file.Close();
   }
   H5::H5File file(path, H5F_ACC_RDONLY);
-  for (const char* name : {"time", "plate_x", "drag", "lift", "kinetic_energy",
-                           "max_overlap_ratio", "contacts", "step"}) {
+  for (const char* name : {"time", "plate_x", "drag", "lift", "kinetic_energy", "max_overlap_ratio",
+                           "contacts", "step"}) {
     H5::DataSet dataset = file.openDataSet(std::string("/series/") + name);
     ASSERT_TRUE(dataset.attrExists("units")) << name;
     ASSERT_TRUE(dataset.attrExists("description")) << name;
@@ -181,12 +180,10 @@ TEST_F(RunFileTest, SeriesDatasetsCarryUnitsAndAreCompressed) {
     unsigned values[4];
     char filter_name[64];
     unsigned config = 0;
-    EXPECT_EQ(plist.getFilter(0, flags, n_values, values, sizeof(filter_name), filter_name,
-                              config),
+    EXPECT_EQ(plist.getFilter(0, flags, n_values, values, sizeof(filter_name), filter_name, config),
               H5Z_FILTER_SHUFFLE);
     n_values = 4;
-    EXPECT_EQ(plist.getFilter(1, flags, n_values, values, sizeof(filter_name), filter_name,
-                              config),
+    EXPECT_EQ(plist.getFilter(1, flags, n_values, values, sizeof(filter_name), filter_name, config),
               H5Z_FILTER_DEFLATE);
     EXPECT_EQ(values[0], 4u) << "deflate level of " << name;
   }
@@ -291,8 +288,7 @@ TEST_F(RunFileTest, FieldsRoundTripAsRowsOfY) {
   EXPECT_EQ(field.units, "Pa");
   EXPECT_EQ(field.values, pressure);
   EXPECT_EQ(RunFile::ReadField(path, 0, "density").values, density);
-  EXPECT_THAT(RunFile::FieldNames(path, 0),
-              ::testing::UnorderedElementsAre("density", "pressure"));
+  EXPECT_THAT(RunFile::FieldNames(path, 0), ::testing::UnorderedElementsAre("density", "pressure"));
   EXPECT_TRUE(RunFile::FieldNames(path, 1).empty());
   EXPECT_THROW(RunFile::ReadField(path, 1, "density"), IoError);
 
@@ -305,8 +301,8 @@ TEST_F(RunFileTest, FieldsRoundTripAsRowsOfY) {
 }
 
 // The flushed part of a run killed with SIGKILL (no destructor, no close) must stay readable.
-void KillChildAfterWriting(const std::string& path, const RunFileOptions& options,
-                           int flushed_rows, int more_rows) {
+void KillChildAfterWriting(const std::string& path, const RunFileOptions& options, int flushed_rows,
+                           int more_rows) {
   pid_t child = fork();
   ASSERT_GE(child, 0);
   if (child == 0) {
@@ -392,8 +388,7 @@ TEST_F(RunFileTest, SecondWriterOfTheSameFileIsRefused) {
     try {
       RunFile second = RunFile::Create(path, TestMeta());
     } catch (const IoError& e) {
-      code = std::string(e.what()).find("another process is writing") != std::string::npos ? 3
-                                                                                           : 4;
+      code = std::string(e.what()).find("another process is writing") != std::string::npos ? 3 : 4;
       if (code == 4) std::fprintf(stderr, "child: %s\n", e.what());
     }
     ::_exit(code);

@@ -1,14 +1,13 @@
 #include "app/summary_json.h"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include "app/run_file.h"  // IoError
 
@@ -30,8 +29,8 @@ ForceLogRow Row(double time, double x, double drag, double lift) {
 //   whole: drag 16 / 4 = 4, lift 12 / 4 = 3
 // Excluded: the relaxation row (time < 0) and the row beyond the travel.
 std::vector<ForceLogRow> HandRows() {
-  return {Row(-0.01, 0.0, 100.0, 100.0), Row(0.0, 0.0, 1.0, 2.0),  Row(0.2, 0.02, 3.0, 2.0),
-          Row(0.5, 0.05, 5.0, 4.0),      Row(1.0, 0.1, 7.0, 4.0),  Row(1.1, 0.11, 100.0, 100.0)};
+  return {Row(-0.01, 0.0, 100.0, 100.0), Row(0.0, 0.0, 1.0, 2.0), Row(0.2, 0.02, 3.0, 2.0),
+          Row(0.5, 0.05, 5.0, 4.0),      Row(1.0, 0.1, 7.0, 4.0), Row(1.1, 0.11, 100.0, 100.0)};
 }
 
 TEST(ComputeTravelWindows, MatchesHandComputedAverages) {

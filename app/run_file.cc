@@ -271,7 +271,8 @@ std::vector<T> ReadArray(const H5::Group& group, const std::string& name) {
   return values;
 }
 
-void WriteSnapshotGroup(H5::Group& group, const Snapshot& s) {
+// Refuses a snapshot whose arrays differ in length, before anything is written.
+void ValidateSnapshot(const Snapshot& s) {
   const size_t n = s.x.size();
   const std::pair<const char*, size_t> sizes[] = {
       {"id", s.id.size()},     {"y", s.y.size()},         {"vx", s.vx.size()},
@@ -283,6 +284,11 @@ void WriteSnapshotGroup(H5::Group& group, const Snapshot& s) {
                                   std::to_string(size) + " values, x has " + std::to_string(n));
     }
   }
+}
+
+void WriteSnapshotGroup(H5::Group& group, const Snapshot& s) {
+  ValidateSnapshot(s);
+  const size_t n = s.x.size();
   WriteDoubleAttribute(group, "time", s.time);
   WriteDoubleAttribute(group, "plate_displacement", s.plate_displacement);
   WriteDoubleAttribute(group, "drag", s.drag);
@@ -462,6 +468,9 @@ struct RunFile::Impl {
   bool open = false;
   int lock_fd = -1;  // holds the writer's record lock while the file is open
   std::chrono::steady_clock::time_point last_flush;
+  ~Impl() {
+    if (lock_fd >= 0) ::close(lock_fd);
+  }
 };
 
 RunFile::RunFile(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -493,13 +502,8 @@ RunFile RunFile::Create(const std::string& path, const RunMeta& meta,
   if (impl->options.buffer_rows == 0) impl->options.buffer_rows = 1;
   impl->buffer.reserve(impl->options.buffer_rows);
   impl->lock_fd = TakeWriterLock(path);
-  try {
-    Guarded(path, "cannot create the HDF5 file",
-            [&] { impl->file = OpenFile(path, H5F_ACC_TRUNC); });
-  } catch (...) {
-    ::close(impl->lock_fd);
-    throw;
-  }
+  Guarded(path, "cannot create the HDF5 file",
+          [&] { impl->file = OpenFile(path, H5F_ACC_TRUNC); });
   impl->open = true;
   Guarded(path, "cannot write /meta", [&] {
     H5::Group group = impl->file.createGroup("/meta");
@@ -636,6 +640,7 @@ int RunFile::WriteSnapshot(const Snapshot& snapshot) {
   RequireOpen();
   const int index = impl_->snapshots;
   const std::string name = "/snapshots/" + SnapshotGroupName(index);
+  ValidateSnapshot(snapshot);
   Guarded(impl_->path, "cannot write snapshot " + name, [&] {
     H5::Group group = impl_->file.createGroup(name);
     WriteSnapshotGroup(group, snapshot);

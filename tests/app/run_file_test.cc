@@ -259,6 +259,10 @@ TEST_F(RunFileTest, SnapshotWithMismatchedArraysIsRefused) {
   } catch (const std::invalid_argument& e) {
     EXPECT_THAT(e.what(), HasSubstr("mass"));
   }
+  // Nothing was written: the next snapshot is still number 0.
+  EXPECT_EQ(file.WriteSnapshot(TestSnapshot(5, false, 0.0)), 0);
+  file.Close();
+  EXPECT_EQ(RunFile::SnapshotCount(Path("run.h5")), 1);
 }
 
 TEST_F(RunFileTest, FieldsRoundTripAsRowsOfY) {

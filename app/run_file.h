@@ -12,7 +12,8 @@
 //
 // Nothing already written is lost when a run dies: every Flush() leaves the file consistent on
 // disk (H5Fflush), and the writer flushes by itself every few hundred rows or seconds, and
-// after every snapshot and field.
+// after every snapshot and field. The file can be read (h5dump, h5py) while the run writes it;
+// a second process that tries to write the same file is refused (IoError).
 #pragma once
 
 #include <chrono>

@@ -423,7 +423,7 @@ RunMeta MakeRunMeta(const Scene& scene, const std::string& version, double dt,
   integer("output.csv", scene.output.csv);
   integer("output.hdf5", scene.output.hdf5);
   number("watchdog.max_overlap", scene.watchdog.max_overlap);
-  number("watchdog.energy_growth", scene.watchdog.energy_growth);
+  number("watchdog.energy_tolerance", scene.watchdog.energy_tolerance);
   list("analysis.fields", scene.analysis.fields);
   text("analysis.kernel", scene.analysis.kernel);
   number("analysis.kernel_width", scene.analysis.kernel_width);

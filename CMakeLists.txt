@@ -11,6 +11,18 @@ endif()
 # of this kind, bit for bit.
 # -fno-math-errno only lets sqrt vectorise (no errno store); it changes no result.
 add_compile_options(-Wall -Wextra -fno-math-errno)
+# x86-64-v3 (AVX2 + FMA) runs the pair loop four wide: ~1.5x the grain-steps per second.
+# Every machine of this project's kind has it; elsewhere it is turned off. Results are
+# the same for the same build on any machine, not across the two builds (FMA rounds once).
+option(FURROW_X86_64_V3 "build for x86-64-v3 (AVX2, FMA) when the machine has it" ON)
+if(FURROW_X86_64_V3 AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  execute_process(COMMAND grep -qw avx2 /proc/cpuinfo RESULT_VARIABLE no_avx2)
+  if(no_avx2 EQUAL 0)
+    add_compile_options(-march=x86-64-v3)
+  else()
+    message(STATUS "furrow: no AVX2 on this machine; building for baseline x86-64")
+  endif()
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP)

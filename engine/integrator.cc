@@ -16,13 +16,17 @@ void KickDrift(const Model& model, State& state) {
   const double* __restrict t = g.torque.data();
   const double* __restrict im = g.inv_mass.data();
   const double* __restrict ii = g.inv_inertia.data();
-#pragma omp parallel for simd schedule(static)
+  const double* __restrict r = g.radius.data();
+  state.kinematics.resize(n);
+  GrainKinematics* __restrict kin = state.kinematics.data();
+#pragma omp parallel for schedule(static)
   for (int64_t k = 0; k < n; ++k) {
     vx[k] += half * fx[k] * im[k];
     vy[k] += half * fy[k] * im[k];
     w[k] += half * t[k] * ii[k];
     x[k] += dt * vx[k];
     y[k] += dt * vy[k];
+    kin[k] = {x[k], y[k], vx[k], vy[k], w[k], r[k], 0.0, 0.0};
   }
 }
 

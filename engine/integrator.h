@@ -1,5 +1,6 @@
 // Velocity Verlet, split around the force computation:
-//   KickDrift: v += dt/2 a(t); x += dt v          (then forces at t + dt)
+//   KickDrift: v += dt/2 a(t); x += dt v          (then forces at t + dt; also refreshes
+//              State::kinematics, what the pair loop reads)
 //   Kick:      v += dt/2 a(t + dt)
 // Symplectic and second order; rotation is integrated the same way.
 #pragma once

@@ -75,7 +75,6 @@ void Simulation::Step() {
   lap(Stage::kIntegrate);
   if (NeedsRebuild(model_, state_)) BuildNeighborLists(model_, state_);
   lap(Stage::kNeighbors);
-  SyncKinematics(state_);
   ComputePairForces(model_, state_);
   lap(Stage::kPairForces);
   GatherForces(model_, state_);

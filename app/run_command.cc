@@ -1,0 +1,260 @@
+#include "app/run_command.h"
+
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "app/bed_cache.h"
+#include "app/force_csv.h"
+#include "app/interrupt.h"
+#include "app/progress.h"
+#include "app/run_file.h"
+#include "app/scene_file.h"
+#include "app/summary_json.h"
+#include "engine/simulation.h"
+#include "engine/time_step.h"
+
+namespace furrow {
+
+const char* Version();
+
+std::optional<Scene> LoadSceneForCommand(const std::string& path,
+                                         std::vector<std::string> overrides,
+                                         std::optional<uint64_t> seed,
+                                         std::optional<int> threads) {
+  if (seed) overrides.push_back("seed=" + std::to_string(*seed));
+  if (threads) overrides.push_back("threads=" + std::to_string(*threads));
+  SceneLoad load = LoadSceneFile(path, overrides);
+  for (const SceneIssue& w : load.warnings) std::cerr << "warning: " << w.Format() << "\n";
+  for (const SceneIssue& e : load.errors) std::cerr << "error: " << e.Format() << "\n";
+  if (!load.scene) {
+    std::cerr << "furrow: " << load.errors.size() << " error(s) in the scene; nothing was run\n";
+    return std::nullopt;
+  }
+  return load.scene;
+}
+
+namespace {
+ProgressOptions ProgressMode(bool show) {
+  ProgressOptions options;
+  options.mode = show ? ProgressOptions::Mode::kAuto : ProgressOptions::Mode::kSilent;
+  return options;
+}
+}  // namespace
+
+PreparedBed ObtainBed(const Scene& scene, bool show_progress) {
+  const std::string dir = scene.bed.cache ? BedCacheDir(scene) : "";
+  const std::string key = BedCacheKey(scene);
+  if (!dir.empty()) {
+    if (std::optional<Snapshot> cached = LoadCachedBed(dir, key)) {
+      PreparedBed bed;
+      bed.grains = std::move(*cached);
+      bed.free_surface = bed.grains.free_surface;
+      bed.packing_fraction = BulkPackingFraction(bed.grains, scene.container.width,
+                                                 scene.grains.mean_radius, bed.free_surface);
+      bed.settled = true;
+      bed.note = "prepared bed from the cache " + BedCachePath(dir, key);
+      return bed;
+    }
+  }
+  ProgressReporter progress(stderr, ProgressMode(show_progress));
+  const int64_t budget = int64_t(scene.bed.settle_time_max / SceneTimeStep(scene));
+  progress.BeginPhase("settling", budget);
+  PreparedBed bed = PrepareBed(scene, [&](double fraction, double) {
+    progress.Update(int64_t(fraction * budget), fraction * scene.bed.settle_time_max);
+    return !InterruptRequested();
+  });
+  progress.EndPhase(int64_t(bed.settle_time / SceneTimeStep(scene)), bed.settle_time);
+  if (!dir.empty() && bed.settled) SaveCachedBed(dir, key, bed.grains);
+  return bed;
+}
+
+namespace {
+
+ForceLogRow MakeRow(const Simulation& sim, double time) {
+  const Diagnostics d = sim.Diagnose();
+  return {time,
+          sim.state().plate.displacement,
+          sim.drag(),
+          sim.lift(),
+          d.kinetic_energy,
+          d.max_overlap_ratio,
+          d.contacts,
+          sim.state().step};
+}
+
+// The sinks of one run: every row and snapshot goes to each that the scene asked for.
+class RunSinks {
+ public:
+  RunSinks(const Scene& scene, const std::string& dir, double dt, int64_t grains) {
+    if (scene.output.hdf5) {
+      h5_.emplace(RunFile::Create(dir + "/run.h5", MakeRunMeta(scene, Version(), dt, grains)));
+    }
+    if (scene.output.csv) {
+      csv_.emplace(ForceCsv::Create(dir + "/forces.csv", {scene.name, scene.seed, Version(), {}}));
+    }
+  }
+  void Append(const ForceLogRow& row) {
+    rows_.push_back(row);
+    if (h5_) h5_->Append(row);
+    if (csv_) csv_->Append(row);
+  }
+  void Snapshot(const furrow::Snapshot& s) {
+    if (h5_) h5_->WriteSnapshot(s);
+  }
+  void Status(const std::string& status) {
+    if (h5_) h5_->SetAttribute("status", status);
+  }
+  void Close() {
+    if (h5_) h5_->Close();
+    if (csv_) csv_->Close();
+  }
+  RunFile* h5() { return h5_ ? &*h5_ : nullptr; }
+  const std::vector<ForceLogRow>& rows() const { return rows_; }
+
+ private:
+  std::optional<RunFile> h5_;
+  std::optional<ForceCsv> csv_;
+  std::vector<ForceLogRow> rows_;
+};
+
+}  // namespace
+
+int RunCommand(const RunOptions& options) {
+  std::optional<Scene> loaded =
+      LoadSceneForCommand(options.scene_path, options.overrides, options.seed, options.threads);
+  if (!loaded) return kExitBadInput;
+  const Scene& scene = *loaded;
+  const std::string dir = options.out_dir.empty() ? "out/" + scene.name : options.out_dir;
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) {
+    std::cerr << "furrow: cannot create the output folder " << dir << ": " << ec.message() << "\n";
+    return kExitBadInput;
+  }
+  omp_set_num_threads(scene.threads);
+  InterruptGuard interrupt_guard;
+  const auto wall_start = std::chrono::steady_clock::now();
+
+  PreparedBed bed = ObtainBed(scene, !options.quiet);
+  if (!options.quiet) {
+    std::fprintf(stderr, "bed: %zu grains, packing fraction %.3f, surface at %.4f m (%s)\n",
+                 bed.grains.x.size(), bed.packing_fraction, bed.free_surface, bed.note.c_str());
+  }
+  if (InterruptRequested()) {
+    std::cerr << "furrow: interrupted while settling the bed; nothing was written\n";
+    return kExitStopped;
+  }
+
+  Simulation sim(scene, bed.grains);
+  const int removed = sim.InsertPlate(bed.free_surface);
+  const double dt = sim.model().dt;
+  RunSummary summary;
+  summary.scene_name = scene.name;
+  summary.seed = scene.seed;
+  summary.version = Version();
+  summary.packing_fraction = bed.packing_fraction;
+  summary.dt = dt;
+  summary.dt_over_tc = dt / SceneCriticalTimeStep(scene);
+  summary.plate_angle = scene.plate.angle;
+  summary.plate_speed = scene.plate.speed;
+  summary.travel = scene.plate.travel;
+  summary.grain_count = int64_t(sim.state().grains.size());
+  summary.extra["bed"] = {{"note", bed.note}, {"grains_removed_by_plate", removed},
+                          {"free_surface_m", bed.free_surface}};
+
+  RunSinks sinks(scene, dir, dt, summary.grain_count);
+  const int64_t log_every = std::max<int64_t>(1, std::llround(scene.output.log_interval / dt));
+  const int64_t relax_steps = scene.plate.relax_steps;
+  const int64_t plow_steps = int64_t(std::ceil(scene.plate.travel / (scene.plate.speed * dt)));
+  ProgressReporter progress(stderr, ProgressMode(!options.quiet));
+  std::string stop_reason;
+  std::string status = "complete";
+  int64_t plow_steps_done = 0;
+  double plow_wall = 0.0;
+
+  auto check_stop = [&]() {
+    if (sim.instability()) {
+      status = "unstable";
+      stop_reason = sim.instability()->Message();
+    } else if (InterruptRequested()) {
+      status = "interrupted";
+      stop_reason = "interrupted by signal";
+    }
+    return status != "complete";
+  };
+
+  // Relaxation: the plate at rest in the bed; rows carry negative times.
+  progress.BeginPhase("relaxing", relax_steps);
+  for (int64_t k = 0; k < relax_steps && !check_stop(); ++k) {
+    sim.Step();
+    if ((k + 1) % log_every == 0) sinks.Append(MakeRow(sim, (k + 1 - relax_steps) * dt));
+    progress.Update(k + 1, (k + 1) * dt);
+  }
+  progress.EndPhase(relax_steps, relax_steps * dt);
+
+  if (status == "complete") {
+    sim.StartPlate();
+    sinks.Append(MakeRow(sim, 0.0));
+    const double snapshot_every = scene.output.snapshot_interval;
+    double next_snapshot = 0.0;
+    auto snapshot_due = [&] {
+      if (snapshot_every <= 0.0 || sim.state().plate.displacement + 1e-12 < next_snapshot) {
+        return false;
+      }
+      next_snapshot += snapshot_every;
+      return true;
+    };
+    if (snapshot_due()) sinks.Snapshot(sim.TakeSnapshot(true));
+    sim.ResetStageTimes();
+    const auto plow_start = std::chrono::steady_clock::now();
+    progress.BeginPhase("plowing", plow_steps);
+    for (int64_t k = 0; k < plow_steps; ++k) {
+      sim.Step();
+      if (check_stop()) break;
+      ++plow_steps_done;
+      if ((k + 1) % log_every == 0 || k + 1 == plow_steps) {
+        sinks.Append(MakeRow(sim, sim.plate_time()));
+      }
+      if (snapshot_due()) sinks.Snapshot(sim.TakeSnapshot(true));
+      progress.Update(k + 1, sim.plate_time());
+    }
+    progress.EndPhase(plow_steps_done, sim.plate_time());
+    plow_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - plow_start).count();
+  }
+
+  summary.status = status;
+  summary.status_message = stop_reason;
+  summary.steps = sim.state().step;
+  summary.wall_time =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  summary.particle_steps_per_second =
+      plow_wall > 0.0 ? double(plow_steps_done) * summary.grain_count / plow_wall : 0.0;
+  summary.forces = ComputeTravelWindows(sinks.rows(), scene.plate.travel, scene.output.windows,
+                                        scene.plate.angle);
+  sinks.Status(status == "complete" ? status : status + ": " + stop_reason);
+  sinks.Close();
+  WriteSummaryJson(dir + "/summary.json", summary);
+
+  if (status != "complete") {
+    std::cerr << "furrow: " << stop_reason << "\n"
+              << "furrow: what was written is in " << dir << "/ (summary marked " << status
+              << ")\n";
+    return kExitStopped;
+  }
+  if (!options.quiet) {
+    const TravelWindow& w = summary.forces.whole;
+    std::fprintf(stderr,
+                 "done: mean drag %.2f N/m, lift %.2f N/m, drag/lift %.4f (tan A %.4f); "
+                 "%.3g grain-steps/s\noutputs in %s/\n",
+                 w.mean_drag, w.mean_lift, w.drag_over_lift, w.tan_angle,
+                 summary.particle_steps_per_second, dir.c_str());
+  }
+  return kExitOk;
+}
+
+}  // namespace furrow

@@ -66,7 +66,7 @@ void ComputePairForces(const Model& model, State& state) {
   const ContactLawParams law = MakeContactLaw(model.kn, model.ks, state.friction);
   const int64_t m = int64_t(pairs.size());
   const int64_t blocks = (m + kPairBlock - 1) / kPairBlock;
-#pragma omp parallel for schedule(static)
+#pragma omp for schedule(static)
   for (int64_t block = 0; block < blocks; ++block) {
     const int64_t begin = block * kPairBlock, end = std::min(m, begin + kPairBlock);
     PairBlock(law, model.dt, begin, end, pairs.i.data(), pairs.j.data(),
@@ -80,7 +80,6 @@ void SyncKinematics(State& state) {
   const int64_t n = int64_t(g.size());
   state.kinematics.resize(n);
   GrainKinematics* __restrict kin = state.kinematics.data();
-#pragma omp parallel for schedule(static)
   for (int64_t k = 0; k < n; ++k) {
     kin[k] = {g.x[k], g.y[k], g.vx[k], g.vy[k], g.omega[k], g.radius[k], 0.0, 0.0};
   }
@@ -99,7 +98,7 @@ void GatherForces(const Model& model, State& state) {
   const double gravity = model.gravity;
   const double gamma = model.background_damping;
 
-#pragma omp parallel for schedule(static)
+#pragma omp for schedule(static)
   for (int64_t k = 0; k < n; ++k) {
     double fx = 0.0, fy = 0.0, fs = 0.0;
     for (int32_t e = start[k]; e < start[k + 1]; ++e) {

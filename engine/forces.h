@@ -1,4 +1,7 @@
-// The force stages of a step. Pair forces are computed into per-pair slots, then each
+// The force stages of a step. Their loops are `omp for` work-sharing loops: inside the
+// step's one parallel region they split across the threads; called anywhere else they
+// run on the calling thread.
+// Pair forces are computed into per-pair slots, then each
 // grain gathers its own pairs in a fixed order: no scattered read-modify-write, no
 // atomics, and the same sums whatever the thread count.
 #pragma once

@@ -17,9 +17,8 @@ void KickDrift(const Model& model, State& state) {
   const double* __restrict im = g.inv_mass.data();
   const double* __restrict ii = g.inv_inertia.data();
   const double* __restrict r = g.radius.data();
-  state.kinematics.resize(n);
   GrainKinematics* __restrict kin = state.kinematics.data();
-#pragma omp parallel for schedule(static)
+#pragma omp for schedule(static)
   for (int64_t k = 0; k < n; ++k) {
     vx[k] += half * fx[k] * im[k];
     vy[k] += half * fy[k] * im[k];
@@ -42,7 +41,7 @@ void Kick(const Model& model, State& state) {
   const double* __restrict t = g.torque.data();
   const double* __restrict im = g.inv_mass.data();
   const double* __restrict ii = g.inv_inertia.data();
-#pragma omp parallel for simd schedule(static)
+#pragma omp for simd schedule(static)
   for (int64_t k = 0; k < n; ++k) {
     vx[k] += half * fx[k] * im[k];
     vy[k] += half * fy[k] * im[k];

@@ -64,24 +64,40 @@ Simulation::Simulation(const Scene& scene, const Snapshot& bed)
 void Simulation::Step() {
   using Clock = std::chrono::steady_clock;
   auto mark = Clock::now();
+  // Called by the master thread right after a work-sharing loop's barrier.
   auto lap = [&](Stage stage) {
     const auto now = Clock::now();
     times_.seconds[int(stage)] += std::chrono::duration<double>(now - mark).count();
     mark = now;
   };
 
-  KickDrift(model_, state_);
-  AdvancePlate(model_, state_);
-  lap(Stage::kIntegrate);
-  if (NeedsRebuild(model_, state_)) BuildNeighborLists(model_, state_);
-  lap(Stage::kNeighbors);
-  ComputePairForces(model_, state_);
-  lap(Stage::kPairForces);
-  GatherForces(model_, state_);
-  lap(Stage::kGather);
-  AddBoundaryForces(model_, state_);
-  lap(Stage::kBoundaries);
-  Kick(model_, state_);
+  // One parallel region per step: each stage's loop is shared among the threads, and
+  // each thread always takes the same slice, so results do not depend on the count.
+#pragma omp parallel
+  {
+    // Serial parts run on the master thread (it also keeps the stage clock).
+    KickDrift(model_, state_);
+#pragma omp master
+    {
+      AdvancePlate(model_, state_);
+      lap(Stage::kIntegrate);
+      if (NeedsRebuild(model_, state_)) BuildNeighborLists(model_, state_);
+      lap(Stage::kNeighbors);
+    }
+#pragma omp barrier
+    ComputePairForces(model_, state_);
+#pragma omp master
+    lap(Stage::kPairForces);
+    GatherForces(model_, state_);
+#pragma omp master
+    {
+      lap(Stage::kGather);
+      AddBoundaryForces(model_, state_);
+      lap(Stage::kBoundaries);
+    }
+#pragma omp barrier
+    Kick(model_, state_);
+  }
   lap(Stage::kIntegrate);
 
   // Work done on the grains by the plate this step: their force from it times its speed.

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "app/bench_command.h"
+#include "app/replay_commands.h"
 #include "app/run_command.h"
 
 namespace furrow {
@@ -45,6 +46,47 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--threads", bench.max_threads, "largest thread count (default: all)")
       ->check(CLI::PositiveNumber);
 
+  RenderOptions render;
+  std::vector<std::string> layers;
+  std::string size;
+  bool video = false, no_video = false;
+  CLI::App* render_cmd =
+      app.add_subcommand("render", "frames and video again from a run's snapshots (run.h5)");
+  render_cmd->add_option("run_dir", render.run_dir, "folder a run wrote")->required();
+  render_cmd->add_option("-o,--out", render.out_dir, "output folder (default RUN_DIR/render)");
+  render_cmd->add_option("--layers", layers,
+                         "layers: grains walls arrows inertial_number shear_band pile text "
+                         "chart scalebar")
+      ->delimiter(',');
+  render_cmd->add_option("--size", size, "picture size WxH, e.g. 1920x1080");
+  render_cmd->add_flag("--video", video, "also encode video.mp4");
+  render_cmd->add_flag("--no-video", no_video, "frames only");
+
+  FitOptions fit;
+  std::optional<double> fit_repose;
+  CLI::App* fit_cmd = app.add_subcommand("fit", "fit phi_d of the wedge model to a run's forces");
+  fit_cmd->add_option("run_dir", fit.run_dir, "folder a run wrote")->required();
+  fit_cmd->add_option("--repose", fit_repose, "alpha_r in degrees (default: measured)")
+      ->check(CLI::Range(0.1, 89.9));
+  fit_cmd->add_flag("--printed", fit.printed, "Eq. 6 as printed instead of the derived form");
+
+  ModelOptions model;
+  CLI::App* model_cmd = app.add_subcommand("model", "the wedge model's curve (Eqs. 3-8) as CSV");
+  model_cmd->add_option("--angle", model.angle_deg, "plate angle A, degrees")
+      ->required()->check(CLI::Range(0.1, 179.9));
+  model_cmd->add_option("--depth", model.depth, "immersion depth Z, m")
+      ->required()->check(CLI::PositiveNumber);
+  model_cmd->add_option("--phi-d", model.phi_d_deg, "dynamic friction angle, degrees")
+      ->required()->check(CLI::Range(0.0, 89.9));
+  model_cmd->add_option("--repose", model.repose_deg, "angle of repose alpha_r, degrees")
+      ->required()->check(CLI::Range(0.1, 89.9));
+  model_cmd->add_option("--travel", model.travel, "largest plate displacement, m (default 0.1)")
+      ->check(CLI::PositiveNumber);
+  model_cmd->add_option("--points", model.points, "rows (default 101)")->check(CLI::Range(2, 100000));
+  model_cmd->add_option("--bulk-density", model.bulk_density, "rho*, kg/m^3 (default 0.84*2550)")
+      ->check(CLI::PositiveNumber);
+  model_cmd->add_flag("--printed", model.printed, "Eq. 6 as printed instead of the derived form");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -63,6 +105,18 @@ int main(int argc, char** argv) {
       return kExitOk;
     }
     if (*bench_cmd) return BenchCommand(bench);
+    if (*render_cmd) {
+      if (!layers.empty()) render.layers = layers;
+      if (!size.empty()) render.size = size;
+      if (video) render.video = true;
+      if (no_video) render.video = false;
+      return RenderCommand(render);
+    }
+    if (*fit_cmd) {
+      fit.repose_deg = fit_repose;
+      return FitCommand(fit);
+    }
+    if (*model_cmd) return ModelCommand(model);
   } catch (const std::exception& e) {
     std::cerr << "furrow: " << e.what() << "\n";
     return kExitStopped;

@@ -10,6 +10,8 @@
 
 #include "app/bed_cache.h"
 #include "app/force_csv.h"
+#include "app/frame_recorder.h"
+#include "app/run_analysis.h"
 #include "app/interrupt.h"
 #include "app/progress.h"
 #include "app/run_file.h"
@@ -103,8 +105,14 @@ class RunSinks {
     if (h5_) h5_->Append(row);
     if (csv_) csv_->Append(row);
   }
-  void Snapshot(const furrow::Snapshot& s) {
-    if (h5_) h5_->WriteSnapshot(s);
+  // Returns the snapshot's index in run.h5 (-1 without one).
+  int Snapshot(const furrow::Snapshot& s) { return h5_ ? h5_->WriteSnapshot(s) : -1; }
+  void Fields(int index, const CoarseFields& f) {
+    if (!h5_ || index < 0) return;
+    const FieldGrid& g = f.grid;
+    for (const NamedField& field : FieldsToSave(f)) {
+      h5_->WriteField(index, field.name, g, *field.values, field.units);
+    }
   }
   void Status(const std::string& status) {
     if (h5_) h5_->SetAttribute("status", status);
@@ -168,6 +176,39 @@ int RunCommand(const RunOptions& options) {
                           {"free_surface_m", bed.free_surface}};
 
   RunSinks sinks(scene, dir, dt, summary.grain_count);
+  // Observers exist only when the scene asks for what they make.
+  std::optional<RunAnalysis> analysis;
+  if (AnalysisWanted(scene)) analysis.emplace(scene);
+  std::optional<FrameRecorder> frames;
+  if (scene.render.enabled) {
+    frames.emplace(scene.render, dir);
+    if (!frames->ok()) std::cerr << "furrow: no frames: " << frames->error() << "\n";
+  }
+  std::optional<SnapshotAnalysis> latest;  // what the frames draw of the analysis
+  auto take_snapshot = [&] {
+    const furrow::Snapshot snap = sim.TakeSnapshot(true);
+    const int index = sinks.Snapshot(snap);
+    if (analysis) {
+      latest = analysis->Analyse(snap);
+      if (latest->fields) sinks.Fields(index, *latest->fields);
+    }
+  };
+  auto overlays = [&](double x) {
+    FrameOverlays o;
+    if (latest) {
+      o.fields = latest->fields ? &*latest->fields : nullptr;
+      o.band = latest->band ? &*latest->band : nullptr;
+      o.pile = latest->pile ? &*latest->pile : nullptr;
+    }
+    if (analysis) o.model_theta = analysis->ModelBandAngle(x);
+    return o;
+  };
+  auto record_frame = [&] {
+    if (!frames || !frames->Due(sim.state().plate.displacement, sim.plate_time())) return;
+    const furrow::Snapshot snap = sim.TakeSnapshot(false);
+    frames->Record(BuildFrame(scene, scene.render, snap, sinks.rows(),
+                              overlays(snap.plate_displacement)));
+  };
   const int64_t log_every = std::max<int64_t>(1, std::llround(scene.output.log_interval / dt));
   const int64_t relax_steps = scene.plate.relax_steps;
   const int64_t plow_steps = int64_t(std::ceil(scene.plate.travel / (scene.plate.speed * dt)));
@@ -209,7 +250,8 @@ int RunCommand(const RunOptions& options) {
       next_snapshot += snapshot_every;
       return true;
     };
-    if (snapshot_due()) sinks.Snapshot(sim.TakeSnapshot(true));
+    if (snapshot_due()) take_snapshot();
+    record_frame();
     sim.ResetStageTimes();
     const auto plow_start = std::chrono::steady_clock::now();
     progress.BeginPhase("plowing", plow_steps);
@@ -220,7 +262,8 @@ int RunCommand(const RunOptions& options) {
       if ((k + 1) % log_every == 0 || k + 1 == plow_steps) {
         sinks.Append(MakeRow(sim, sim.plate_time()));
       }
-      if (snapshot_due()) sinks.Snapshot(sim.TakeSnapshot(true));
+      if (snapshot_due()) take_snapshot();
+      record_frame();
       progress.Update(k + 1, sim.plate_time());
     }
     progress.EndPhase(plow_steps_done, sim.plate_time());
@@ -236,6 +279,11 @@ int RunCommand(const RunOptions& options) {
       plow_wall > 0.0 ? double(plow_steps_done) * summary.grain_count / plow_wall : 0.0;
   summary.forces = ComputeTravelWindows(sinks.rows(), scene.plate.travel, scene.output.windows,
                                         scene.plate.angle);
+  if (analysis) summary.extra["analysis"] = analysis->Summary(sinks.rows());
+  if (frames) {
+    const std::string line = frames->Close();
+    if (!options.quiet) std::cerr << line << "\n";
+  }
   sinks.Status(status == "complete" ? status : status + ": " + stop_reason);
   sinks.Close();
   WriteSummaryJson(dir + "/summary.json", summary);

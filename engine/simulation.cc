@@ -112,6 +112,7 @@ void Simulation::Step() {
 }
 
 int Simulation::InsertPlate(double free_surface) {
+  free_surface_ = free_surface;
   state_.plate = PlacePlate(scene_.plate, free_surface);
   const std::vector<bool> under = GrainsUnderPlate(state_.grains, state_.plate);
   int removed = 0;
@@ -152,6 +153,7 @@ Snapshot Simulation::TakeSnapshot(bool with_contacts) const {
     s.plate = {p.x0, p.y0, p.x0 + p.length * p.ux, p.y0 + p.length * p.uy,
                2.0 * p.half_thickness};
   }
+  s.free_surface = free_surface_;
   s.container_width = model_.width;
   s.container_height = model_.height;
   s.grain_density = model_.grain_density;

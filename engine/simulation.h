@@ -69,6 +69,7 @@ class Simulation {
   Watchdog watchdog_;
   std::optional<Instability> instability_;
   StageTimes times_;
+  double free_surface_ = 0.0;  // m, the undisturbed surface the plate was placed from
 };
 
 }  // namespace furrow

@@ -1,0 +1,204 @@
+#include "app/frame_builder.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+namespace furrow {
+
+namespace {
+
+std::string Printf(const char* fmt, auto... args) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, fmt, args...);
+  return buf;
+}
+
+constexpr double kDegree = M_PI / 180.0;
+
+Colormap MapByName(const std::string& name) {
+  Colormap map = Colormap::kViridis;
+  ParseColormap(name, &map);  // the scene parser already refused unknown names
+  return map;
+}
+
+void AddGrains(const Scene& scene, const RenderSpec& spec, const Snapshot& s, Frame& frame) {
+  frame.circle_scale.map = MapByName(spec.colormap);
+  const std::string& by = spec.grain_color;
+  if (by == "speed") {
+    frame.circle_scale.label = "grain speed";
+    frame.circle_scale.unit = "m/s";
+    frame.circle_scale.min = 0.0;
+    frame.circle_scale.max = 2.0 * scene.plate.speed;
+  } else if (by == "displacement") {
+    frame.circle_scale.label = "displacement since the plate started";
+    frame.circle_scale.unit = "mm";
+    frame.circle_scale.min = 0.0;
+    frame.circle_scale.max = 1e3 * std::max(0.25 * scene.plate.travel, 1e-3);
+  } else if (by == "size") {
+    frame.circle_scale.label = "grain radius";
+    frame.circle_scale.unit = "mm";
+    const double r = scene.grains.mean_radius, p = scene.grains.polydispersity;
+    frame.circle_scale.min = 1e3 * r * (1.0 - p);
+    frame.circle_scale.max = 1e3 * r * (1.0 + p);
+  }
+  frame.circles.reserve(s.x.size());
+  for (size_t k = 0; k < s.x.size(); ++k) {
+    Circle c;
+    c.x = s.x[k];
+    c.y = s.y[k];
+    c.r = s.radius[k];
+    if (by == "speed") c.value = std::hypot(s.vx[k], s.vy[k]);
+    if (by == "displacement" && k < s.dx.size()) c.value = 1e3 * std::hypot(s.dx[k], s.dy[k]);
+    if (by == "size") c.value = 1e3 * s.radius[k];
+    frame.circles.push_back(c);
+  }
+}
+
+void AddWallsAndPlate(const Snapshot& s, Frame& frame) {
+  const double w = s.container_width, h = s.container_height, t = 0.003;
+  frame.segments.push_back({-0.5 * t, 0.0, -0.5 * t, h, t});
+  frame.segments.push_back({w + 0.5 * t, 0.0, w + 0.5 * t, h, t});
+  frame.segments.push_back({-t, -0.5 * t, w + t, -0.5 * t, t});
+  const PlatePose& p = s.plate;
+  if (p.thickness > 0.0) {
+    Segment plate{p.x0, p.y0, p.x1, p.y1, p.thickness};
+    plate.color = {0.80f, 0.20f, 0.15f, 1.0f};
+    frame.segments.push_back(plate);
+  }
+}
+
+void AddArrows(const RenderSpec& spec, const Snapshot& s, Frame& frame) {
+  frame.arrows.scale = spec.arrow_scale;
+  frame.arrows.legend_length = 0.005;  // 5 mm of displacement
+  frame.arrows.legend_unit = "mm";
+  frame.arrows.legend_unit_factor = 1e3;
+  frame.arrows.legend_label = "displacement";
+  // Arrows shorter than a tenth of a grain radius would be dots: leave them out.
+  const double shortest = 0.1 * 0.005;
+  for (size_t k = 0; k < s.dx.size(); ++k) {
+    if (std::hypot(s.dx[k], s.dy[k]) < shortest) continue;
+    frame.arrows.items.push_back({s.x[k], s.y[k], s.dx[k], s.dy[k]});
+  }
+}
+
+void AddInertialNumber(const RenderSpec& spec, const CoarseFields& f, Frame& frame) {
+  if (!f.Has(kFieldInertialNumber)) return;
+  ScalarGrid grid;
+  grid.x0 = f.grid.x0;
+  grid.y0 = f.grid.y0;
+  grid.cell_w = grid.cell_h = f.grid.cell;
+  grid.nx = f.grid.nx;
+  grid.ny = f.grid.ny;
+  grid.values = f.inertial_number;
+  grid.scale.map = spec.colormap == "viridis" ? Colormap::kMagma : MapByName(spec.colormap);
+  grid.scale.log = true;
+  grid.scale.min = 1e-6;
+  grid.scale.max = 1e-1;
+  grid.scale.label = "inertial number I";
+  // Paper Fig. 8: I > 1e-3 is dense flow, below it quasi-static.
+  grid.contour_level = 1e-3;
+  grid.contour_label = "I = 10⁻³";
+  frame.grid = std::move(grid);
+  // Translucent grains over the map, so both read.
+  frame.circle_alpha = 0.35;
+}
+
+void AddShearBands(const Snapshot& s, const FrameOverlays& o, Frame& frame) {
+  const double surface = s.free_surface;
+  auto band_line = [&](double x0, double y0, double theta) {
+    const double run = (surface - y0) / std::tan(theta);
+    return std::vector<Point>{{x0, y0}, {x0 + run, surface}};
+  };
+  if (o.band && o.band->found) {
+    Polyline line;
+    line.points = {{o.band->origin_x, o.band->origin_y}, {o.band->surface_x, o.band->surface_y}};
+    line.color = {0.90f, 0.10f, 0.10f, 1.0f};
+    line.width_px = 3.0;
+    line.label = Printf("shear band (measured), θ = %.1f°", o.band->angle_degrees());
+    frame.polylines.push_back(line);
+  }
+  if (o.model_theta && s.plate.thickness > 0.0) {
+    const double y_low = std::min(s.plate.y0, s.plate.y1);
+    const double x_low = s.plate.y0 <= s.plate.y1 ? s.plate.x0 : s.plate.x1;
+    Polyline line;
+    line.points = band_line(x_low, y_low, *o.model_theta);
+    line.color = {0.10f, 0.30f, 0.85f, 1.0f};
+    line.width_px = 2.5;
+    line.dashed = true;
+    line.label = Printf("wedge model, θ = %.1f°", *o.model_theta / kDegree);
+    frame.polylines.push_back(line);
+  }
+}
+
+void AddPile(const PileAnalysis& pile, Frame& frame) {
+  Polyline line;
+  for (size_t k = 0; k < pile.profile.height.size(); ++k) {
+    if (!std::isfinite(pile.profile.height[k])) continue;
+    line.points.push_back({pile.profile.ColumnX(int(k)), pile.profile.height[k]});
+  }
+  if (line.points.size() < 2) return;
+  line.color = {0.05f, 0.55f, 0.25f, 1.0f};
+  line.width_px = 2.0;
+  line.label = pile.has_repose
+                   ? Printf("pile surface, h = %.1f mm, α_r = %.1f°", 1e3 * pile.height,
+                            pile.repose_degrees())
+                   : Printf("pile surface, h = %.1f mm", 1e3 * pile.height);
+  frame.polylines.push_back(line);
+}
+
+void AddChart(const std::vector<ForceLogRow>& history, Frame& frame) {
+  Chart chart;
+  chart.x_label = "plate displacement x";
+  chart.x_unit = "mm";
+  chart.y_label = "force";
+  chart.y_unit = "N/m";
+  ChartSeries drag{"drag", {}, {}}, lift{"lift", {}, {}};
+  for (const ForceLogRow& row : history) {
+    if (row.time < 0.0) continue;
+    drag.x.push_back(1e3 * row.plate_x);
+    drag.y.push_back(row.drag);
+    lift.x.push_back(1e3 * row.plate_x);
+    lift.y.push_back(row.lift);
+  }
+  if (drag.x.size() < 2) return;
+  chart.series = {std::move(drag), std::move(lift)};
+  frame.chart = std::move(chart);
+}
+
+}  // namespace
+
+bool HasLayer(const RenderSpec& spec, const char* layer) {
+  return std::find(spec.layers.begin(), spec.layers.end(), layer) != spec.layers.end();
+}
+
+Frame BuildFrame(const Scene& scene, const RenderSpec& spec, const Snapshot& s,
+                 const std::vector<ForceLogRow>& history, const FrameOverlays& overlays) {
+  Frame frame;
+  // The box plus a margin for the walls drawn outside it.
+  frame.world = {-0.01, -0.01, s.container_width + 0.01, s.container_height + 0.01};
+  frame.title = Printf("%s — A = %.0f°, V = %.2f m/s, Z = %.0f mm", scene.name.c_str(),
+                       scene.plate.angle / kDegree, scene.plate.speed, 1e3 * scene.plate.depth);
+  if (HasLayer(spec, "grains")) AddGrains(scene, spec, s, frame);
+  if (HasLayer(spec, "walls")) AddWallsAndPlate(s, frame);
+  if (HasLayer(spec, "arrows")) AddArrows(spec, s, frame);
+  if (HasLayer(spec, "inertial_number") && overlays.fields) {
+    AddInertialNumber(spec, *overlays.fields, frame);
+  }
+  if (HasLayer(spec, "shear_band")) AddShearBands(s, overlays, frame);
+  if (HasLayer(spec, "pile") && overlays.pile) AddPile(*overlays.pile, frame);
+  if (HasLayer(spec, "text")) {
+    for (std::string text :
+         {Printf("t = %.3f s", std::max(s.time, 0.0)),
+          Printf("x = %.1f mm", 1e3 * s.plate_displacement),
+          Printf("drag = %.1f N/m", s.drag), Printf("lift = %.1f N/m", s.lift)}) {
+      frame.texts.push_back({text});
+    }
+  }
+  if (HasLayer(spec, "chart")) AddChart(history, frame);
+  frame.scale_bar = HasLayer(spec, "scalebar");
+  return frame;
+}
+
+}  // namespace furrow

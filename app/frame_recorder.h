@@ -1,0 +1,47 @@
+// Frames while a run simulates (or from a finished run's snapshots): decides when a
+// frame is due, builds it from the state, renders it and hands it to the frame sink
+// (frames/00001.png ... and video.mp4, written on a background thread).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "app/frame_builder.h"
+#include "render/frame_sink.h"
+#include "render/renderer.h"
+
+namespace furrow {
+
+class FrameRecorder {
+ public:
+  // Opens the renderer and the sink for `spec` in out_dir. On failure error() says why
+  // (the run goes on without frames and says so).
+  FrameRecorder(const RenderSpec& spec, const std::string& out_dir);
+  ~FrameRecorder();
+
+  bool ok() const { return error_.empty(); }
+  const std::string& error() const { return error_; }
+  const std::string& notice() const { return sink_.notice(); }
+
+  // True when a frame is due at this plate displacement / simulated time (s >= 0).
+  bool Due(double plate_displacement, double time);
+
+  // Renders one frame into the sequence.
+  void Record(const Frame& frame);
+  // Renders one frame to a PNG file of its own (figures). "" or an error.
+  std::string RenderPng(const Frame& frame, const std::string& path);
+
+  // Finishes the video. Returns a line for the user (where the frames went, or why not).
+  std::string Close();
+
+ private:
+  RenderSpec spec_;
+  std::string out_dir_, error_;
+  std::unique_ptr<Renderer> renderer_;
+  FrameSink sink_;
+  double next_due_ = 0.0;
+  int frames_ = 0;
+  bool closed_ = false;
+};
+
+}  // namespace furrow

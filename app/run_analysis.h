@@ -1,0 +1,67 @@
+// The analysis a scene asks for, on the snapshots of a run: coarse-grained fields,
+// the shear band, the pile, and at the end the wedge model with its fitted phi_d.
+// Nothing here runs for a scene that asks for none of it.
+#pragma once
+
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <vector>
+
+#include "app/force_log_row.h"
+#include "engine/analysis/coarse_grain.h"
+#include "engine/analysis/pile.h"
+#include "engine/analysis/shear_band.h"
+#include "engine/scene.h"
+#include "engine/snapshot.h"
+
+namespace furrow {
+
+// Which coarse-grained fields a scene needs: those it lists, plus the shear rate for a
+// shear band, plus the inertial number for the inertial-number layer.
+FieldMask FieldsNeeded(const Scene& scene);
+// Anything at all to analyse at the snapshots?
+bool AnalysisWanted(const Scene& scene);
+
+struct SnapshotAnalysis {
+  double plate_displacement = 0.0;  // m
+  std::optional<CoarseFields> fields;
+  std::optional<ShearBand> band;
+  std::optional<PileAnalysis> pile;
+};
+
+class RunAnalysis {
+ public:
+  explicit RunAnalysis(const Scene& scene);
+
+  // Fields, band and pile of one snapshot, as the scene asks.
+  SnapshotAnalysis Analyse(const Snapshot& snapshot);
+
+  // The measured table over the snapshots, the wedge model with alpha_r measured, the
+  // fit of phi_d to the force curve: the "analysis" object of summary.json.
+  nlohmann::json Summary(const std::vector<ForceLogRow>& rows) const;
+
+  // The wedge model's band angle at plate displacement x (for the frames' dashed line),
+  // once a repose angle and phi_d are known (after the run); the paper's Table 1 value
+  // is not assumed.
+  std::optional<double> ModelBandAngle(double x) const;
+
+ private:
+  Scene scene_;
+  std::optional<CoarseGrainer> grainer_;
+  struct Row {
+    double x, theta, band_contrast, h, repose, wedge_mass, log_force_ratio;
+    bool band_found, has_repose;
+  };
+  std::vector<Row> table_;
+};
+
+// The named fields of `f` with their units, for run.h5 (/fields/<snapshot>/<name>).
+struct NamedField {
+  const char* name;
+  const std::vector<double>* values;
+  const char* units;
+};
+std::vector<NamedField> FieldsToSave(const CoarseFields& f);
+
+}  // namespace furrow

@@ -1,0 +1,638 @@
+#include "engine/analysis/coarse_grain.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <initializer_list>
+#include <memory>
+#include <unordered_set>
+#include <utility>
+
+namespace furrow {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kPi = 3.14159265358979323846;
+
+// 3-point Gauss-Legendre on [0, 1], exact for polynomials of degree 5 in s. Over a
+// branch of 1.2 w (two of the largest grains) its error is below 3e-5 of the kernel's
+// peak (the 2-point rule: 1.3e-3); the test against the closed form (erf) holds it.
+constexpr int kQuadN = 3;
+constexpr double kQuadS[kQuadN] = {0.5 - 0.5 * 0.7745966692414834, 0.5,
+                                   0.5 + 0.5 * 0.7745966692414834};
+constexpr double kQuadW[kQuadN] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
+
+// A rectangular block of cells and, per cell, the kernel value and its gradient with
+// respect to the field point (row-major in the block).
+struct Patch {
+  int i0 = 0, j0 = 0, ni = 0, nj = 0;
+  std::vector<double> w, wx, wy;
+  std::vector<double> gx, gpx, gy, gpy;  // scratch for the separable Gaussian
+  std::vector<double> qx[kQuadN], qy[kQuadN];  // factors at the branch's quadrature points
+};
+
+class Kernel {
+ public:
+  Kernel(KernelShape shape, double width, double cutoff, const FieldGrid& grid)
+      : shape_(shape), w_(width), reach_(cutoff * width), grid_(grid) {
+    if (shape_ == KernelShape::kGaussian) {
+      // 1D factor normalised over its truncated support [-c w, c w].
+      norm1d_ = 1.0 / (std::sqrt(2.0 * kPi) * w_ * std::erf(cutoff / std::sqrt(2.0)));
+    } else {
+      lucy_c_ = reach_;
+      lucy_norm_ = 5.0 / (kPi * lucy_c_ * lucy_c_);
+    }
+  }
+
+  double reach() const { return reach_; }
+
+  // The block of cells whose centres lie within the reach of the box [xa, xb] x [ya, yb];
+  // false when it misses the grid.
+  bool Block(double xa, double xb, double ya, double yb, Patch* p) const {
+    const double h = grid_.cell;
+    int i0 = static_cast<int>(std::ceil((xa - reach_ - grid_.x0) / h - 0.5));
+    int i1 = static_cast<int>(std::floor((xb + reach_ - grid_.x0) / h - 0.5));
+    int j0 = static_cast<int>(std::ceil((ya - reach_ - grid_.y0) / h - 0.5));
+    int j1 = static_cast<int>(std::floor((yb + reach_ - grid_.y0) / h - 0.5));
+    i0 = std::max(i0, 0);
+    j0 = std::max(j0, 0);
+    i1 = std::min(i1, grid_.nx - 1);
+    j1 = std::min(j1, grid_.ny - 1);
+    if (i1 < i0 || j1 < j0) return false;
+    p->i0 = i0;
+    p->j0 = j0;
+    p->ni = i1 - i0 + 1;
+    p->nj = j1 - j0 + 1;
+    return true;
+  }
+
+  // Kernel and gradient of W(r - (x, y)) on the patch's cells.
+  void Fill(double x, double y, bool gradient, Patch* p) const {
+    const size_t n = static_cast<size_t>(p->ni) * p->nj;
+    p->w.resize(n);
+    if (gradient) {
+      p->wx.resize(n);
+      p->wy.resize(n);
+    }
+    if (shape_ == KernelShape::kGaussian) {
+      Factors(x, p->i0, p->ni, grid_.x0, &p->gx, &p->gpx);
+      Factors(y, p->j0, p->nj, grid_.y0, &p->gy, &p->gpy);
+      for (int jj = 0; jj < p->nj; ++jj) {
+        const double gy = p->gy[jj], gpy = p->gpy[jj];
+        double* w = &p->w[static_cast<size_t>(jj) * p->ni];
+        for (int ii = 0; ii < p->ni; ++ii) w[ii] = p->gx[ii] * gy;
+        if (gradient) {
+          double* wx = &p->wx[static_cast<size_t>(jj) * p->ni];
+          double* wy = &p->wy[static_cast<size_t>(jj) * p->ni];
+          for (int ii = 0; ii < p->ni; ++ii) {
+            wx[ii] = p->gpx[ii] * gy;
+            wy[ii] = p->gx[ii] * gpy;
+          }
+        }
+      }
+      return;
+    }
+    // Lucy: W = N (1 + 3q)(1 - q)^3, grad W = -60 / (pi c^4) (1 - q)^2 (r - r_i).
+    const double c = lucy_c_, gnorm = 60.0 / (kPi * c * c * c * c);
+    for (int jj = 0; jj < p->nj; ++jj) {
+      const double dy = grid_.CellY(p->j0 + jj) - y;
+      for (int ii = 0; ii < p->ni; ++ii) {
+        const double dx = grid_.CellX(p->i0 + ii) - x;
+        const size_t k = static_cast<size_t>(jj) * p->ni + ii;
+        const double q = std::sqrt(dx * dx + dy * dy) / c;
+        double w = 0.0, g = 0.0;
+        if (q < 1.0) {
+          const double a = 1.0 - q;
+          w = lucy_norm_ * (1.0 + 3.0 * q) * a * a * a;
+          g = -gnorm * a * a;
+        }
+        p->w[k] = w;
+        if (gradient) {
+          p->wx[k] = g * dx;
+          p->wy[k] = g * dy;
+        }
+      }
+    }
+  }
+
+  bool separable() const { return shape_ == KernelShape::kGaussian; }
+
+  // Gaussian only: the 1D factors at the branch's quadrature points, weights folded
+  // into the y factors, so that int_0^1 W ds = sum_q qx[q][i] qy[q][j].
+  void SegmentFactors(double ax, double ay, double bx, double by, Patch* p) const {
+    for (int q = 0; q < kQuadN; ++q) {
+      Factors(ax + kQuadS[q] * (bx - ax), p->i0, p->ni, grid_.x0, &p->qx[q], nullptr);
+      Factors(ay + kQuadS[q] * (by - ay), p->j0, p->nj, grid_.y0, &p->qy[q], nullptr);
+      for (double& v : p->qy[q]) v *= kQuadW[q];
+    }
+  }
+
+  // int_0^1 W(r - a - s (b - a)) ds on the patch's cells, into p->w.
+  void FillSegment(double ax, double ay, double bx, double by, Patch* p) const {
+    const size_t n = static_cast<size_t>(p->ni) * p->nj;
+    p->w.assign(n, 0.0);
+    if (separable()) {
+      SegmentFactors(ax, ay, bx, by, p);
+      for (int jj = 0; jj < p->nj; ++jj) {
+        double* w = &p->w[static_cast<size_t>(jj) * p->ni];
+        for (int q = 0; q < kQuadN; ++q) {
+          const double gy = p->qy[q][jj];
+          for (int ii = 0; ii < p->ni; ++ii) w[ii] += p->qx[q][ii] * gy;
+        }
+      }
+      return;
+    }
+    for (int q = 0; q < kQuadN; ++q) {
+      const double x = ax + kQuadS[q] * (bx - ax), y = ay + kQuadS[q] * (by - ay);
+      for (int jj = 0; jj < p->nj; ++jj) {
+        const double dy = grid_.CellY(p->j0 + jj) - y;
+        for (int ii = 0; ii < p->ni; ++ii) {
+          const double dx = grid_.CellX(p->i0 + ii) - x;
+          const double qq = std::sqrt(dx * dx + dy * dy) / lucy_c_;
+          if (qq < 1.0) {
+            const double a = 1.0 - qq;
+            p->w[static_cast<size_t>(jj) * p->ni + ii] +=
+                kQuadW[q] * lucy_norm_ * (1.0 + 3.0 * qq) * a * a * a;
+          }
+        }
+      }
+    }
+  }
+
+ private:
+  // The 1D Gaussian factor g(t) and g'(t) at the cell centres t_k = X_k - x. The cells
+  // are evenly spaced, so e_k = exp(-t_k^2 / 2w^2) follows from two exponentials by the
+  // recurrence e_{k+1} = e_k r_k, r_{k+1} = r_k exp(-h^2 / w^2) (a few ulp over 30 cells).
+  void Factors(double x, int k0, int nk, double origin, std::vector<double>* g,
+               std::vector<double>* gp) const {
+    g->resize(nk);
+    if (gp) gp->resize(nk);
+    const double h = grid_.cell, inv2w2 = 0.5 / (w_ * w_), invw2 = 1.0 / (w_ * w_);
+    const double t0 = origin + (k0 + 0.5) * h - x;
+    double e = std::exp(-t0 * t0 * inv2w2);
+    double ratio = std::exp(-(2.0 * t0 * h + h * h) * inv2w2);
+    const double step = std::exp(-h * h * invw2);
+    for (int k = 0; k < nk; ++k) {
+      const double t = t0 + k * h;
+      const double v = std::fabs(t) <= reach_ ? norm1d_ * e : 0.0;
+      (*g)[k] = v;
+      if (gp) (*gp)[k] = -t * invw2 * v;
+      e *= ratio;
+      ratio *= step;
+    }
+  }
+
+  KernelShape shape_;
+  double w_, reach_;
+  FieldGrid grid_;
+  double norm1d_ = 0.0, lucy_c_ = 0.0, lucy_norm_ = 0.0;
+};
+
+// The kernel sums of one or more snapshots, per cell.
+struct Sums {
+  std::vector<double> phi, rho;
+  std::vector<double> px, py;                        // momentum density
+  std::vector<double> drx, dry;                      // grad rho
+  std::vector<double> dpxx, dpxy, dpyx, dpyy;        // d p_a / d x_b
+  std::vector<double> kxx, kxy, kyy;                 // sum m v v W
+  std::vector<double> sxx, sxy, syx, syy;            // contact stress
+
+  void Resize(size_t n, FieldMask m, bool kinetic) {
+    phi.assign(n, 0.0);
+    rho.assign(n, 0.0);
+    if (m & kFieldVelocity) {
+      px.assign(n, 0.0);
+      py.assign(n, 0.0);
+    }
+    if (m & kFieldVelocityGradient) {
+      for (auto* v : {&drx, &dry, &dpxx, &dpxy, &dpyx, &dpyy}) v->assign(n, 0.0);
+    }
+    if (m & kFieldStress) {
+      for (auto* v : {&sxx, &sxy, &syx, &syy}) v->assign(n, 0.0);
+      if (kinetic) {
+        for (auto* v : {&kxx, &kxy, &kyy}) v->assign(n, 0.0);
+      }
+    }
+  }
+};
+
+void Fail(const std::string& what) { throw std::invalid_argument("coarse-graining: " + what); }
+
+bool Finite(const std::vector<double>& v) {
+  for (double a : v) {
+    if (!std::isfinite(a)) return false;
+  }
+  return true;
+}
+
+void Validate(const Snapshot& s, FieldMask m) {
+  const size_t n = s.x.size();
+  if (n == 0) Fail("the snapshot has no grains");
+  if (s.y.size() != n || s.radius.size() != n || s.mass.size() != n)
+    Fail("grain arrays disagree in size (x " + std::to_string(n) + ", y " +
+         std::to_string(s.y.size()) + ", radius " + std::to_string(s.radius.size()) +
+         ", mass " + std::to_string(s.mass.size()) + ")");
+  if (!Finite(s.x) || !Finite(s.y)) Fail("a grain position is not finite");
+  for (size_t k = 0; k < n; ++k) {
+    if (!(s.radius[k] > 0.0) || !(s.mass[k] > 0.0) || !std::isfinite(s.radius[k]) ||
+        !std::isfinite(s.mass[k]))
+      Fail("grain " + std::to_string(k) + " has radius " + std::to_string(s.radius[k]) +
+           " and mass " + std::to_string(s.mass[k]) + " (both must be positive)");
+  }
+  if (m & kFieldVelocity) {
+    if (s.vx.size() != n || s.vy.size() != n) Fail("velocity arrays are missing or short");
+    if (!Finite(s.vx) || !Finite(s.vy)) Fail("a grain velocity is not finite");
+  }
+  if (m & kFieldStress) {
+    if (s.contacts.empty() && n > 1)
+      Fail("stress was asked for but the snapshot holds no contacts (take it with contacts)");
+    for (const ContactForce& c : s.contacts) {
+      if (c.i < 0 || static_cast<size_t>(c.i) >= n || (c.j >= 0 && static_cast<size_t>(c.j) >= n))
+        Fail("a contact names grain " + std::to_string(c.i) + " / " + std::to_string(c.j) +
+             " of " + std::to_string(n));
+      if (!std::isfinite(c.fx) || !std::isfinite(c.fy) || !std::isfinite(c.cx) ||
+          !std::isfinite(c.cy))
+        Fail("the contact of grain " + std::to_string(c.i) + " has a non-finite force or point");
+    }
+  }
+}
+
+// Adds one snapshot's grain and contact sums to `sums`.
+void Accumulate(const Snapshot& s, FieldMask m, const Kernel& kernel, const FieldGrid& grid,
+                bool kinetic, Sums* sums, Patch* patch) {
+  const bool vel = m & kFieldVelocity, grad = m & kFieldVelocityGradient;
+  const bool kin = (m & kFieldStress) && kinetic;
+  const size_t nx = static_cast<size_t>(grid.nx);
+  for (size_t g = 0; g < s.x.size(); ++g) {
+    const double x = s.x[g], y = s.y[g];
+    if (!kernel.Block(x, x, y, y, patch)) continue;
+    kernel.Fill(x, y, grad, patch);
+    const double mass = s.mass[g], area = kPi * s.radius[g] * s.radius[g];
+    const double vx = vel ? s.vx[g] : 0.0, vy = vel ? s.vy[g] : 0.0;
+    const double mvx = mass * vx, mvy = mass * vy;
+    const double mxx = mvx * vx, mxy = mvx * vy, myy = mvy * vy;
+    const int ni = patch->ni;
+    for (int jj = 0; jj < patch->nj; ++jj) {
+      const size_t off = static_cast<size_t>(patch->j0 + jj) * nx + patch->i0;
+      const size_t pk = static_cast<size_t>(jj) * ni;
+      const double* w = &patch->w[pk];
+      double* phi = &sums->phi[off];
+      double* rho = &sums->rho[off];
+      for (int ii = 0; ii < ni; ++ii) {
+        phi[ii] += area * w[ii];
+        rho[ii] += mass * w[ii];
+      }
+      if (vel) {
+        double* px = &sums->px[off];
+        double* py = &sums->py[off];
+        for (int ii = 0; ii < ni; ++ii) {
+          px[ii] += mvx * w[ii];
+          py[ii] += mvy * w[ii];
+        }
+      }
+      if (grad) {
+        const double* wx = &patch->wx[pk];
+        const double* wy = &patch->wy[pk];
+        double* drx = &sums->drx[off];
+        double* dry = &sums->dry[off];
+        double* dpxx = &sums->dpxx[off];
+        double* dpxy = &sums->dpxy[off];
+        double* dpyx = &sums->dpyx[off];
+        double* dpyy = &sums->dpyy[off];
+        for (int ii = 0; ii < ni; ++ii) {
+          drx[ii] += mass * wx[ii];
+          dry[ii] += mass * wy[ii];
+          dpxx[ii] += mvx * wx[ii];
+          dpxy[ii] += mvx * wy[ii];
+          dpyx[ii] += mvy * wx[ii];
+          dpyy[ii] += mvy * wy[ii];
+        }
+      }
+      if (kin) {
+        double* kxx = &sums->kxx[off];
+        double* kxy = &sums->kxy[off];
+        double* kyy = &sums->kyy[off];
+        for (int ii = 0; ii < ni; ++ii) {
+          kxx[ii] += mxx * w[ii];
+          kxy[ii] += mxy * w[ii];
+          kyy[ii] += myy * w[ii];
+        }
+      }
+    }
+  }
+  if (!(m & kFieldStress)) return;
+
+  // A pair may be listed once (a half list) or once from each side: keep one record per
+  // unordered pair. f_ji (x) (r_j - r_i) = f_ij (x) (r_i - r_j), so either record will do.
+  std::unordered_set<uint64_t> seen;
+  seen.reserve(s.contacts.size() * 2);
+  for (const ContactForce& c : s.contacts) {
+    const size_t i = static_cast<size_t>(c.i);
+    double ax = s.x[i], ay = s.y[i], bx, by;
+    if (c.j >= 0) {
+      const uint32_t lo = static_cast<uint32_t>(std::min(c.i, c.j));
+      const uint32_t hi = static_cast<uint32_t>(std::max(c.i, c.j));
+      if (!seen.insert(static_cast<uint64_t>(lo) << 32 | hi).second) continue;
+      bx = s.x[static_cast<size_t>(c.j)];
+      by = s.y[static_cast<size_t>(c.j)];
+    } else {
+      bx = c.cx;
+      by = c.cy;
+    }
+    // sigma_ab -= f_a l_b int W, l = a - b (from the far end to grain i's centre).
+    const double lx = ax - bx, ly = ay - by;
+    const double txx = -c.fx * lx, txy = -c.fx * ly, tyx = -c.fy * lx, tyy = -c.fy * ly;
+    if (!kernel.Block(std::min(ax, bx), std::max(ax, bx), std::min(ay, by), std::max(ay, by),
+                      patch))
+      continue;
+    const int ni = patch->ni;
+    if (kernel.separable()) {
+      // Fused: the branch integral of each cell is formed and spent at once.
+      kernel.SegmentFactors(ax, ay, bx, by, patch);
+      const double* qx0 = patch->qx[0].data();
+      const double* qx1 = patch->qx[1].data();
+      const double* qx2 = patch->qx[2].data();
+      for (int jj = 0; jj < patch->nj; ++jj) {
+        const double g0 = patch->qy[0][jj], g1 = patch->qy[1][jj], g2 = patch->qy[2][jj];
+        if (g0 == 0.0 && g1 == 0.0 && g2 == 0.0) continue;
+        const size_t off = static_cast<size_t>(patch->j0 + jj) * nx + patch->i0;
+        double* sxx = &sums->sxx[off];
+        double* sxy = &sums->sxy[off];
+        double* syx = &sums->syx[off];
+        double* syy = &sums->syy[off];
+        for (int ii = 0; ii < ni; ++ii) {
+          const double w = qx0[ii] * g0 + qx1[ii] * g1 + qx2[ii] * g2;
+          sxx[ii] += txx * w;
+          sxy[ii] += txy * w;
+          syx[ii] += tyx * w;
+          syy[ii] += tyy * w;
+        }
+      }
+      continue;
+    }
+    kernel.FillSegment(ax, ay, bx, by, patch);
+    for (int jj = 0; jj < patch->nj; ++jj) {
+      const size_t off = static_cast<size_t>(patch->j0 + jj) * nx + patch->i0;
+      const double* w = &patch->w[static_cast<size_t>(jj) * ni];
+      double* sxx = &sums->sxx[off];
+      double* sxy = &sums->sxy[off];
+      double* syx = &sums->syx[off];
+      double* syy = &sums->syy[off];
+      for (int ii = 0; ii < ni; ++ii) {
+        sxx[ii] += txx * w[ii];
+        sxy[ii] += txy * w[ii];
+        syx[ii] += tyx * w[ii];
+        syy[ii] += tyy * w[ii];
+      }
+    }
+  }
+}
+
+double MeanDiameter(const Snapshot& s) {
+  double sum = 0.0;
+  for (double r : s.radius) sum += 2.0 * r;
+  return sum / static_cast<double>(s.radius.size());
+}
+
+FieldGrid DefaultGrid(const Snapshot& s, const CoarseGrainOptions& o) {
+  if (!(s.container_width > 0.0) || !(s.container_height > 0.0))
+    Fail("the snapshot's container is " + std::to_string(s.container_width) + " x " +
+         std::to_string(s.container_height) + " m; give its size or an explicit grid");
+  FieldGrid g;
+  g.cell = std::max(s.container_width / o.nx, s.container_height / o.ny);
+  g.nx = o.nx;
+  g.ny = o.ny;
+  return g;
+}
+
+}  // namespace
+
+bool FieldGrid::Locate(double x, double y, int* i, int* j) const {
+  if (!(cell > 0.0)) return false;
+  const double fi = std::floor((x - x0) / cell), fj = std::floor((y - y0) / cell);
+  if (!(fi >= 0.0 && fi < nx && fj >= 0.0 && fj < ny)) return false;
+  *i = static_cast<int>(fi);
+  *j = static_cast<int>(fj);
+  return true;
+}
+
+FieldMask WithDependencies(FieldMask m) {
+  if (m & kFieldInertialNumber) m |= kFieldShearRate | kFieldPressure;
+  if (m & kFieldPressure) m |= kFieldStress;
+  if (m & kFieldStress) m |= kFieldVelocity;
+  if (m & kFieldShearRate) m |= kFieldStrainRate;
+  if (m & (kFieldStrainRate | kFieldVorticity)) m |= kFieldVelocityGradient;
+  if (m & kFieldVelocityGradient) m |= kFieldVelocity;
+  if (m & kFieldVelocity) m |= kFieldDensity;
+  // The mask of empty cells needs the packing fraction whatever was asked.
+  return m | kFieldPackingFraction | kFieldDensity;
+}
+
+CoarseGrainer::CoarseGrainer(CoarseGrainOptions o) : options_(std::move(o)) {
+  const auto& o2 = options_;
+  if (!(o2.width >= 0.0) || !std::isfinite(o2.width))
+    Fail("kernel width " + std::to_string(o2.width) + " m must be positive (0 = one diameter)");
+  if (!(o2.cutoff >= 1.0) || o2.cutoff > 10.0)
+    Fail("kernel cut-off " + std::to_string(o2.cutoff) + " widths is outside [1, 10]");
+  if (!(o2.min_packing_fraction >= 0.0 && o2.min_packing_fraction < 1.0))
+    Fail("minimum packing fraction " + std::to_string(o2.min_packing_fraction) +
+         " is outside [0, 1)");
+  if (o2.grid) {
+    if (!(o2.grid->cell > 0.0) || o2.grid->nx < 2 || o2.grid->ny < 2 ||
+        !std::isfinite(o2.grid->x0) || !std::isfinite(o2.grid->y0))
+      Fail("the explicit grid needs a positive cell size and at least 2 x 2 cells");
+  } else if (o2.nx < 2 || o2.ny < 2 || o2.nx > 10000 || o2.ny > 10000) {
+    Fail("grid " + std::to_string(o2.nx) + " x " + std::to_string(o2.ny) +
+         " is outside 2 .. 10000 cells a side");
+  }
+  if ((o2.fields & ~static_cast<FieldMask>(kFieldAll)) != 0) Fail("unknown field flags");
+}
+
+// Scratch kept between calls: fresh multi-megabyte buffers per snapshot cost more in
+// page faults than the coarse-graining itself.
+struct CoarseGrainer::Scratch {
+  Sums sums;
+  Patch patch;
+};
+
+CoarseGrainer::~CoarseGrainer() = default;
+CoarseGrainer::CoarseGrainer(CoarseGrainer&&) noexcept = default;
+CoarseGrainer& CoarseGrainer::operator=(CoarseGrainer&&) noexcept = default;
+
+CoarseFields CoarseGrainer::Compute(const Snapshot& snapshot) const {
+  CoarseFields out;
+  Compute(snapshot, &out);
+  return out;
+}
+
+void CoarseGrainer::Compute(const Snapshot& snapshot, CoarseFields* out) const {
+  const Snapshot* one[1] = {&snapshot};
+  ComputeAverage(one, out);
+}
+
+CoarseFields CoarseGrainer::ComputeAverage(std::span<const Snapshot* const> window) const {
+  CoarseFields out;
+  ComputeAverage(window, &out);
+  return out;
+}
+
+void CoarseGrainer::ComputeAverage(std::span<const Snapshot* const> window,
+                                   CoarseFields* result) const {
+  if (!result) Fail("no output fields given");
+  if (window.empty()) Fail("no snapshots to average");
+  const FieldMask m = WithDependencies(options_.fields);
+  for (const Snapshot* s : window) {
+    if (!s) Fail("a null snapshot in the window");
+    Validate(*s, m);
+  }
+  const Snapshot& first = *window.front();
+  CoarseFields& out = *result;
+  out.grid = options_.grid ? *options_.grid : DefaultGrid(first, options_);
+  if (!options_.grid) {
+    for (const Snapshot* s : window) {
+      if (s->container_width != first.container_width ||
+          s->container_height != first.container_height)
+        Fail("the snapshots of one window have different containers");
+    }
+  }
+  out.computed = m;
+  out.mean_diameter = MeanDiameter(first);
+  out.kernel_width = options_.width > 0.0 ? options_.width : out.mean_diameter;
+  out.grain_density = first.grain_density;
+  out.snapshots = static_cast<int>(window.size());
+  if ((m & kFieldInertialNumber) && !(out.grain_density > 0.0))
+    Fail("the inertial number needs the grain density; the snapshot gives " +
+         std::to_string(out.grain_density));
+
+  const FieldGrid& grid = out.grid;
+  const size_t n = grid.size();
+  const Kernel kernel(options_.kernel, out.kernel_width, options_.cutoff, grid);
+  if (!scratch_) scratch_ = std::make_unique<Scratch>();
+  Sums& sums = scratch_->sums;
+  Patch& patch = scratch_->patch;
+  sums.Resize(n, m, options_.kinetic_stress);
+  for (const Snapshot* s : window)
+    Accumulate(*s, m, kernel, grid, options_.kinetic_stress, &sums, &patch);
+  if (window.size() > 1) {
+    const double inv = 1.0 / static_cast<double>(window.size());
+    for (auto* v : {&sums.phi, &sums.rho, &sums.px, &sums.py, &sums.drx, &sums.dry, &sums.dpxx,
+                    &sums.dpxy, &sums.dpyx, &sums.dpyy, &sums.kxx, &sums.kxy, &sums.kyy,
+                    &sums.sxx, &sums.sxy, &sums.syx, &sums.syy})
+      for (double& a : *v) a *= inv;
+  }
+
+  // Swap rather than copy: the caller's old buffers become the next call's scratch.
+  std::swap(out.packing_fraction, sums.phi);
+  std::swap(out.density, sums.rho);
+  std::vector<char> empty(n);
+  for (size_t k = 0; k < n; ++k)
+    empty[k] = !(out.packing_fraction[k] >= options_.min_packing_fraction) ||
+               !(out.density[k] > 0.0);
+
+  auto field = [&](std::vector<double>* v) { v->assign(n, kNaN); };
+  if (m & kFieldVelocity) {
+    field(&out.vx);
+    field(&out.vy);
+    for (size_t k = 0; k < n; ++k) {
+      if (empty[k]) continue;
+      out.vx[k] = sums.px[k] / out.density[k];
+      out.vy[k] = sums.py[k] / out.density[k];
+    }
+  }
+  if (m & kFieldVelocityGradient) {
+    for (auto* v : {&out.grad_xx, &out.grad_xy, &out.grad_yx, &out.grad_yy}) field(v);
+    for (size_t k = 0; k < n; ++k) {
+      if (empty[k]) continue;
+      const double inv = 1.0 / out.density[k];
+      out.grad_xx[k] = (sums.dpxx[k] - out.vx[k] * sums.drx[k]) * inv;
+      out.grad_xy[k] = (sums.dpxy[k] - out.vx[k] * sums.dry[k]) * inv;
+      out.grad_yx[k] = (sums.dpyx[k] - out.vy[k] * sums.drx[k]) * inv;
+      out.grad_yy[k] = (sums.dpyy[k] - out.vy[k] * sums.dry[k]) * inv;
+    }
+  }
+  if (m & kFieldStrainRate) {
+    for (auto* v : {&out.strain_xx, &out.strain_xy, &out.strain_yy}) field(v);
+    for (size_t k = 0; k < n; ++k) {
+      out.strain_xx[k] = out.grad_xx[k];
+      out.strain_yy[k] = out.grad_yy[k];
+      out.strain_xy[k] = 0.5 * (out.grad_xy[k] + out.grad_yx[k]);
+    }
+  }
+  if (m & kFieldVorticity) {
+    field(&out.vorticity);
+    for (size_t k = 0; k < n; ++k) out.vorticity[k] = out.grad_yx[k] - out.grad_xy[k];
+  }
+  if (m & kFieldShearRate) {
+    // 2 D':D' = 2 [((Dxx - Dyy)/2)^2 * 2 + 2 Dxy^2] = (Dxx - Dyy)^2 + 4 Dxy^2.
+    field(&out.shear_rate);
+    for (size_t k = 0; k < n; ++k) {
+      const double a = out.strain_xx[k] - out.strain_yy[k], b = out.strain_xy[k];
+      out.shear_rate[k] = std::sqrt(a * a + 4.0 * b * b);
+    }
+  }
+  if (m & kFieldStress) {
+    for (auto* v : {&out.stress_xx, &out.stress_xy, &out.stress_yx, &out.stress_yy}) field(v);
+    const bool kin = options_.kinetic_stress;
+    for (size_t k = 0; k < n; ++k) {
+      if (empty[k]) continue;
+      double kxx = 0.0, kxy = 0.0, kyy = 0.0;
+      if (kin) {
+        // sum m v' v' W = sum m v v W - rho V V (v' = v - V, sum m v W = rho V).
+        const double r = out.density[k], vx = out.vx[k], vy = out.vy[k];
+        kxx = sums.kxx[k] - r * vx * vx;
+        kxy = sums.kxy[k] - r * vx * vy;
+        kyy = sums.kyy[k] - r * vy * vy;
+      }
+      out.stress_xx[k] = sums.sxx[k] - kxx;
+      out.stress_xy[k] = sums.sxy[k] - kxy;
+      out.stress_yx[k] = sums.syx[k] - kxy;
+      out.stress_yy[k] = sums.syy[k] - kyy;
+    }
+  }
+  if (m & kFieldPressure) {
+    field(&out.pressure);
+    for (size_t k = 0; k < n; ++k) out.pressure[k] = -0.5 * (out.stress_xx[k] + out.stress_yy[k]);
+  }
+  if (m & kFieldInertialNumber) {
+    field(&out.inertial_number);
+    const double d = out.mean_diameter, rho_g = out.grain_density;
+    for (size_t k = 0; k < n; ++k) {
+      const double p = out.pressure[k];
+      if (p > 0.0 && std::isfinite(out.shear_rate[k]))
+        out.inertial_number[k] = out.shear_rate[k] * d / std::sqrt(p / rho_g);
+    }
+  }
+  // Fields not computed this time are left empty, not stale.
+  auto drop = [&](FieldMask flag, std::initializer_list<std::vector<double>*> v) {
+    if (!(m & flag))
+      for (auto* a : v) a->clear();
+  };
+  drop(kFieldVelocity, {&out.vx, &out.vy});
+  drop(kFieldVelocityGradient, {&out.grad_xx, &out.grad_xy, &out.grad_yx, &out.grad_yy});
+  drop(kFieldStrainRate, {&out.strain_xx, &out.strain_xy, &out.strain_yy});
+  drop(kFieldVorticity, {&out.vorticity});
+  drop(kFieldShearRate, {&out.shear_rate});
+  drop(kFieldStress, {&out.stress_xx, &out.stress_xy, &out.stress_yx, &out.stress_yy});
+  drop(kFieldPressure, {&out.pressure});
+  drop(kFieldInertialNumber, {&out.inertial_number});
+}
+
+double BranchKernelIntegral(const CoarseGrainOptions& options, double width, double px,
+                            double py, double ax, double ay, double bx, double by) {
+  FieldGrid g;
+  g.cell = 1.0;
+  g.x0 = px - 0.5;
+  g.y0 = py - 0.5;
+  g.nx = 1;
+  g.ny = 1;
+  const Kernel kernel(options.kernel, width, options.cutoff, g);
+  Patch p;
+  if (!kernel.Block(std::min(ax, bx), std::max(ax, bx), std::min(ay, by), std::max(ay, by), &p))
+    return 0.0;
+  kernel.FillSegment(ax, ay, bx, by, &p);
+  return p.w[0];
+}
+
+}  // namespace furrow

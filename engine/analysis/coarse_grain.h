@@ -1,0 +1,154 @@
+// Coarse-grained continuum fields (density, velocity, strain rate, stress, pressure,
+// inertial number) of a snapshot on a regular grid, after Goldhirsch (2010) and
+// Weinhart et al. (2012): every grain spreads its mass and momentum with a kernel W,
+// every contact spreads f (x) l along its branch line.
+//
+// Conventions (SI units throughout):
+// - Arrays are row-major over the grid, index j * nx + i (i along x, j along y),
+//   value at the cell centre. Cells whose packing fraction is below
+//   min_packing_fraction hold NaN in every field except packing_fraction and density.
+// - Velocity gradient L_ab = d v_a / d x_b from the analytic gradients of the kernel:
+//   L = (grad p - v (x) grad rho) / rho, p the coarse momentum density. No finite
+//   differences on the grid, so the grid spacing does not enter.
+// - Strain rate D = (L + L^T) / 2; vorticity omega_z = dvy/dx - dvx/dy (2 Omega for a
+//   rigid rotation at rate Omega); shear rate gamma_dot = sqrt(2 D':D') with the 2D
+//   deviator D' = D - tr(D) I / 2, which gives gamma_dot for simple shear v_x = gamma_dot y.
+// - Stress: mechanics sign, tension positive. Contact part
+//   sigma_ab = -sum_c f_a l_b int_0^1 W(r - r_i + s l) ds, f the force on grain i,
+//   l = r_i - r_j (grain-grain, along the branch line i -> j) or l = r_i - c (wall or
+//   plate contact at point c, branch from the contact point to the centre). Kinetic part
+//   -sum m v' (x) v' W with v' = v_i - v(r). Pressure P = -tr(sigma) / 2, compression
+//   positive. Inertial number I = gamma_dot d / sqrt(P / rho_grain), d the mean grain
+//   diameter; NaN where P <= 0.
+// - Stress is per unit length (2D, grains are 1 m cylinders): Pa = N/m per m.
+// - Near the container walls and the free surface part of each kernel falls outside
+//   the material, so densities and stresses drop there over ~ one cut-off radius: read
+//   the fields away from the edges.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "engine/snapshot.h"
+
+namespace furrow {
+
+struct FieldGrid {
+  double x0 = 0.0, y0 = 0.0;  // m, lower-left corner of cell (0, 0)
+  double cell = 0.0;          // m, side of the (square) cells
+  int nx = 0, ny = 0;
+
+  double CellX(int i) const { return x0 + (i + 0.5) * cell; }
+  double CellY(int j) const { return y0 + (j + 0.5) * cell; }
+  size_t Index(int i, int j) const { return static_cast<size_t>(j) * nx + i; }
+  size_t size() const { return static_cast<size_t>(nx) * static_cast<size_t>(ny); }
+  // The cell containing (x, y); false when the point is outside the grid.
+  bool Locate(double x, double y, int* i, int* j) const;
+};
+
+// Which fields to compute (a bit set); dependencies are added by the grainer.
+enum FieldFlag : uint32_t {
+  kFieldPackingFraction = 1u << 0,
+  kFieldDensity = 1u << 1,
+  kFieldVelocity = 1u << 2,          // needs density
+  kFieldVelocityGradient = 1u << 3,  // needs velocity
+  kFieldStrainRate = 1u << 4,        // needs velocity gradient
+  kFieldVorticity = 1u << 5,         // needs velocity gradient
+  kFieldShearRate = 1u << 6,         // needs strain rate
+  kFieldStress = 1u << 7,            // needs velocity (kinetic part) and the contacts
+  kFieldPressure = 1u << 8,          // needs stress
+  kFieldInertialNumber = 1u << 9,    // needs shear rate and pressure
+  kFieldAll = (1u << 10) - 1,
+};
+using FieldMask = uint32_t;
+
+// The mask with every dependency of `asked` added.
+FieldMask WithDependencies(FieldMask asked);
+
+enum class KernelShape {
+  kGaussian,  // product of 1D Gaussians of standard deviation w, cut at |dx|, |dy| <= c w
+  kLucy,      // Lucy's quartic (1 + 3q)(1 - q)^3, support radius c w (c = cutoff)
+};
+
+struct CoarseGrainOptions {
+  KernelShape kernel = KernelShape::kGaussian;
+  double width = 0.0;   // m, w; 0 = one mean grain diameter of the (first) snapshot
+  // Kernel reach in widths. The Gaussian is cut (and renormalised) at 4 w: a cut at 3 w
+  // leaves ~1 % of the kernel in a sharp edge that ripples the velocity gradient of a
+  // rigid rotation by ~5 % on a lattice one w apart; at 4 w the ripple is ~0.2 %.
+  double cutoff = 4.0;
+  int nx = 200, ny = 100;          // grid over the container (square cells: the larger)
+  std::optional<FieldGrid> grid;   // an explicit grid instead of nx x ny over the container
+  FieldMask fields = kFieldAll;
+  double min_packing_fraction = 0.25;  // cells below it are NaN (except phi and rho)
+  bool kinetic_stress = true;          // add the velocity-fluctuation part to the stress
+};
+
+struct CoarseFields {
+  FieldGrid grid;
+  FieldMask computed = 0;        // the fields filled (asked plus what they need)
+  double kernel_width = 0.0;     // m, the w used
+  double mean_diameter = 0.0;    // m, d in the inertial number
+  double grain_density = 0.0;    // kg/m^3, rho_grain in the inertial number
+  int snapshots = 0;             // averaged over this many snapshots
+
+  std::vector<double> packing_fraction;  // 1
+  std::vector<double> density;           // kg/m^3 (mass per area of the 2D bed)
+  std::vector<double> vx, vy;            // m/s
+  // L_ab = d v_a / d x_b, 1/s
+  std::vector<double> grad_xx, grad_xy, grad_yx, grad_yy;
+  std::vector<double> strain_xx, strain_xy, strain_yy;  // 1/s, D (symmetric)
+  std::vector<double> vorticity;                        // 1/s, dvy/dx - dvx/dy
+  std::vector<double> shear_rate;                       // 1/s, sqrt(2 D':D')
+  // Pa, sigma_ab: xy is the x component of the force on a face of normal y.
+  std::vector<double> stress_xx, stress_xy, stress_yx, stress_yy;
+  std::vector<double> pressure;          // Pa, -tr(sigma)/2, compression positive
+  std::vector<double> inertial_number;   // 1
+
+  bool Has(FieldFlag f) const { return (computed & f) != 0; }
+};
+
+// Keeps scratch buffers between calls, so one CoarseGrainer must not be used by two
+// threads at once (make one per thread).
+class CoarseGrainer {
+ public:
+  // Throws std::invalid_argument on bad options (non-positive width or cut-off, grid
+  // too small, minimum packing fraction outside [0, 1)).
+  explicit CoarseGrainer(CoarseGrainOptions options = {});
+  ~CoarseGrainer();
+  CoarseGrainer(CoarseGrainer&&) noexcept;
+  CoarseGrainer& operator=(CoarseGrainer&&) noexcept;
+
+  // Fields of one snapshot. Throws std::invalid_argument with the reason on a bad
+  // snapshot (array sizes that disagree, no grains, non-finite values, contacts that
+  // name a missing grain, stress asked without contacts, container of zero size).
+  CoarseFields Compute(const Snapshot& snapshot) const;
+
+  // Fields averaged over a time window: the kernel sums (mass, momentum, stress) are
+  // averaged first and the velocity, gradients and inertial number formed from those
+  // averages. All snapshots must have the same container (and so the same grid).
+  CoarseFields ComputeAverage(std::span<const Snapshot* const> window) const;
+
+  // The same into `out`, reusing its buffers (cheaper for a run of snapshots).
+  void Compute(const Snapshot& snapshot, CoarseFields* out) const;
+  void ComputeAverage(std::span<const Snapshot* const> window, CoarseFields* out) const;
+
+  const CoarseGrainOptions& options() const { return options_; }
+
+ private:
+  struct Scratch;
+  CoarseGrainOptions options_;
+  mutable std::unique_ptr<Scratch> scratch_;
+};
+
+// The kernel's integral along a segment, int_0^1 W(p - a - s (b - a)) ds, as the
+// grainer evaluates it (3-point Gauss-Legendre over the product kernel); exposed for
+// the tests that hold it against the closed form.
+double BranchKernelIntegral(const CoarseGrainOptions& options, double width, double px,
+                            double py, double ax, double ay, double bx, double by);
+
+}  // namespace furrow

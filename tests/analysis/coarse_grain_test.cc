@@ -1,0 +1,349 @@
+#include "engine/analysis/coarse_grain.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+#include "tests/analysis/synthetic.h"
+
+namespace furrow {
+namespace {
+
+using ::furrow::testing::EquilibriumHexBed;
+using ::furrow::testing::HexLattice;
+using ::furrow::testing::ImposeVelocity;
+using ::furrow::testing::kPi;
+using ::testing::HasSubstr;
+
+constexpr double kR = 0.005;         // m, grain radius (the paper's mean)
+constexpr double kRhoG = 2550.0;     // kg/m^3
+constexpr double kG = 9.81;          // m/s^2
+const double kHexPhi = kPi / (2.0 * std::sqrt(3.0));
+
+// A 200 x 100 grid of 3 mm cells over the 0.6 x 0.3 m container.
+FieldGrid ContainerGrid() {
+  FieldGrid g;
+  g.cell = 0.003;
+  g.nx = 200;
+  g.ny = 100;
+  return g;
+}
+
+// Calls f(k) for the cells whose centres lie in [x0, x1] x [y0, y1].
+template <typename F>
+int ForCellsIn(const FieldGrid& g, double x0, double x1, double y0, double y1, F f) {
+  int count = 0;
+  for (int j = 0; j < g.ny; ++j) {
+    for (int i = 0; i < g.nx; ++i) {
+      const double x = g.CellX(i), y = g.CellY(j);
+      if (x < x0 || x > x1 || y < y0 || y > y1) continue;
+      f(g.Index(i, j));
+      ++count;
+    }
+  }
+  return count;
+}
+
+// 60 x 24 rows of 5 mm disks: 0.6 m wide (periodic), ~0.21 m high. "Interior" below is
+// at least 4 kernel widths (the kernel's reach, 4 cm) from every edge of the lattice.
+Snapshot Lattice() { return HexLattice(60, 24, kR, kRhoG); }
+constexpr double kInX0 = 0.1, kInX1 = 0.5, kInY0 = 0.05, kInY1 = 0.15;
+
+TEST(CoarseGrainTest, LatticeAtRestHasItsPackingFractionAndNoShear) {
+  const Snapshot s = Lattice();
+  CoarseGrainOptions o;
+  o.grid = ContainerGrid();
+  o.fields = kFieldPackingFraction | kFieldShearRate;
+  const CoarseFields f = CoarseGrainer(o).Compute(s);
+  EXPECT_NEAR(f.kernel_width, 2.0 * kR, 1e-12);
+  // A lattice sampled by a kernel one spacing wide is uniform to the kernel's aliasing:
+  // e^{-8} ~ 3e-4 of the Gaussian lies beyond the 4 w cut, so the ripple is ~1e-4,
+  // far inside the 1 % the issue asks for.
+  const int n = ForCellsIn(f.grid, kInX0, kInX1, kInY0, kInY1, [&](size_t k) {
+    EXPECT_NEAR(f.packing_fraction[k], kHexPhi, 0.01 * kHexPhi) << k;
+    // All velocities are exactly 0, so every kernel sum of momentum is exactly 0.
+    EXPECT_EQ(f.shear_rate[k], 0.0) << k;
+  });
+  EXPECT_GT(n, 3000);
+}
+
+TEST(CoarseGrainTest, RigidRotationHasNoStrainRateAndVorticityTwiceOmega) {
+  Snapshot s = Lattice();
+  const double omega = 2.0, cx = 0.3, cy = 0.1;
+  ImposeVelocity(&s, [&](double x, double y, double* vx, double* vy) {
+    *vx = -omega * (y - cy);
+    *vy = omega * (x - cx);
+  });
+  CoarseGrainOptions o;
+  o.grid = ContainerGrid();
+  o.fields = kFieldStrainRate | kFieldVorticity | kFieldShearRate;
+  const CoarseFields f = CoarseGrainer(o).Compute(s);
+  // The coarse velocity of a rigid rotation is Omega x (R(r) - c), R the kernel-weighted
+  // mean position, which equals r up to the kernel's aliasing on the lattice. With the
+  // Gaussian cut at 4 w we measured strain rates below 6e-4 Omega and vorticity within
+  // 0.16 % of 2 Omega on this lattice (a cut at 3 w gives 2 % and 5 %); the bounds below
+  // leave a factor ~3 over those and would catch any real error in the gradients (a
+  // missing -v grad rho term, say, is of order Omega |r - c| / w >> Omega).
+  ForCellsIn(f.grid, kInX0, kInX1, kInY0, kInY1, [&](size_t k) {
+    EXPECT_NEAR(f.strain_xx[k], 0.0, 2e-3 * omega) << k;
+    EXPECT_NEAR(f.strain_yy[k], 0.0, 2e-3 * omega) << k;
+    EXPECT_NEAR(f.strain_xy[k], 0.0, 2e-3 * omega) << k;
+    EXPECT_NEAR(f.shear_rate[k], 0.0, 4e-3 * omega) << k;
+    EXPECT_NEAR(f.vorticity[k], 2.0 * omega, 5e-3 * 2.0 * omega) << k;
+  });
+}
+
+TEST(CoarseGrainTest, SimpleShearGivesItsShearRate) {
+  Snapshot s = Lattice();
+  const double rate = 3.0;
+  ImposeVelocity(&s, [&](double, double y, double* vx, double* vy) {
+    *vx = rate * (y - 0.1);
+    *vy = 0.0;
+  });
+  CoarseGrainOptions o;
+  o.grid = ContainerGrid();
+  o.fields = kFieldShearRate | kFieldVelocity;
+  const CoarseFields f = CoarseGrainer(o).Compute(s);
+  // Same aliasing argument as the rotation (a shear is a rotation plus a pure strain):
+  // ~0.2 %, well inside the issue's 2 %.
+  ForCellsIn(f.grid, kInX0, kInX1, kInY0, kInY1, [&](size_t k) {
+    EXPECT_NEAR(f.shear_rate[k], rate, 0.02 * rate) << k;
+    EXPECT_NEAR(f.vx[k], rate * (f.grid.CellY(static_cast<int>(k / f.grid.nx)) - 0.1),
+                0.002 * rate * 0.05)
+        << k;
+  });
+}
+
+TEST(CoarseGrainTest, EquilibriumBedHelperIsInStaticEquilibrium) {
+  const Snapshot s = EquilibriumHexBed(60, 24, kR, kRhoG, kG, 1.0);
+  std::vector<double> fx(s.x.size(), 0.0), fy(s.x.size(), 0.0);
+  for (const ContactForce& c : s.contacts) {
+    fx[c.i] += c.fx;
+    fy[c.i] += c.fy;
+    if (c.j >= 0) {
+      fx[c.j] -= c.fx;
+      fy[c.j] -= c.fy;
+    }
+  }
+  const double w = s.mass[0] * kG;
+  for (size_t k = 0; k < s.x.size(); ++k) {
+    EXPECT_NEAR(fx[k], 0.0, 1e-9 * w) << k;
+    EXPECT_NEAR(fy[k] - s.mass[k] * kG, 0.0, 1e-9 * w) << k;
+  }
+}
+
+// P close to rho* g depth in a bed at rest: the stress of a force network we know
+// exactly. Vertical equilibrium fixes sigma_yy = -rho_b g depth whatever the network;
+// the horizontal stress is our choice (K = 1 here, hydrostatic, so P = rho_b g depth).
+TEST(CoarseGrainTest, SettledBedPressureIsTheWeightAboveAndInertialNumberTiny) {
+  Snapshot s = EquilibriumHexBed(60, 24, kR, kRhoG, kG, 1.0);
+  // A bed that has settled but not stopped: 1e-6 m/s of random motion.
+  testing::AddVelocityNoise(&s, 1e-6, 7);
+  CoarseGrainOptions o;
+  o.grid = ContainerGrid();
+  o.fields = kFieldPressure | kFieldInertialNumber | kFieldStress;
+  const CoarseFields f = CoarseGrainer(o).Compute(s);
+  const double rho_b = kHexPhi * kRhoG;
+  // Away from the bottom (4 w) and the surface (4 w): the coarse-grained momentum balance
+  // d sigma_yy / dy = rho g holds exactly for this network and rho is uniform to the
+  // aliasing (~1e-4), so sigma_yy is linear in depth to that order. The issue allows 15 %
+  // for a real bed; for an exact network 1 % is already loose.
+  int n = ForCellsIn(f.grid, kInX0, kInX1, 0.05, s.free_surface - 0.04, [&](size_t k) {
+    const double depth = s.free_surface - f.grid.CellY(static_cast<int>(k / f.grid.nx));
+    const double p = rho_b * kG * depth;
+    EXPECT_NEAR(f.pressure[k], p, 0.01 * p) << k;
+    EXPECT_NEAR(f.stress_yy[k], -p, 0.01 * p) << k;
+    EXPECT_NEAR(f.stress_xx[k], -p, 0.01 * p) << k;
+    // Shear stress vanishes by symmetry; 1e-3 P covers the ripple.
+    EXPECT_NEAR(f.stress_xy[k], 0.0, 1e-3 * p) << k;
+    ASSERT_TRUE(std::isfinite(f.inertial_number[k])) << k;
+    EXPECT_LT(f.inertial_number[k], 1e-5) << k;
+  });
+  EXPECT_GT(n, 2000);
+}
+
+TEST(CoarseGrainTest, BedWithoutHorizontalForcesHasKOfOneThird) {
+  const Snapshot s = EquilibriumHexBed(60, 24, kR, kRhoG, kG, 1.0 / 3.0);
+  CoarseGrainOptions o;
+  o.grid = ContainerGrid();
+  o.fields = kFieldPressure;
+  const CoarseFields f = CoarseGrainer(o).Compute(s);
+  const double rho_b = kHexPhi * kRhoG;
+  // sigma_xx = sigma_yy / 3 from the 60-degree contacts alone; P = (2/3) rho_b g depth.
+  ForCellsIn(f.grid, kInX0, kInX1, 0.05, s.free_surface - 0.04, [&](size_t k) {
+    const double depth = s.free_surface - f.grid.CellY(static_cast<int>(k / f.grid.nx));
+    const double sv = rho_b * kG * depth;
+    EXPECT_NEAR(f.stress_yy[k], -sv, 0.01 * sv) << k;
+    EXPECT_NEAR(f.stress_xx[k], -sv / 3.0, 0.01 * sv) << k;
+    EXPECT_NEAR(f.pressure[k], 2.0 / 3.0 * sv, 0.01 * sv) << k;
+  });
+}
+
+TEST(CoarseGrainTest, PairListedFromBothSidesCountsOnce) {
+  const Snapshot once = EquilibriumHexBed(60, 24, kR, kRhoG, kG, 1.0);
+  Snapshot twice = once;
+  for (const ContactForce& c : once.contacts) {
+    if (c.j >= 0) twice.contacts.push_back({c.j, c.i, -c.fx, -c.fy, c.cx, c.cy});
+  }
+  CoarseGrainOptions o;
+  o.grid = ContainerGrid();
+  o.fields = kFieldPressure;
+  const CoarseFields a = CoarseGrainer(o).Compute(once);
+  const CoarseFields b = CoarseGrainer(o).Compute(twice);
+  const size_t k = a.grid.Index(100, 30);
+  EXPECT_GT(a.pressure[k], 100.0);
+  EXPECT_NEAR(b.pressure[k], a.pressure[k], 1e-9 * a.pressure[k]);
+}
+
+// Random polydisperse grains well inside the grid (more than the kernel's reach from
+// its edges), so each kernel lies whole on the grid.
+Snapshot RandomGrains(int n, uint64_t seed) {
+  Snapshot s;
+  s.container_width = 0.6;
+  s.container_height = 0.3;
+  s.grain_density = kRhoG;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> ux(0.1, 0.5), uy(0.06, 0.22), ur(0.8 * kR, 1.2 * kR);
+  for (int k = 0; k < n; ++k) {
+    s.x.push_back(ux(rng));
+    s.y.push_back(uy(rng));
+    s.radius.push_back(ur(rng));
+    s.mass.push_back(kRhoG * kPi * s.radius.back() * s.radius.back());
+  }
+  s.vx.assign(n, 0.0);
+  s.vy.assign(n, 0.0);
+  return s;
+}
+
+double MassOnGrid(const CoarseFields& f) {
+  double sum = 0.0;
+  for (double r : f.density) sum += r;
+  return sum * f.grid.cell * f.grid.cell;
+}
+
+TEST(CoarseGrainTest, CoarseMassIntegratesToTheGrainsMass) {
+  const Snapshot s = RandomGrains(1250, 3);
+  double mass = 0.0;
+  for (double m : s.mass) mass += m;
+  for (KernelShape shape : {KernelShape::kGaussian, KernelShape::kLucy}) {
+    CoarseGrainOptions o;
+    o.kernel = shape;
+    o.fields = kFieldDensity;
+    const CoarseFields f = CoarseGrainer(o).Compute(s);
+    // The kernels are normalised in the continuum; the 3 mm grid samples a 1 cm kernel
+    // so finely that the midpoint sum errs by far less than 1e-4.
+    EXPECT_NEAR(MassOnGrid(f), mass, 0.01 * mass) << static_cast<int>(shape);
+    EXPECT_NEAR(MassOnGrid(f), mass, 1e-4 * mass) << static_cast<int>(shape);
+  }
+}
+
+TEST(CoarseGrainTest, DefaultGridCoversTheContainer) {
+  const Snapshot s = RandomGrains(10, 1);
+  CoarseGrainOptions o;
+  o.fields = kFieldDensity;
+  const CoarseFields f = CoarseGrainer(o).Compute(s);
+  EXPECT_EQ(f.grid.nx, 200);
+  EXPECT_EQ(f.grid.ny, 100);
+  EXPECT_DOUBLE_EQ(f.grid.cell, 0.003);
+  EXPECT_TRUE(f.vx.empty());  // velocity was not asked for
+  EXPECT_EQ(f.packing_fraction.size(), 20000u);
+}
+
+TEST(CoarseGrainTest, EmptyCellsAreNaN) {
+  Snapshot s = Lattice();
+  CoarseGrainOptions o;
+  o.grid = ContainerGrid();
+  o.fields = kFieldVelocity | kFieldPressure;
+  const CoarseFields f = CoarseGrainer(o).Compute(EquilibriumHexBed(60, 24, kR, kRhoG, kG, 1));
+  // 5 cm above the surface is beyond the kernel's 4 cm reach: no material at all.
+  int i = 100, j = 0;
+  ASSERT_TRUE(f.grid.Locate(0.3, s.free_surface + 0.05, &i, &j));
+  const size_t k = f.grid.Index(i, j);
+  EXPECT_EQ(f.packing_fraction[k], 0.0);
+  EXPECT_TRUE(std::isnan(f.vx[k]));
+  EXPECT_TRUE(std::isnan(f.pressure[k]));
+}
+
+TEST(CoarseGrainTest, TimeWindowAveragesTheKernelSums) {
+  Snapshot a = Lattice(), b = Lattice();
+  ImposeVelocity(&a, [](double, double, double* vx, double* vy) { *vx = 1.0, *vy = 0.0; });
+  ImposeVelocity(&b, [](double, double, double* vx, double* vy) { *vx = 3.0, *vy = 1.0; });
+  CoarseGrainOptions o;
+  o.grid = ContainerGrid();
+  o.fields = kFieldVelocity;
+  const Snapshot* window[] = {&a, &b};
+  const CoarseFields f = CoarseGrainer(o).ComputeAverage(window);
+  EXPECT_EQ(f.snapshots, 2);
+  const size_t k = f.grid.Index(100, 30);
+  // Same grains, so the averaged momentum over the averaged density is the mean velocity.
+  EXPECT_NEAR(f.vx[k], 2.0, 1e-12);
+  EXPECT_NEAR(f.vy[k], 0.5, 1e-12);
+}
+
+// Exact line integral of the untruncated 2D Gaussian along a segment (erf form).
+double ExactBranchIntegral(double w, double px, double py, double ax, double ay, double bx,
+                           double by) {
+  const double lx = bx - ax, ly = by - ay, len = std::hypot(lx, ly);
+  const double ux = lx / len, uy = ly / len;
+  const double t = (px - ax) * ux + (py - ay) * uy;
+  const double q = -(px - ax) * uy + (py - ay) * ux;
+  const double s2w = std::sqrt(2.0) * w;
+  return std::exp(-q * q / (2 * w * w)) / (2 * kPi * w * w * len) * w * std::sqrt(kPi / 2) *
+         (std::erf(t / s2w) - std::erf((t - len) / s2w));
+}
+
+TEST(CoarseGrainTest, BranchQuadratureMatchesTheClosedForm) {
+  CoarseGrainOptions o;
+  const double w = 0.01;
+  // Branches up to 2.4 r_max = 1.2 w long (two of the largest grains), at field points
+  // up to 3 w away. The 3-point rule errs by < 3e-5 of the kernel's peak there (the
+  // 2-point rule by 1.3e-3); the truncation at 4 w changes the kernel by
+  // erf(4/sqrt 2)^-2 - 1 = 1.3e-4. 1e-3 relative, 1e-4 of the peak absolute bound both.
+  const double cases[][6] = {{0.0, 0.0, 0.0, 0.0, 0.012, 0.0},   {0.006, 0.004, 0.0, 0.0, 0.012, 0.0},
+                             {0.02, -0.01, 0.0, 0.0, 0.006, 0.01}, {-0.01, 0.025, 0.0, 0.0, -0.008, 0.004},
+                             {0.03, 0.0, 0.0, 0.0, 0.006, 0.0}};
+  for (const auto& c : cases) {
+    const double exact = ExactBranchIntegral(w, c[0], c[1], c[2], c[3], c[4], c[5]);
+    const double got = BranchKernelIntegral(o, w, c[0], c[1], c[2], c[3], c[4], c[5]);
+    EXPECT_NEAR(got, exact, 1e-3 * exact + 1e-4 / (2 * kPi * w * w)) << c[0] << " " << c[1];
+  }
+}
+
+TEST(CoarseGrainTest, BadInputIsRefusedWithTheReason) {
+  EXPECT_THAT([] { CoarseGrainOptions o; o.cutoff = 0.5; CoarseGrainer g(o); },
+              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("cut-off")));
+  EXPECT_THAT([] { CoarseGrainOptions o; o.min_packing_fraction = 1.5; CoarseGrainer g(o); },
+              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("minimum packing")));
+  CoarseGrainer grainer;
+  Snapshot empty;
+  empty.container_width = 0.6;
+  empty.container_height = 0.3;
+  EXPECT_THAT([&] { grainer.Compute(empty); },
+              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("no grains")));
+  Snapshot s = RandomGrains(10, 2);
+  s.mass.pop_back();
+  EXPECT_THAT([&] { grainer.Compute(s); },
+              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("disagree in size")));
+  s = RandomGrains(10, 2);
+  EXPECT_THAT([&] { grainer.Compute(s); },
+              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("no contacts")));
+  s.contacts.push_back({0, 42, 1.0, 0.0, 0.0, 0.0});
+  EXPECT_THAT([&] { grainer.Compute(s); },
+              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("names grain")));
+  s = RandomGrains(10, 2);
+  s.x[3] = std::nan("");
+  EXPECT_THAT([&] { grainer.Compute(s); },
+              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("not finite")));
+  s = RandomGrains(10, 2);
+  s.container_width = 0.0;
+  CoarseGrainOptions density_only;
+  density_only.fields = kFieldDensity;
+  EXPECT_THAT([&] { CoarseGrainer(density_only).Compute(s); },
+              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("container")));
+}
+
+}  // namespace
+}  // namespace furrow

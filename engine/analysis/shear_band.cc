@@ -1,0 +1,177 @@
+#include "engine/analysis/shear_band.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+
+namespace furrow {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kPi = 3.14159265358979323846;
+
+std::string Deg(double rad) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f deg", rad * 180.0 / kPi);
+  return buf;
+}
+
+// Bilinear interpolation of a cell-centred field; NaN outside the grid or next to a
+// NaN cell.
+double Sample(const CoarseFields& f, const std::vector<double>& v, double x, double y) {
+  const FieldGrid& g = f.grid;
+  const double u = (x - g.x0) / g.cell - 0.5, w = (y - g.y0) / g.cell - 0.5;
+  if (!(u >= 0.0 && w >= 0.0 && u <= g.nx - 1 && w <= g.ny - 1)) return kNaN;
+  const int i = std::min(static_cast<int>(u), g.nx - 2);
+  const int j = std::min(static_cast<int>(w), g.ny - 2);
+  const double a = u - i, b = w - j;
+  const double v00 = v[g.Index(i, j)], v10 = v[g.Index(i + 1, j)];
+  const double v01 = v[g.Index(i, j + 1)], v11 = v[g.Index(i + 1, j + 1)];
+  return (1 - b) * ((1 - a) * v00 + a * v10) + b * ((1 - a) * v01 + a * v11);
+}
+
+struct LineScan {
+  const CoarseFields& f;
+  double x0, y0, height, skip, min_valid;
+
+  // Mean shear rate along the line at angle t from (x0, y0) up to height y0 + height,
+  // sampled every half cell; NaN when too few samples are finite.
+  double Mean(double t) const {
+    const double len = height / std::sin(t), ds = 0.5 * f.grid.cell;
+    const double c = std::cos(t), s = std::sin(t);
+    double sum = 0.0;
+    int n = 0, total = 0;
+    for (double d = skip; d <= len; d += ds) {
+      ++total;
+      const double v = Sample(f, f.shear_rate, x0 + d * c, y0 + d * s);
+      if (std::isfinite(v)) {
+        sum += v;
+        ++n;
+      }
+    }
+    if (total == 0 || n < min_valid * total) return kNaN;
+    return sum / n;
+  }
+};
+
+ShearBand NoBand(ShearBand b, const std::string& why) {
+  b.found = false;
+  b.message = "no shear band: " + why;
+  return b;
+}
+
+}  // namespace
+
+ShearBand FindShearBand(const CoarseFields& f, const PlatePose& plate, double surface_y,
+                        const ShearBandOptions& o) {
+  if (f.shear_rate.size() != f.grid.size() || f.grid.size() == 0)
+    throw std::invalid_argument("shear band: the fields hold no shear rate (ask for it)");
+  const double px = plate.x1 - plate.x0, py = plate.y1 - plate.y0;
+  if (!(std::hypot(px, py) > 0.0))
+    throw std::invalid_argument("shear band: the plate has zero length");
+  if (!(surface_y > plate.y0))
+    throw std::invalid_argument("shear band: the plate's lower edge (y = " +
+                                std::to_string(plate.y0) + " m) is not below the surface (" +
+                                std::to_string(surface_y) + " m)");
+  const double a = std::atan2(py, px);  // plate angle A
+  double hi = o.max_angle;
+  if (a < 0.5 * kPi) hi = std::min(hi, a - o.face_margin);
+  ShearBand band;
+  band.origin_x = plate.x0;
+  band.origin_y = plate.y0;
+  if (!(hi > o.min_angle))
+    return NoBand(band, "no angle to scan between " + Deg(o.min_angle) + " and " + Deg(hi));
+
+  const double skip = o.skip > 0.0 ? o.skip : 2.0 * f.mean_diameter;
+  const LineScan scan{f, plate.x0, plate.y0, surface_y - plate.y0, skip, o.min_valid_fraction};
+
+  // Coarse scan.
+  int best = -1;
+  for (double t = o.min_angle; t <= hi + 1e-12; t += o.scan_step) {
+    band.scan_angle.push_back(t);
+    band.scan_mean.push_back(scan.Mean(t));
+    const double m = band.scan_mean.back();
+    if (std::isfinite(m) && (best < 0 || m > band.scan_mean[best]))
+      best = static_cast<int>(band.scan_mean.size()) - 1;
+  }
+  std::vector<double> finite;
+  for (double m : band.scan_mean)
+    if (std::isfinite(m)) finite.push_back(m);
+  if (finite.size() < 5)
+    return NoBand(band, "only " + std::to_string(finite.size()) +
+                            " scanned lines cross enough material (the field is masked "
+                            "or the plate is outside it)");
+  // The background is the quietest line: a median would sit on the band's flanks when
+  // the band fills much of a narrow scan (a plate at 30 deg leaves only 1..25 deg).
+  band.background = *std::min_element(finite.begin(), finite.end());
+
+  // Golden-section refinement around the best line of the scan.
+  double lo = std::max(o.min_angle, band.scan_angle[best] - o.scan_step);
+  double up = std::min(hi, band.scan_angle[best] + o.scan_step);
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  auto neg = [&](double t) {
+    const double m = scan.Mean(t);
+    return std::isfinite(m) ? -m : 0.0;
+  };
+  double c = up - g * (up - lo), d = lo + g * (up - lo), fc = neg(c), fd = neg(d);
+  while (up - lo > o.tolerance) {
+    if (fc < fd) {
+      up = d;
+      d = c;
+      fd = fc;
+      c = up - g * (up - lo);
+      fc = neg(c);
+    } else {
+      lo = c;
+      c = d;
+      fc = fd;
+      d = lo + g * (up - lo);
+      fd = neg(d);
+    }
+  }
+  band.angle = 0.5 * (lo + up);
+  band.mean_shear_rate = scan.Mean(band.angle);
+  if (!std::isfinite(band.mean_shear_rate) || band.mean_shear_rate < band.scan_mean[best]) {
+    band.angle = band.scan_angle[best];
+    band.mean_shear_rate = band.scan_mean[best];
+  }
+  band.surface_x = plate.x0 + (surface_y - plate.y0) / std::tan(band.angle);
+  band.surface_y = surface_y;
+  band.contrast = band.background > 0.0 ? band.mean_shear_rate / band.background
+                                        : std::numeric_limits<double>::infinity();
+
+  // Full width at half height above the background, from the coarse scan.
+  const double half = band.background + 0.5 * (band.mean_shear_rate - band.background);
+  auto edge = [&](int dir) {
+    for (int k = best; k >= 0 && k < static_cast<int>(band.scan_mean.size()); k += dir) {
+      const double m = band.scan_mean[k];
+      if (!std::isfinite(m)) return kNaN;
+      if (m < half) {
+        const int prev = k - dir;
+        const double m0 = band.scan_mean[prev];
+        return band.scan_angle[prev] + (band.scan_angle[k] - band.scan_angle[prev]) *
+                                           (m0 - half) / (m0 - m);
+      }
+    }
+    return kNaN;
+  };
+  band.half_width = edge(+1) - edge(-1);
+
+  if (!(band.mean_shear_rate > 0.0)) return NoBand(band, "the shear rate is zero everywhere");
+  if (band.contrast < o.min_contrast) {
+    char buf[128];
+    std::snprintf(buf, sizeof buf,
+                  "the best line (%s) has only %.2f x the background shear rate (need %.2f)",
+                  Deg(band.angle).c_str(), band.contrast, o.min_contrast);
+    return NoBand(band, buf);
+  }
+  if (band.angle - o.min_angle < 0.5 * o.scan_step || hi - band.angle < 0.5 * o.scan_step)
+    return NoBand(band, "the best line lies at the end of the scan (" + Deg(band.angle) + ")");
+  band.found = true;
+  band.message = "shear band at theta = " + Deg(band.angle);
+  return band;
+}
+
+}  // namespace furrow

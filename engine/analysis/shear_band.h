@@ -1,0 +1,55 @@
+// The shear band ahead of the plate, located on a coarse-grained shear-rate field as the
+// straight line from the plate's lower edge, forward (+x) and up to the undisturbed
+// surface, along which the mean shear rate is largest (the wedge model's band, Eq. (5)).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "engine/analysis/coarse_grain.h"
+#include "engine/snapshot.h"
+
+namespace furrow {
+
+struct ShearBandOptions {
+  double min_angle = 0.017453292519943295;  // rad (1 deg), smallest theta scanned
+  double max_angle = 1.5533430342749532;    // rad (89 deg), largest theta scanned
+  // Lines closer than this to the plate's face (theta > A - margin, for A < 90 deg) are
+  // not scanned: the grains sliding along a frictionless face shear too.
+  double face_margin = 0.08726646259971647;  // rad (5 deg)
+  double scan_step = 0.008726646259971648;   // rad (0.5 deg), coarse scan
+  double tolerance = 1.7453292519943296e-4;  // rad (0.01 deg), golden-section refinement
+  // Samples nearer the lower edge than this are left out: every line passes through the
+  // edge, whose shear is shared by all and blurs the contrast. 0 = two mean diameters.
+  double skip = 0.0;                         // m
+  double min_valid_fraction = 0.5;  // a line needs this share of finite samples
+  double min_contrast = 1.5;        // peak / background below this: no band
+};
+
+struct ShearBand {
+  bool found = false;
+  std::string message;             // why there is no band, when !found
+  double angle = 0.0;              // rad, theta from the horizontal
+  double origin_x = 0.0, origin_y = 0.0;    // m, the plate's lower edge
+  double surface_x = 0.0, surface_y = 0.0;  // m, where the line meets the surface level
+  double mean_shear_rate = 0.0;    // 1/s, along the band
+  double background = 0.0;         // 1/s, the lowest line mean of the scan
+  double contrast = 0.0;           // mean_shear_rate / background
+  double half_width = 0.0;         // rad, full width of the peak at half its height above
+                                   // the background (NaN when it runs past the scan).
+                                   // Broad: a line delta off the band leaves it linearly
+                                   // with distance, so its mean falls only as ~1/delta.
+  std::vector<double> scan_angle;  // rad, the coarse scan ...
+  std::vector<double> scan_mean;   // 1/s ... and its line means (NaN: too few samples)
+
+  double angle_degrees() const { return angle * 57.29577951308232; }
+};
+
+// `fields` must hold the shear rate. `surface_y` is the height at which the band ends
+// (the undisturbed free surface, Snapshot::free_surface). Never throws for a field with
+// no band: says so in the result. Throws std::invalid_argument when the shear rate is
+// missing, the plate has zero length, or the lower edge is not below surface_y.
+ShearBand FindShearBand(const CoarseFields& fields, const PlatePose& plate, double surface_y,
+                        const ShearBandOptions& options = {});
+
+}  // namespace furrow

@@ -1,0 +1,118 @@
+#include "engine/analysis/shear_band.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+namespace furrow {
+namespace {
+
+using ::testing::HasSubstr;
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = kPi / 180.0;
+constexpr double kSurface = 0.2;  // m, undisturbed free surface
+
+// The paper's plate: lower edge 8 cm below the surface, at angle A.
+PlatePose Plate(double a_deg) {
+  PlatePose p;
+  p.x0 = 0.2;
+  p.y0 = kSurface - 0.08;
+  p.x1 = p.x0 + 0.18 * std::cos(a_deg * kDeg);
+  p.y1 = p.y0 + 0.18 * std::sin(a_deg * kDeg);
+  p.thickness = 0.004;
+  return p;
+}
+
+// A synthetic shear-rate field on the default 200 x 100 grid of 3 mm cells: background
+// 1/s, a band of 8/s (Gaussian profile, standard deviation one grain diameter, 1 cm)
+// along the line at theta from the lower edge, an equally strong layer along the plate's
+// face, a hot spot of 20/s at the edge itself, 20 % multiplicative noise, and no material
+// (NaN) above the surface and behind the plate.
+CoarseFields BandField(double theta_deg, double a_deg, double band_amplitude, uint64_t seed) {
+  CoarseFields f;
+  f.grid.cell = 0.003;
+  f.grid.nx = 200;
+  f.grid.ny = 100;
+  f.mean_diameter = 0.01;
+  f.computed = kFieldShearRate;
+  f.shear_rate.assign(f.grid.size(), std::numeric_limits<double>::quiet_NaN());
+  const PlatePose p = Plate(a_deg);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> noise(0.8, 1.2);
+  const double t = theta_deg * kDeg, a = a_deg * kDeg, sigma = 0.01;
+  for (int j = 0; j < f.grid.ny; ++j) {
+    for (int i = 0; i < f.grid.nx; ++i) {
+      const double x = f.grid.CellX(i) - p.x0, y = f.grid.CellY(j) - p.y0;
+      if (f.grid.CellY(j) > kSurface) continue;
+      // Behind the face (the side the plate comes from): no grains of the wedge.
+      if (x * std::sin(a) - y * std::cos(a) < 0.0 && y > 0.0) continue;
+      double v = 1.0;
+      const double band = -x * std::sin(t) + y * std::cos(t);  // distance across the band
+      if (x * std::cos(t) + y * std::sin(t) > 0.0)
+        v += band_amplitude * std::exp(-band * band / (2 * sigma * sigma));
+      const double face = x * std::sin(a) - y * std::cos(a);
+      if (x * std::cos(a) + y * std::sin(a) > 0.0)
+        v += 8.0 * std::exp(-face * face / (2 * sigma * sigma));
+      v += 20.0 * std::exp(-(x * x + y * y) / (2 * sigma * sigma));
+      f.shear_rate[f.grid.Index(i, j)] = v * noise(rng);
+    }
+  }
+  return f;
+}
+
+TEST(ShearBandTest, FindsASyntheticBandWithinOneDegree) {
+  // The band angles of Eq. (5) for the paper's cases lie between ~10 and ~30 deg.
+  for (double a : {30.0, 45.0, 60.0, 90.0}) {
+    for (double theta : {10.0, 17.5, 24.0}) {
+      if (theta > a - 8.0) continue;  // a band that close to the face is not resolved
+      const CoarseFields f = BandField(theta, a, 8.0, 42);
+      const ShearBand b = FindShearBand(f, Plate(a), kSurface);
+      ASSERT_TRUE(b.found) << b.message << " A " << a << " theta " << theta;
+      // The line mean is a smooth function of angle peaking at the band: the noise
+      // (20 % per cell, averaged over ~50 cells of a line) moves the peak by far less
+      // than the 1 degree.
+      EXPECT_NEAR(b.angle_degrees(), theta, 1.0) << "A " << a;
+      EXPECT_NEAR(b.surface_x, 0.2 + 0.08 / std::tan(b.angle), 1e-12);
+      EXPECT_EQ(b.surface_y, kSurface);
+      EXPECT_GE(b.contrast, ShearBandOptions().min_contrast);
+      // A line delta off the band leaves it linearly with distance, so its mean falls
+      // only as ~ 1/delta: the peak is broad (~5-15 deg at half height here) and its half
+      // height may lie outside the scan (NaN). Positive when measured.
+      if (!std::isnan(b.half_width)) {
+        EXPECT_GT(b.half_width, 1.0 * kDeg);
+      }
+    }
+  }
+}
+
+TEST(ShearBandTest, SaysWhenThereIsNoBand) {
+  // Only background, the face layer and the edge's hot spot: nothing stands out.
+  const CoarseFields f = BandField(17.5, 45.0, 0.0, 1);
+  const ShearBand b = FindShearBand(f, Plate(45.0), kSurface);
+  EXPECT_FALSE(b.found);
+  EXPECT_THAT(b.message, HasSubstr("no shear band"));
+}
+
+TEST(ShearBandTest, SaysWhenTheFieldIsEmpty) {
+  CoarseFields f = BandField(17.5, 45.0, 8.0, 1);
+  for (double& v : f.shear_rate) v = std::numeric_limits<double>::quiet_NaN();
+  const ShearBand b = FindShearBand(f, Plate(45.0), kSurface);
+  EXPECT_FALSE(b.found);
+  EXPECT_THAT(b.message, HasSubstr("cross enough material"));
+}
+
+TEST(ShearBandTest, RefusesMissingShearRateAndBadGeometry) {
+  CoarseFields none;
+  EXPECT_THROW(FindShearBand(none, Plate(45.0), kSurface), std::invalid_argument);
+  const CoarseFields f = BandField(17.5, 45.0, 8.0, 1);
+  EXPECT_THROW(FindShearBand(f, Plate(45.0), 0.05), std::invalid_argument);
+  PlatePose dot;
+  EXPECT_THROW(FindShearBand(f, dot, kSurface), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace furrow

@@ -1,0 +1,165 @@
+#include "engine/analysis/pile.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+#include <utility>
+
+namespace furrow {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+void Fail(const std::string& what) { throw std::invalid_argument("pile: " + what); }
+
+void Validate(const Snapshot& s) {
+  const size_t n = s.x.size();
+  if (n == 0) Fail("the snapshot has no grains");
+  if (s.y.size() != n || s.radius.size() != n || s.mass.size() != n)
+    Fail("grain arrays disagree in size");
+  if (!(s.container_width > 0.0)) Fail("the container has no width");
+}
+
+double MeanDiameter(const Snapshot& s) {
+  double sum = 0.0;
+  for (double r : s.radius) sum += 2.0 * r;
+  return sum / static_cast<double>(s.radius.size());
+}
+
+// Signed distance of (x, y) from the plate's centre line, positive on the side of its
+// face (normal (sin A, -cos A), towards +x for any A in (0, pi)).
+struct Face {
+  double x0, y0, nx, ny;
+  explicit Face(const PlatePose& p) : x0(p.x0), y0(p.y0) {
+    const double lx = p.x1 - p.x0, ly = p.y1 - p.y0, len = std::hypot(lx, ly);
+    if (!(len > 0.0)) Fail("the plate has zero length");
+    nx = ly / len;
+    ny = -lx / len;
+  }
+  double Distance(double x, double y) const { return (x - x0) * nx + (y - y0) * ny; }
+};
+
+}  // namespace
+
+SurfaceProfile FreeSurfaceProfile(const Snapshot& s, double column_width,
+                                  const PlatePose* plate) {
+  Validate(s);
+  SurfaceProfile p;
+  p.dx = column_width > 0.0 ? column_width : MeanDiameter(s);
+  const int n = static_cast<int>(std::ceil(s.container_width / p.dx));
+  if (n < 1 || n > 1000000) Fail("column width " + std::to_string(p.dx) + " m is unusable");
+  p.height.assign(n, kNaN);
+  p.top_x.assign(n, kNaN);
+  std::optional<Face> face;
+  if (plate) face.emplace(*plate);
+  for (size_t g = 0; g < s.x.size(); ++g) {
+    if (face && face->Distance(s.x[g], s.y[g]) <= 0.0) continue;
+    const double k = std::floor((s.x[g] - p.x0) / p.dx);
+    if (!(k >= 0.0 && k < n)) continue;
+    const int c = static_cast<int>(k);
+    const double top = s.y[g] + s.radius[g];
+    if (std::isnan(p.height[c]) || top > p.height[c]) {
+      p.height[c] = top;
+      p.top_x[c] = s.x[g];
+    }
+  }
+  return p;
+}
+
+PileAnalysis AnalysePile(const Snapshot& s, double band_angle, double gravity,
+                         const PileOptions& o) {
+  Validate(s);
+  const Face face(s.plate);
+  PileAnalysis a;
+  a.surface_y = o.surface_y > 0.0 ? o.surface_y : s.free_surface;
+  if (!(a.surface_y > 0.0))
+    Fail("no undisturbed surface height (the snapshot's free_surface is " +
+         std::to_string(s.free_surface) + " m)");
+  const double d = MeanDiameter(s);
+  a.profile = FreeSurfaceProfile(s, o.column_width, &s.plate);
+  const SurfaceProfile& p = a.profile;
+
+  // Pile height: the highest front column ahead of the plate's lower edge.
+  int peak = -1;
+  const int n = static_cast<int>(p.height.size());
+  for (int k = 0; k < n; ++k) {
+    if (std::isnan(p.height[k]) || p.ColumnX(k) + 0.5 * p.dx < s.plate.x0) continue;
+    if (peak < 0 || p.height[k] > p.height[peak]) peak = k;
+  }
+  a.height = peak >= 0 ? p.height[peak] - a.surface_y : kNaN;
+  a.peak_x = peak >= 0 ? p.top_x[peak] : kNaN;
+
+  // Front slope: from the peak forward while the profile stays above fit_low h; keep
+  // the columns between fit_low h and fit_high h and fit y = c0 + c1 x.
+  const double min_h = o.min_height > 0.0 ? o.min_height : 2.0 * d;
+  if (!(a.height >= min_h)) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "the pile is %.4f m high, below the %.4f m needed for a slope",
+                  a.height, min_h);
+    a.message = buf;
+  } else {
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    std::vector<std::pair<double, double>> pts;
+    for (int k = peak; k < n; ++k) {
+      if (std::isnan(p.height[k])) continue;
+      const double rel = p.height[k] - a.surface_y;
+      if (rel < o.fit_low * a.height) break;
+      if (rel > o.fit_high * a.height) continue;
+      pts.emplace_back(p.top_x[k], p.height[k]);
+    }
+    for (const auto& [x, y] : pts) {
+      sx += x;
+      sy += y;
+      sxx += x * x;
+      sxy += x * y;
+    }
+    const double m = static_cast<double>(pts.size());
+    const double den = m * sxx - sx * sx;
+    a.fit_points = static_cast<int>(pts.size());
+    if (a.fit_points < std::max(o.min_fit_points, 2) || !(den > 0.0)) {
+      a.message = "only " + std::to_string(a.fit_points) +
+                  " columns on the front slope between " + std::to_string(o.fit_low) +
+                  " and " + std::to_string(o.fit_high) + " of the pile height";
+    } else {
+      const double slope = (m * sxy - sx * sy) / den, icpt = (sy - slope * sx) / m;
+      double ss = 0.0;
+      for (const auto& [x, y] : pts) ss += (y - icpt - slope * x) * (y - icpt - slope * x);
+      a.fit_rms = std::sqrt(ss / m);
+      if (!(slope < 0.0)) {
+        a.message = "the front slope does not descend (fitted slope " + std::to_string(slope) + ")";
+      } else {
+        a.has_repose = true;
+        a.repose = std::atan(-slope);
+        a.toe_x = (a.surface_y - icpt) / slope;
+      }
+    }
+  }
+
+  // Wedge: in front of the face and either above the undisturbed surface or above the
+  // band line from the lower edge, (x - x0) sin t - (y - y0) cos t < 0.
+  a.band_angle = band_angle;
+  const bool band = std::isfinite(band_angle);
+  const double st = band ? std::sin(band_angle) : 0.0, ct = band ? std::cos(band_angle) : 0.0;
+  for (size_t g = 0; g < s.x.size(); ++g) {
+    const double x = s.x[g], y = s.y[g];
+    if (face.Distance(x, y) <= 0.0) continue;
+    const bool above_surface = y > a.surface_y;
+    const bool above_band = band && (x - s.plate.x0) * st - (y - s.plate.y0) * ct < 0.0;
+    if (above_surface) a.pile_mass += s.mass[g];
+    if (above_surface || above_band) {
+      a.wedge_mass += s.mass[g];
+      ++a.wedge_grains;
+    }
+  }
+  const double weight = a.wedge_mass * gravity;
+  auto log_ratio = [&](double f) { return f > 0.0 && weight > 0.0 ? std::log(f / weight) : kNaN; };
+  a.log_drag_ratio = log_ratio(s.drag);
+  a.log_lift_ratio = log_ratio(s.lift);
+  a.log_force_ratio = log_ratio(std::hypot(s.drag, s.lift));
+  return a;
+}
+
+}  // namespace furrow

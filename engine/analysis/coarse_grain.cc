@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <string>
-#include <initializer_list>
-#include <memory>
 #include <unordered_set>
 #include <utility>
 
@@ -52,14 +52,16 @@ class Kernel {
   // false when it misses the grid.
   bool Block(double xa, double xb, double ya, double yb, Patch* p) const {
     const double h = grid_.cell;
-    int i0 = static_cast<int>(std::ceil((xa - reach_ - grid_.x0) / h - 0.5));
-    int i1 = static_cast<int>(std::floor((xb + reach_ - grid_.x0) / h - 0.5));
-    int j0 = static_cast<int>(std::ceil((ya - reach_ - grid_.y0) / h - 0.5));
-    int j1 = static_cast<int>(std::floor((yb + reach_ - grid_.y0) / h - 0.5));
-    i0 = std::max(i0, 0);
-    j0 = std::max(j0, 0);
-    i1 = std::min(i1, grid_.nx - 1);
-    j1 = std::min(j1, grid_.ny - 1);
+    // Clamped as doubles first: a grain far off the grid must not overflow an int.
+    auto index = [h](double v, double origin, int n, bool up) {
+      const double k = (v - origin) / h - 0.5;
+      return static_cast<int>(std::clamp(up ? std::ceil(k) : std::floor(k), -1.0,
+                                         static_cast<double>(n)));
+    };
+    int i0 = std::max(index(xa - reach_, grid_.x0, grid_.nx, true), 0);
+    int i1 = std::min(index(xb + reach_, grid_.x0, grid_.nx, false), grid_.nx - 1);
+    int j0 = std::max(index(ya - reach_, grid_.y0, grid_.ny, true), 0);
+    int j1 = std::min(index(yb + reach_, grid_.y0, grid_.ny, false), grid_.ny - 1);
     if (i1 < i0 || j1 < j0) return false;
     p->i0 = i0;
     p->j0 = j0;

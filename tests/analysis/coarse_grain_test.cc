@@ -198,6 +198,92 @@ TEST(CoarseGrainTest, PairListedFromBothSidesCountsOnce) {
   EXPECT_NEAR(b.pressure[k], a.pressure[k], 1e-9 * a.pressure[k]);
 }
 
+// Over a grid that holds every branch with the kernel's reach to spare, the stress
+// integrates to -sum f (x) l over all contacts, grain-grain (l = r_i - r_j) and boundary
+// (l = r_i - c) alike: each contact's kernel integrates to 1 along its branch. The bed's
+// bottom-wall and seam contacts test the boundary branches.
+TEST(CoarseGrainTest, StressIntegratesToTheContactSum) {
+  const Snapshot s = EquilibriumHexBed(60, 24, kR, kRhoG, kG, 1.0);
+  double exx = 0, exy = 0, eyx = 0, eyy = 0;
+  int boundary = 0;
+  for (const ContactForce& c : s.contacts) {
+    const double lx = s.x[c.i] - (c.j >= 0 ? s.x[c.j] : c.cx);
+    const double ly = s.y[c.i] - (c.j >= 0 ? s.y[c.j] : c.cy);
+    exx -= c.fx * lx;
+    exy -= c.fx * ly;
+    eyx -= c.fy * lx;
+    eyy -= c.fy * ly;
+    boundary += c.j < 0;
+  }
+  ASSERT_GT(boundary, 60);
+  CoarseGrainOptions o;
+  FieldGrid g;
+  g.x0 = -0.06;
+  g.y0 = -0.06;
+  g.cell = 0.003;
+  g.nx = 240;
+  g.ny = 150;
+  o.grid = g;
+  o.fields = kFieldStress;
+  o.min_packing_fraction = 0.0;  // integrate everywhere, tails included
+  const CoarseFields f = CoarseGrainer(o).Compute(s);
+  double sxx = 0, sxy = 0, syx = 0, syy = 0;
+  for (size_t k = 0; k < g.size(); ++k) {
+    if (std::isnan(f.stress_xx[k])) continue;  // no grain mass at all (rho = 0)
+    sxx += f.stress_xx[k];
+    sxy += f.stress_xy[k];
+    syx += f.stress_yx[k];
+    syy += f.stress_yy[k];
+  }
+  const double a = g.cell * g.cell;
+  // Cells with rho = 0 can still hold contact stress only beyond every grain's reach,
+  // which branches (shorter than a diameter) never reach; the midpoint sum of the 1 cm
+  // kernel on 3 mm cells is exact to ~1e-6.
+  EXPECT_NEAR(sxx * a, exx, 1e-4 * std::fabs(exx));
+  EXPECT_NEAR(syy * a, eyy, 1e-4 * std::fabs(eyy));
+  EXPECT_NEAR(sxy * a, exy, 1e-4 * std::fabs(eyy));
+  EXPECT_NEAR(syx * a, eyx, 1e-4 * std::fabs(eyy));
+}
+
+// The kinetic stress is -sum m v' (x) v' W about the local coarse velocity: zero for a
+// uniform translation, and for velocities +-u along x (random signs) sigma_xx =
+// -(sum m v v W - rho V V) = -rho (u^2 - V_x^2), sigma_yy = 0.
+TEST(CoarseGrainTest, KineticStressIsTheVelocityFluctuation) {
+  Snapshot s = Lattice();
+  ImposeVelocity(&s, [](double, double, double* vx, double* vy) { *vx = 0.3, *vy = -0.2; });
+  CoarseGrainOptions o;
+  o.grid = ContainerGrid();
+  o.fields = kFieldStress;
+  s.contacts.push_back({0, 1, 0.0, 0.0, 0.0, 0.0});  // stress needs a contact list
+  CoarseFields f = CoarseGrainer(o).Compute(s);
+  const double scale = kHexPhi * kRhoG * 0.09;  // rho U^2
+  ForCellsIn(f.grid, kInX0, kInX1, kInY0, kInY1, [&](size_t k) {
+    EXPECT_NEAR(f.stress_xx[k], 0.0, 1e-12 * scale) << k;
+    EXPECT_NEAR(f.stress_xy[k], 0.0, 1e-12 * scale) << k;
+    EXPECT_NEAR(f.stress_yy[k], 0.0, 1e-12 * scale) << k;
+  });
+  std::mt19937_64 rng(9);
+  const double u = 0.5;
+  for (size_t k = 0; k < s.x.size(); ++k) {
+    s.vx[k] = (rng() & 1) ? u : -u;
+    s.vy[k] = 0.0;
+  }
+  f = CoarseGrainer(o).Compute(s);
+  double ratio = 0.0;
+  const int n = ForCellsIn(f.grid, kInX0, kInX1, kInY0, kInY1, [&](size_t k) {
+    const double expect = -f.density[k] * (u * u - f.vx[k] * f.vx[k]);
+    EXPECT_NEAR(f.stress_xx[k], expect, 1e-9 * f.density[k] * u * u) << k;
+    EXPECT_NEAR(f.stress_yy[k], 0.0, 1e-12 * f.density[k] * u * u) << k;
+    ratio += -f.stress_xx[k] / (f.density[k] * u * u);
+  });
+  // On average V_x^2 / u^2 = sum_i w_i^2 = A_cell int W^2 = A_cell / (4 pi w^2) for
+  // normalised weights w_i (independent signs), A_cell = 2 sqrt(3) r^2 per grain: the
+  // kernel averages ~15 grains. Over the ~4,000 correlated cells (~400 kernel areas) the
+  // mean is within ~0.01 of that.
+  const double expect_ratio = 1.0 - 2.0 * std::sqrt(3.0) * kR * kR / (4.0 * kPi * 4 * kR * kR);
+  EXPECT_NEAR(ratio / n, expect_ratio, 0.02);
+}
+
 // Random polydisperse grains well inside the grid (more than the kernel's reach from
 // its edges), so each kernel lies whole on the grid.
 Snapshot RandomGrains(int n, uint64_t seed) {

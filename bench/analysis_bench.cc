@@ -41,8 +41,8 @@ Snapshot PaperSizedSnapshot() {
       auto add = [&](int b) {
         const double f = 10.0 * uf(rng);
         const double lx = s.x[a] - s.x[b], ly = s.y[a] - s.y[b], l = std::hypot(lx, ly);
-        s.contacts.push_back({a, b, f * lx / l, f * ly / l, 0.5 * (s.x[a] + s.x[b]),
-                              0.5 * (s.y[a] + s.y[b])});
+        s.contacts.push_back(
+            {a, b, f * lx / l, f * ly / l, 0.5 * (s.x[a] + s.x[b]), 0.5 * (s.y[a] + s.y[b])});
       };
       if (c + 1 < cols) add(at(k, c + 1));
       if (k == 0) {

@@ -29,7 +29,7 @@ constexpr double kQuadW[kQuadN] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
 struct Patch {
   int i0 = 0, j0 = 0, ni = 0, nj = 0;
   std::vector<double> w, wx, wy;
-  std::vector<double> gx, gpx, gy, gpy;  // scratch for the separable Gaussian
+  std::vector<double> gx, gpx, gy, gpy;        // scratch for the separable Gaussian
   std::vector<double> qx[kQuadN], qy[kQuadN];  // factors at the branch's quadrature points
 };
 
@@ -55,8 +55,8 @@ class Kernel {
     // Clamped as doubles first: a grain far off the grid must not overflow an int.
     auto index = [h](double v, double origin, int n, bool up) {
       const double k = (v - origin) / h - 0.5;
-      return static_cast<int>(std::clamp(up ? std::ceil(k) : std::floor(k), -1.0,
-                                         static_cast<double>(n)));
+      return static_cast<int>(
+          std::clamp(up ? std::ceil(k) : std::floor(k), -1.0, static_cast<double>(n)));
     };
     int i0 = std::max(index(xa - reach_, grid_.x0, grid_.nx, true), 0);
     int i1 = std::min(index(xb + reach_, grid_.x0, grid_.nx, false), grid_.nx - 1);
@@ -195,11 +195,11 @@ class Kernel {
 // The kernel sums of one or more snapshots, per cell.
 struct Sums {
   std::vector<double> phi, rho;
-  std::vector<double> px, py;                        // momentum density
-  std::vector<double> drx, dry;                      // grad rho
-  std::vector<double> dpxx, dpxy, dpyx, dpyy;        // d p_a / d x_b
-  std::vector<double> kxx, kxy, kyy;                 // sum m v v W
-  std::vector<double> sxx, sxy, syx, syy;            // contact stress
+  std::vector<double> px, py;                  // momentum density
+  std::vector<double> drx, dry;                // grad rho
+  std::vector<double> dpxx, dpxy, dpyx, dpyy;  // d p_a / d x_b
+  std::vector<double> kxx, kxy, kyy;           // sum m v v W
+  std::vector<double> sxx, sxy, syx, syy;      // contact stress
 
   void Resize(size_t n, FieldMask m, bool kinetic) {
     phi.assign(n, 0.0);
@@ -234,8 +234,8 @@ void Validate(const Snapshot& s, FieldMask m) {
   if (n == 0) Fail("the snapshot has no grains");
   if (s.y.size() != n || s.radius.size() != n || s.mass.size() != n)
     Fail("grain arrays disagree in size (x " + std::to_string(n) + ", y " +
-         std::to_string(s.y.size()) + ", radius " + std::to_string(s.radius.size()) +
-         ", mass " + std::to_string(s.mass.size()) + ")");
+         std::to_string(s.y.size()) + ", radius " + std::to_string(s.radius.size()) + ", mass " +
+         std::to_string(s.mass.size()) + ")");
   if (!Finite(s.x) || !Finite(s.y)) Fail("a grain position is not finite");
   for (size_t k = 0; k < n; ++k) {
     if (!(s.radius[k] > 0.0) || !(s.mass[k] > 0.0) || !std::isfinite(s.radius[k]) ||
@@ -252,8 +252,8 @@ void Validate(const Snapshot& s, FieldMask m) {
       Fail("stress was asked for but the snapshot holds no contacts (take it with contacts)");
     for (const ContactForce& c : s.contacts) {
       if (c.i < 0 || static_cast<size_t>(c.i) >= n || (c.j >= 0 && static_cast<size_t>(c.j) >= n))
-        Fail("a contact names grain " + std::to_string(c.i) + " / " + std::to_string(c.j) +
-             " of " + std::to_string(n));
+        Fail("a contact names grain " + std::to_string(c.i) + " / " + std::to_string(c.j) + " of " +
+             std::to_string(n));
       if (!std::isfinite(c.fx) || !std::isfinite(c.fy) || !std::isfinite(c.cx) ||
           !std::isfinite(c.cy))
         Fail("the contact of grain " + std::to_string(c.i) + " has a non-finite force or point");
@@ -520,8 +520,8 @@ void CoarseGrainer::ComputeAverage(std::span<const Snapshot* const> window,
   if (window.size() > 1) {
     const double inv = 1.0 / static_cast<double>(window.size());
     for (auto* v : {&sums.phi, &sums.rho, &sums.px, &sums.py, &sums.drx, &sums.dry, &sums.dpxx,
-                    &sums.dpxy, &sums.dpyx, &sums.dpyy, &sums.kxx, &sums.kxy, &sums.kyy,
-                    &sums.sxx, &sums.sxy, &sums.syx, &sums.syy})
+                    &sums.dpxy, &sums.dpyx, &sums.dpyy, &sums.kxx, &sums.kxy, &sums.kyy, &sums.sxx,
+                    &sums.sxy, &sums.syx, &sums.syy})
       for (double& a : *v) a *= inv;
   }
 
@@ -530,8 +530,8 @@ void CoarseGrainer::ComputeAverage(std::span<const Snapshot* const> window,
   std::swap(out.density, sums.rho);
   std::vector<char> empty(n);
   for (size_t k = 0; k < n; ++k)
-    empty[k] = !(out.packing_fraction[k] >= options_.min_packing_fraction) ||
-               !(out.density[k] > 0.0);
+    empty[k] =
+        !(out.packing_fraction[k] >= options_.min_packing_fraction) || !(out.density[k] > 0.0);
 
   auto field = [&](std::vector<double>* v) { v->assign(n, kNaN); };
   if (m & kFieldVelocity) {
@@ -621,8 +621,8 @@ void CoarseGrainer::ComputeAverage(std::span<const Snapshot* const> window,
   drop(kFieldInertialNumber, {&out.inertial_number});
 }
 
-double BranchKernelIntegral(const CoarseGrainOptions& options, double width, double px,
-                            double py, double ax, double ay, double bx, double by) {
+double BranchKernelIntegral(const CoarseGrainOptions& options, double width, double px, double py,
+                            double ax, double ay, double bx, double by) {
   FieldGrid g;
   g.cell = 1.0;
   g.x0 = px - 0.5;

@@ -76,13 +76,13 @@ enum class KernelShape {
 
 struct CoarseGrainOptions {
   KernelShape kernel = KernelShape::kGaussian;
-  double width = 0.0;   // m, w; 0 = one mean grain diameter of the (first) snapshot
+  double width = 0.0;  // m, w; 0 = one mean grain diameter of the (first) snapshot
   // Kernel reach in widths. The Gaussian is cut (and renormalised) at 4 w: a cut at 3 w
   // leaves ~1 % of the kernel in a sharp edge that ripples the velocity gradient of a
   // rigid rotation by ~5 % on a lattice one w apart; at 4 w the ripple is ~0.2 %.
   double cutoff = 4.0;
-  int nx = 200, ny = 100;          // grid over the container (square cells: the larger)
-  std::optional<FieldGrid> grid;   // an explicit grid instead of nx x ny over the container
+  int nx = 200, ny = 100;         // grid over the container (square cells: the larger)
+  std::optional<FieldGrid> grid;  // an explicit grid instead of nx x ny over the container
   FieldMask fields = kFieldAll;
   double min_packing_fraction = 0.25;  // cells below it are NaN (except phi and rho)
   bool kinetic_stress = true;          // add the velocity-fluctuation part to the stress
@@ -90,11 +90,11 @@ struct CoarseGrainOptions {
 
 struct CoarseFields {
   FieldGrid grid;
-  FieldMask computed = 0;        // the fields filled (asked plus what they need)
-  double kernel_width = 0.0;     // m, the w used
-  double mean_diameter = 0.0;    // m, d in the inertial number
-  double grain_density = 0.0;    // kg/m^3, rho_grain in the inertial number
-  int snapshots = 0;             // averaged over this many snapshots
+  FieldMask computed = 0;      // the fields filled (asked plus what they need)
+  double kernel_width = 0.0;   // m, the w used
+  double mean_diameter = 0.0;  // m, d in the inertial number
+  double grain_density = 0.0;  // kg/m^3, rho_grain in the inertial number
+  int snapshots = 0;           // averaged over this many snapshots
 
   std::vector<double> packing_fraction;  // 1
   std::vector<double> density;           // kg/m^3 (mass per area of the 2D bed)
@@ -106,8 +106,8 @@ struct CoarseFields {
   std::vector<double> shear_rate;                       // 1/s, sqrt(2 D':D')
   // Pa, sigma_ab: xy is the x component of the force on a face of normal y.
   std::vector<double> stress_xx, stress_xy, stress_yx, stress_yy;
-  std::vector<double> pressure;          // Pa, -tr(sigma)/2, compression positive
-  std::vector<double> inertial_number;   // 1
+  std::vector<double> pressure;         // Pa, -tr(sigma)/2, compression positive
+  std::vector<double> inertial_number;  // 1
 
   bool Has(FieldFlag f) const { return (computed & f) != 0; }
 };
@@ -148,7 +148,7 @@ class CoarseGrainer {
 // The kernel's integral along a segment, int_0^1 W(p - a - s (b - a)) ds, as the
 // grainer evaluates it (3-point Gauss-Legendre over the product kernel); exposed for
 // the tests that hold it against the closed form.
-double BranchKernelIntegral(const CoarseGrainOptions& options, double width, double px,
-                            double py, double ax, double ay, double bx, double by);
+double BranchKernelIntegral(const CoarseGrainOptions& options, double width, double px, double py,
+                            double ax, double ay, double bx, double by);
 
 }  // namespace furrow

@@ -52,8 +52,7 @@ double Residuals(WedgeModelParams p, const std::vector<Sample>& data, FitTarget 
 
 FrictionFit FitDynamicFrictionAngle(const WedgeModelParams& model, const std::vector<double>& x,
                                     const std::vector<double>& force,
-                                    const std::vector<double>& lift,
-                                    const FrictionFitOptions& o) {
+                                    const std::vector<double>& lift, const FrictionFitOptions& o) {
   WedgeModelParams p = model;
   p.friction_angle = 0.0;
   ValidateWedgeModel(p);
@@ -151,14 +150,13 @@ FrictionFit FitDynamicFrictionAngle(const WedgeModelParams& model, const std::ve
   };
   if (phi - o.phi_min < o.bound_margin)
     return at_bound("the best fit lies at the lower bound phi_d = " + Deg(o.phi_min) +
-                  " (the force is below the model's frictionless value)");
+                    " (the force is below the model's frictionless value)");
   if (hi - phi < o.bound_margin)
-    return at_bound(hi < o.phi_max ? "the best fit lies at phi_d = " + Deg(hi) +
-                                       ", where the model's wedge locks at x = " +
-                                       std::to_string(data.front().x) +
-                                       " m: start the window later"
-                                 : "the best fit lies at the upper bound phi_d = " +
-                                       Deg(o.phi_max));
+    return at_bound(hi < o.phi_max
+                        ? "the best fit lies at phi_d = " + Deg(hi) +
+                              ", where the model's wedge locks at x = " +
+                              std::to_string(data.front().x) + " m: start the window later"
+                        : "the best fit lies at the upper bound phi_d = " + Deg(o.phi_max));
 
   // Curvature of the residual sum by a central difference; var(phi) = 2 s^2 / R''
   // (R'' = 2 J^T J for a one-parameter least-squares problem).

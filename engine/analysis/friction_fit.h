@@ -11,18 +11,18 @@ namespace furrow {
 
 // What the model is held against.
 enum class FitTarget {
-  kTotalForce,    // F(x) = |(drag, lift)|, against Eq. (6)
-  kDragAndLift,   // drag(x) and lift(x) together, against Eqs. (7) and (8)
+  kTotalForce,   // F(x) = |(drag, lift)|, against Eq. (6)
+  kDragAndLift,  // drag(x) and lift(x) together, against Eqs. (7) and (8)
 };
 
 struct FrictionFitOptions {
   FitTarget target = FitTarget::kTotalForce;
-  double x_min = 0.0;        // m, travel window [x_min, x_max]
-  double x_max = 1e300;      // m
-  double phi_min = 0.0;      // rad, search interval (0, 60 deg) by default
+  double x_min = 0.0;    // m, travel window [x_min, x_max]
+  double x_max = 1e300;  // m
+  double phi_min = 0.0;  // rad, search interval (0, 60 deg) by default
   double phi_max = 1.0471975511965976;
-  double tolerance = 1e-6;   // rad, on phi_d
-  int min_points = 10;       // finite points needed in the window
+  double tolerance = 1e-6;  // rad, on phi_d
+  int min_points = 10;      // finite points needed in the window
   // A best fit within this of either end of the search interval (or of the largest
   // phi_d for which the model is finite over the window) is reported as not fitted.
   double bound_margin = 1.7453292519943295e-3;  // rad (0.1 deg)
@@ -30,12 +30,12 @@ struct FrictionFitOptions {
 
 struct FrictionFit {
   bool ok = false;
-  std::string message;       // "cannot be fitted: ..." when !ok
-  double phi_d = 0.0;        // rad
-  double sigma_phi_d = 0.0;  // rad, one standard error: sqrt(2 s^2 / R''), s^2 = R / (n - 1)
-  double rms_residual = 0.0; // N, sqrt(R / n)
-  int points = 0;            // residuals used (two per x for kDragAndLift)
-  double phi_limit = 0.0;    // rad, the largest phi_d searched (the model's finite range)
+  std::string message;        // "cannot be fitted: ..." when !ok
+  double phi_d = 0.0;         // rad
+  double sigma_phi_d = 0.0;   // rad, one standard error: sqrt(2 s^2 / R''), s^2 = R / (n - 1)
+  double rms_residual = 0.0;  // N, sqrt(R / n)
+  int points = 0;             // residuals used (two per x for kDragAndLift)
+  double phi_limit = 0.0;     // rad, the largest phi_d searched (the model's finite range)
 };
 
 // x: plate displacement (m); force: F_total for kTotalForce, or drag and lift (N) for

@@ -44,8 +44,7 @@ struct Face {
 
 }  // namespace
 
-SurfaceProfile FreeSurfaceProfile(const Snapshot& s, double column_width,
-                                  const PlatePose* plate) {
+SurfaceProfile FreeSurfaceProfile(const Snapshot& s, double column_width, const PlatePose* plate) {
   Validate(s);
   SurfaceProfile p;
   p.dx = column_width > 0.0 ? column_width : MeanDiameter(s);
@@ -120,9 +119,9 @@ PileAnalysis AnalysePile(const Snapshot& s, double band_angle, double gravity,
     const double den = m * sxx - sx * sx;
     a.fit_points = static_cast<int>(pts.size());
     if (a.fit_points < std::max(o.min_fit_points, 2) || !(den > 0.0)) {
-      a.message = "only " + std::to_string(a.fit_points) +
-                  " columns on the front slope between " + std::to_string(o.fit_low) +
-                  " and " + std::to_string(o.fit_high) + " of the pile height";
+      a.message = "only " + std::to_string(a.fit_points) + " columns on the front slope between " +
+                  std::to_string(o.fit_low) + " and " + std::to_string(o.fit_high) +
+                  " of the pile height";
     } else {
       const double slope = (m * sxy - sx * sy) / den, icpt = (sy - slope * sx) / m;
       double ss = 0.0;

@@ -15,10 +15,10 @@ namespace furrow {
 // highest grain whose centre lies in it, max(y + r), and that grain's x. NaN where the
 // column holds no grain.
 struct SurfaceProfile {
-  double x0 = 0.0;               // m, left edge of column 0
-  double dx = 0.0;               // m, column width
-  std::vector<double> height;    // m, max(y + r) in the column
-  std::vector<double> top_x;     // m, x of the grain that sets it
+  double x0 = 0.0;             // m, left edge of column 0
+  double dx = 0.0;             // m, column width
+  std::vector<double> height;  // m, max(y + r) in the column
+  std::vector<double> top_x;   // m, x of the grain that sets it
 
   double ColumnX(int k) const { return x0 + (k + 0.5) * dx; }
 };
@@ -37,21 +37,21 @@ struct PileOptions {
   // line by least squares through the columns' top grains, from the peak forward until
   // the profile first falls below fit_low of the height).
   double fit_low = 0.2, fit_high = 0.8;
-  double min_height = 0.0;    // m, lower piles have no repose angle; 0 = two diameters
+  double min_height = 0.0;  // m, lower piles have no repose angle; 0 = two diameters
   int min_fit_points = 3;
 };
 
 struct PileAnalysis {
-  SurfaceProfile profile;      // in front of the plate
-  double surface_y = 0.0;      // m, the undisturbed surface used
-  double height = 0.0;         // m, h: highest front column above the undisturbed surface
-  double peak_x = 0.0;         // m, x of that column's top grain
+  SurfaceProfile profile;  // in front of the plate
+  double surface_y = 0.0;  // m, the undisturbed surface used
+  double height = 0.0;     // m, h: highest front column above the undisturbed surface
+  double peak_x = 0.0;     // m, x of that column's top grain
   bool has_repose = false;
-  std::string message;         // why there is no repose angle, when !has_repose
-  double repose = 0.0;         // rad, alpha_r of the front slope
-  double toe_x = 0.0;          // m, where the fitted slope meets the undisturbed surface
+  std::string message;  // why there is no repose angle, when !has_repose
+  double repose = 0.0;  // rad, alpha_r of the front slope
+  double toe_x = 0.0;   // m, where the fitted slope meets the undisturbed surface
   int fit_points = 0;
-  double fit_rms = 0.0;        // m, vertical RMS residual of the slope fit
+  double fit_rms = 0.0;  // m, vertical RMS residual of the slope fit
   // Grains in front of the face above the undisturbed surface (kg per m of plate: the
   // grains are 1 m cylinders) ...
   double pile_mass = 0.0;
@@ -59,7 +59,7 @@ struct PileAnalysis {
   // band_angle): the wedge of Fig. 9. Equal to pile_mass when no band angle was given.
   double wedge_mass = 0.0;
   int wedge_grains = 0;
-  double band_angle = 0.0;     // rad, the angle used (NaN: none)
+  double band_angle = 0.0;  // rad, the angle used (NaN: none)
   // Percier et al.: natural logs of drag / (M g), lift / (M g), |F| / (M g) with
   // M = wedge_mass and the snapshot's drag and lift; NaN where not positive.
   double log_drag_ratio = 0.0, log_lift_ratio = 0.0, log_force_ratio = 0.0;

@@ -72,9 +72,9 @@ ShearBand FindShearBand(const CoarseFields& f, const PlatePose& plate, double su
   if (!(std::hypot(px, py) > 0.0))
     throw std::invalid_argument("shear band: the plate has zero length");
   if (!(surface_y > plate.y0))
-    throw std::invalid_argument("shear band: the plate's lower edge (y = " +
-                                std::to_string(plate.y0) + " m) is not below the surface (" +
-                                std::to_string(surface_y) + " m)");
+    throw std::invalid_argument(
+        "shear band: the plate's lower edge (y = " + std::to_string(plate.y0) +
+        " m) is not below the surface (" + std::to_string(surface_y) + " m)");
   const double a = std::atan2(py, px);  // plate angle A
   double hi = o.max_angle;
   if (a < 0.5 * kPi) hi = std::min(hi, a - o.face_margin);
@@ -151,8 +151,8 @@ ShearBand FindShearBand(const CoarseFields& f, const PlatePose& plate, double su
       if (m < half) {
         const int prev = k - dir;
         const double m0 = band.scan_mean[prev];
-        return band.scan_angle[prev] + (band.scan_angle[k] - band.scan_angle[prev]) *
-                                           (m0 - half) / (m0 - m);
+        return band.scan_angle[prev] +
+               (band.scan_angle[k] - band.scan_angle[prev]) * (m0 - half) / (m0 - m);
       }
     }
     return kNaN;

@@ -21,26 +21,26 @@ struct ShearBandOptions {
   double tolerance = 1.7453292519943296e-4;  // rad (0.01 deg), golden-section refinement
   // Samples nearer the lower edge than this are left out: every line passes through the
   // edge, whose shear is shared by all and blurs the contrast. 0 = two mean diameters.
-  double skip = 0.0;                         // m
+  double skip = 0.0;                // m
   double min_valid_fraction = 0.5;  // a line needs this share of finite samples
   double min_contrast = 1.5;        // peak / background below this: no band
 };
 
 struct ShearBand {
   bool found = false;
-  std::string message;             // why there is no band, when !found
-  double angle = 0.0;              // rad, theta from the horizontal
+  std::string message;                      // why there is no band, when !found
+  double angle = 0.0;                       // rad, theta from the horizontal
   double origin_x = 0.0, origin_y = 0.0;    // m, the plate's lower edge
   double surface_x = 0.0, surface_y = 0.0;  // m, where the line meets the surface level
-  double mean_shear_rate = 0.0;    // 1/s, along the band
-  double background = 0.0;         // 1/s, the lowest line mean of the scan
-  double contrast = 0.0;           // mean_shear_rate / background
-  double half_width = 0.0;         // rad, full width of the peak at half its height above
-                                   // the background (NaN when it runs past the scan).
-                                   // Broad: a line delta off the band leaves it linearly
-                                   // with distance, so its mean falls only as ~1/delta.
-  std::vector<double> scan_angle;  // rad, the coarse scan ...
-  std::vector<double> scan_mean;   // 1/s ... and its line means (NaN: too few samples)
+  double mean_shear_rate = 0.0;             // 1/s, along the band
+  double background = 0.0;                  // 1/s, the lowest line mean of the scan
+  double contrast = 0.0;                    // mean_shear_rate / background
+  double half_width = 0.0;                  // rad, full width of the peak at half its height above
+                                            // the background (NaN when it runs past the scan).
+                                            // Broad: a line delta off the band leaves it linearly
+                                            // with distance, so its mean falls only as ~1/delta.
+  std::vector<double> scan_angle;           // rad, the coarse scan ...
+  std::vector<double> scan_mean;            // 1/s ... and its line means (NaN: too few samples)
 
   double angle_degrees() const { return angle * 57.29577951308232; }
 };

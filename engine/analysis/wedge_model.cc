@@ -24,7 +24,8 @@ double Spread(const WedgeModelParams& p) {
 }  // namespace
 
 void ValidateWedgeModel(const WedgeModelParams& p) {
-  if (!(p.angle > 0.0 && p.angle < kPi)) Fail("angle A = " + Deg(p.angle) + " is outside (0, 180) deg");
+  if (!(p.angle > 0.0 && p.angle < kPi))
+    Fail("angle A = " + Deg(p.angle) + " is outside (0, 180) deg");
   if (!(p.depth > 0.0) || !std::isfinite(p.depth))
     Fail("depth Z = " + std::to_string(p.depth) + " m must be positive");
   if (!(p.repose > 0.0 && p.repose < 0.5 * kPi))
@@ -142,8 +143,8 @@ std::string FormatWedgeCurveCsv(const std::vector<WedgePoint>& curve) {
     char f[7][32];
     const double v[7] = {w.x, w.h, w.area, w.theta * 180.0 / kPi, w.force, w.drag, w.lift};
     for (int k = 0; k < 7; ++k) num(v[k], f[k], sizeof f[k]);
-    std::snprintf(line, sizeof line, "%s,%s,%s,%s,%s,%s,%s\n", f[0], f[1], f[2], f[3], f[4],
-                  f[5], f[6]);
+    std::snprintf(line, sizeof line, "%s,%s,%s,%s,%s,%s,%s\n", f[0], f[1], f[2], f[3], f[4], f[5],
+                  f[6]);
     out += line;
   }
   return out;

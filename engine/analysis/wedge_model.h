@@ -25,12 +25,12 @@ enum class WedgeForm {
 };
 
 struct WedgeModelParams {
-  double angle = 0.7853981633974483;      // rad, A, plate from the horizontal, (0, pi)
-  double depth = 0.08;                    // m, Z, free surface to the plate's lower edge
-  double repose = 0.4363323129985824;     // rad, alpha_r, the pile's front slope, (0, pi/2)
+  double angle = 0.7853981633974483;            // rad, A, plate from the horizontal, (0, pi)
+  double depth = 0.08;                          // m, Z, free surface to the plate's lower edge
+  double repose = 0.4363323129985824;           // rad, alpha_r, the pile's front slope, (0, pi/2)
   double friction_angle = 0.20943951023931956;  // rad, phi_d (mu_d = tan phi_d), [0, pi/2)
-  double bulk_density = 0.84 * 2550.0;    // kg/m^3, rho* (packing fraction x grain density)
-  double gravity = 9.81;                  // m/s^2, g
+  double bulk_density = 0.84 * 2550.0;          // kg/m^3, rho* (packing fraction x grain density)
+  double gravity = 9.81;                        // m/s^2, g
   WedgeForm form = WedgeForm::kDerived;
 };
 
@@ -60,8 +60,7 @@ WedgePoint EvaluateWedge(const WedgeModelParams& p, double x);  // Eqs. (3)-(8)
 
 // The model on `points` evenly spaced x from 0 to `travel` (both ends included).
 // Throws std::invalid_argument for bad parameters, travel <= 0 or points < 2.
-std::vector<WedgePoint> WedgeModelCurve(const WedgeModelParams& p, double travel,
-                                        int points = 101);
+std::vector<WedgePoint> WedgeModelCurve(const WedgeModelParams& p, double travel, int points = 101);
 
 // The curve as CSV: a header row, then one row per point, SI units, angles in degrees:
 // x_m,h_m,S_m2,theta_deg,F_N,drag_N,lift_N (NaN written as "nan").

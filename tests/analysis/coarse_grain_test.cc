@@ -18,9 +18,9 @@ using ::furrow::testing::ImposeVelocity;
 using ::furrow::testing::kPi;
 using ::testing::HasSubstr;
 
-constexpr double kR = 0.005;         // m, grain radius (the paper's mean)
-constexpr double kRhoG = 2550.0;     // kg/m^3
-constexpr double kG = 9.81;          // m/s^2
+constexpr double kR = 0.005;      // m, grain radius (the paper's mean)
+constexpr double kRhoG = 2550.0;  // kg/m^3
+constexpr double kG = 9.81;       // m/s^2
 const double kHexPhi = kPi / (2.0 * std::sqrt(3.0));
 
 // A 200 x 100 grid of 3 mm cells over the 0.6 x 0.3 m container.
@@ -54,20 +54,23 @@ constexpr double kInX0 = 0.1, kInX1 = 0.5, kInY0 = 0.05, kInY1 = 0.15;
 
 TEST(CoarseGrainTest, LatticeAtRestHasItsPackingFractionAndNoShear) {
   const Snapshot s = Lattice();
-  CoarseGrainOptions o;
-  o.grid = ContainerGrid();
-  o.fields = kFieldPackingFraction | kFieldShearRate;
-  const CoarseFields f = CoarseGrainer(o).Compute(s);
-  EXPECT_NEAR(f.kernel_width, 2.0 * kR, 1e-12);
-  // A lattice sampled by a kernel one spacing wide is uniform to the kernel's aliasing:
-  // e^{-8} ~ 3e-4 of the Gaussian lies beyond the 4 w cut, so the ripple is ~1e-4,
-  // far inside the 1 % the issue asks for.
-  const int n = ForCellsIn(f.grid, kInX0, kInX1, kInY0, kInY1, [&](size_t k) {
-    EXPECT_NEAR(f.packing_fraction[k], kHexPhi, 0.01 * kHexPhi) << k;
-    // All velocities are exactly 0, so every kernel sum of momentum is exactly 0.
-    EXPECT_EQ(f.shear_rate[k], 0.0) << k;
-  });
-  EXPECT_GT(n, 3000);
+  for (KernelShape shape : {KernelShape::kGaussian, KernelShape::kLucy}) {
+    CoarseGrainOptions o;
+    o.kernel = shape;
+    o.grid = ContainerGrid();
+    o.fields = kFieldPackingFraction | kFieldShearRate;
+    const CoarseFields f = CoarseGrainer(o).Compute(s);
+    EXPECT_NEAR(f.kernel_width, 2.0 * kR, 1e-12);
+    // A lattice sampled by a kernel one spacing wide is uniform to the kernel's aliasing:
+    // e^{-8} ~ 3e-4 of the Gaussian lies beyond the 4 w cut, so the ripple is ~1e-4,
+    // far inside the 1 % the issue asks for.
+    const int n = ForCellsIn(f.grid, kInX0, kInX1, kInY0, kInY1, [&](size_t k) {
+      EXPECT_NEAR(f.packing_fraction[k], kHexPhi, 0.01 * kHexPhi) << k;
+      // All velocities are exactly 0, so every kernel sum of momentum is exactly 0.
+      EXPECT_EQ(f.shear_rate[k], 0.0) << k;
+    });
+    EXPECT_GT(n, 3000);
+  }
 }
 
 TEST(CoarseGrainTest, RigidRotationHasNoStrainRateAndVorticityTwiceOmega) {
@@ -103,18 +106,22 @@ TEST(CoarseGrainTest, SimpleShearGivesItsShearRate) {
     *vx = rate * (y - 0.1);
     *vy = 0.0;
   });
-  CoarseGrainOptions o;
-  o.grid = ContainerGrid();
-  o.fields = kFieldShearRate | kFieldVelocity;
-  const CoarseFields f = CoarseGrainer(o).Compute(s);
-  // Same aliasing argument as the rotation (a shear is a rotation plus a pure strain):
-  // ~0.2 %, well inside the issue's 2 %.
-  ForCellsIn(f.grid, kInX0, kInX1, kInY0, kInY1, [&](size_t k) {
-    EXPECT_NEAR(f.shear_rate[k], rate, 0.02 * rate) << k;
-    EXPECT_NEAR(f.vx[k], rate * (f.grid.CellY(static_cast<int>(k / f.grid.nx)) - 0.1),
-                0.002 * rate * 0.05)
-        << k;
-  });
+  for (KernelShape shape : {KernelShape::kGaussian, KernelShape::kLucy}) {
+    CoarseGrainOptions o;
+    o.kernel = shape;
+    o.grid = ContainerGrid();
+    o.fields = kFieldShearRate | kFieldVelocity;
+    const CoarseFields f = CoarseGrainer(o).Compute(s);
+    // Same aliasing argument as the rotation (a shear is a rotation plus a pure strain):
+    // ~0.2 % for the Gaussian; Lucy's quartic (support 4 w, smooth to its edge) does as
+    // well. Both well inside the issue's 2 %.
+    ForCellsIn(f.grid, kInX0, kInX1, kInY0, kInY1, [&](size_t k) {
+      EXPECT_NEAR(f.shear_rate[k], rate, 0.02 * rate) << k;
+      EXPECT_NEAR(f.vx[k], rate * (f.grid.CellY(static_cast<int>(k / f.grid.nx)) - 0.1),
+                  0.002 * rate * 0.05)
+          << k;
+    });
+  }
 }
 
 TEST(CoarseGrainTest, EquilibriumBedHelperIsInStaticEquilibrium) {
@@ -388,8 +395,10 @@ TEST(CoarseGrainTest, BranchQuadratureMatchesTheClosedForm) {
   // up to 3 w away. The 3-point rule errs by < 3e-5 of the kernel's peak there (the
   // 2-point rule by 1.3e-3); the truncation at 4 w changes the kernel by
   // erf(4/sqrt 2)^-2 - 1 = 1.3e-4. 1e-3 relative, 1e-4 of the peak absolute bound both.
-  const double cases[][6] = {{0.0, 0.0, 0.0, 0.0, 0.012, 0.0},   {0.006, 0.004, 0.0, 0.0, 0.012, 0.0},
-                             {0.02, -0.01, 0.0, 0.0, 0.006, 0.01}, {-0.01, 0.025, 0.0, 0.0, -0.008, 0.004},
+  const double cases[][6] = {{0.0, 0.0, 0.0, 0.0, 0.012, 0.0},
+                             {0.006, 0.004, 0.0, 0.0, 0.012, 0.0},
+                             {0.02, -0.01, 0.0, 0.0, 0.006, 0.01},
+                             {-0.01, 0.025, 0.0, 0.0, -0.008, 0.004},
                              {0.03, 0.0, 0.0, 0.0, 0.006, 0.0}};
   for (const auto& c : cases) {
     const double exact = ExactBranchIntegral(w, c[0], c[1], c[2], c[3], c[4], c[5]);
@@ -399,10 +408,20 @@ TEST(CoarseGrainTest, BranchQuadratureMatchesTheClosedForm) {
 }
 
 TEST(CoarseGrainTest, BadInputIsRefusedWithTheReason) {
-  EXPECT_THAT([] { CoarseGrainOptions o; o.cutoff = 0.5; CoarseGrainer g(o); },
-              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("cut-off")));
-  EXPECT_THAT([] { CoarseGrainOptions o; o.min_packing_fraction = 1.5; CoarseGrainer g(o); },
-              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("minimum packing")));
+  EXPECT_THAT(
+      [] {
+        CoarseGrainOptions o;
+        o.cutoff = 0.5;
+        CoarseGrainer g(o);
+      },
+      ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("cut-off")));
+  EXPECT_THAT(
+      [] {
+        CoarseGrainOptions o;
+        o.min_packing_fraction = 1.5;
+        CoarseGrainer g(o);
+      },
+      ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("minimum packing")));
   CoarseGrainer grainer;
   Snapshot empty;
   empty.container_width = 0.6;

@@ -52,8 +52,9 @@ Curve Synthetic(WedgeModelParams p, double phi_deg, double noise, uint64_t seed)
 // from averages of 50 runs, which divide the noise by ~7). F changes by a few % per
 // degree of phi_d, so 200 such points pin phi_d to a few hundredths of a degree: we
 // check the reported standard error is below 0.05 deg (the least sensitive case, A = 60
-// deg in the printed form, gives ~0.043 deg), so the 0.2 deg is > 4 of them. Cases whose noiseless curve is not finite over the whole window (the model's
-// wedge locks at x = 2 cm: theta + phi_d too close to A) are left out: no data to fit.
+// deg in the printed form, gives ~0.043 deg), so the 0.2 deg is > 4 of them. Cases whose
+// noiseless curve is not finite over the whole window (the model's wedge locks at x = 2 cm: theta +
+// phi_d too close to A) are left out: no data to fit.
 TEST(FrictionFitTest, RecoversPhiFromANoisyCurve) {
   int fitted = 0;
   for (WedgeForm form : {WedgeForm::kDerived, WedgeForm::kPrinted}) {
@@ -69,7 +70,8 @@ TEST(FrictionFitTest, RecoversPhiFromANoisyCurve) {
         ASSERT_TRUE(f.ok) << f.message << " A " << a << " phi " << phi;
         EXPECT_NEAR(f.phi_d / kDeg, phi, 0.2) << "A " << a << " form " << int(form);
         EXPECT_GT(f.sigma_phi_d, 0.0);
-        EXPECT_LT(f.sigma_phi_d / kDeg, 0.05) << "A " << a << " form " << int(form) << " phi " << phi;
+        EXPECT_LT(f.sigma_phi_d / kDeg, 0.05)
+            << "A " << a << " form " << int(form) << " phi " << phi;
         // The residual is the noise: RMS within 15 % of 5 N for 200 points (the RMS of 200
         // normal draws scatters by 1/sqrt(400) = 5 %).
         EXPECT_NEAR(f.rms_residual, 5.0, 0.75);

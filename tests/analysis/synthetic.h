@@ -18,8 +18,8 @@ inline constexpr double kPi = 3.14159265358979323846;
 // sqrt(3) r apart, `cols` disks 2r apart per row, odd rows shifted by r. Row 0's centres
 // are at y = r, column 0's at x = 0 (even rows) or r (odd rows), so the lattice is
 // periodic in x with period 2 r cols. Packing fraction pi / (2 sqrt 3) = 0.9069.
-inline Snapshot HexLattice(int cols, int rows, double r, double density,
-                           double width = 0.6, double height = 0.3) {
+inline Snapshot HexLattice(int cols, int rows, double r, double density, double width = 0.6,
+                           double height = 0.3) {
   Snapshot s;
   s.container_width = width;
   s.container_height = height;

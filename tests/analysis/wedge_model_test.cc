@@ -89,8 +89,8 @@ TEST(WedgeModelTest, VerticalPlateReducesToEquationOne) {
   for (double x : {0.02, 0.05, 0.1}) {
     const double t = BandAngle(p, x), mu = std::tan(p.friction_angle);
     const double m = WedgeArea(p, x) * p.bulk_density;
-    const double eq1 = m * p.gravity * (std::sin(t) + mu * std::cos(t)) /
-                       (std::cos(t) - mu * std::sin(t));
+    const double eq1 =
+        m * p.gravity * (std::sin(t) + mu * std::cos(t)) / (std::cos(t) - mu * std::sin(t));
     p.form = WedgeForm::kDerived;
     EXPECT_NEAR(TotalForce(p, x), eq1, 1e-12 * eq1);
     p.form = WedgeForm::kPrinted;

@@ -72,11 +72,12 @@ void BM_CoarseFieldsOneSnapshot(benchmark::State& state) {
 }
 BENCHMARK(BM_CoarseFieldsOneSnapshot)->Unit(benchmark::kMillisecond);
 
-// The same with a fresh output (and so fresh buffers) each time.
+// The same with a fresh output each time (one grainer, so its scratch is reused).
 void BM_CoarseFieldsFreshOutput(benchmark::State& state) {
   const Snapshot s = PaperSizedSnapshot();
+  const CoarseGrainer grainer;
   for (auto _ : state) {
-    CoarseFields f = CoarseGrainer().Compute(s);
+    CoarseFields f = grainer.Compute(s);
     benchmark::DoNotOptimize(f.inertial_number.data());
   }
 }
@@ -87,8 +88,9 @@ void BM_CoarseDensityOnly(benchmark::State& state) {
   CoarseGrainOptions o;
   o.fields = kFieldDensity;
   const CoarseGrainer grainer(o);
+  CoarseFields f;
   for (auto _ : state) {
-    CoarseFields f = grainer.Compute(s);
+    grainer.Compute(s, &f);
     benchmark::DoNotOptimize(f.density.data());
   }
 }
@@ -104,8 +106,9 @@ void BM_CoarseShearRateOnly(benchmark::State& state) {
   CoarseGrainOptions o;
   o.fields = kFieldShearRate;
   const CoarseGrainer grainer(o);
+  CoarseFields f;
   for (auto _ : state) {
-    CoarseFields f = grainer.Compute(s);
+    grainer.Compute(s, &f);
     benchmark::DoNotOptimize(f.shear_rate.data());
   }
 }

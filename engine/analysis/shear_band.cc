@@ -34,24 +34,36 @@ double Sample(const CoarseFields& f, const std::vector<double>& v, double x, dou
 
 struct LineScan {
   const CoarseFields& f;
-  double x0, y0, height, skip, min_valid;
+  double x0, y0, height, skip, plate_angle, clearance, min_valid;
 
   // Mean shear rate along the line at angle t from (x0, y0) up to height y0 + height,
-  // sampled every half cell; NaN when too few samples are finite.
+  // from where it is `clearance` away from the plate's face (the face's own shear layer
+  // is not the band) or `skip` from the edge, whichever is further. The midpoint rule
+  // with a fixed number of samples keeps the mean a continuous function of t. NaN when
+  // less than min_valid of the line remains or too few samples are finite.
   double Mean(double t) const {
-    const double len = height / std::sin(t), ds = 0.5 * f.grid.cell;
+    const double len = height / std::sin(t);
+    double start = skip;
+    const double off_face = std::sin(plate_angle - t);
+    if (off_face > 0.0) {
+      start = std::max(start, clearance / off_face);
+    } else {
+      return kNaN;
+    }
+    if (!(len - start >= min_valid * len)) return kNaN;
     const double c = std::cos(t), s = std::sin(t);
+    const int samples = 200;
     double sum = 0.0;
-    int n = 0, total = 0;
-    for (double d = skip; d <= len; d += ds) {
-      ++total;
+    int n = 0;
+    for (int k = 0; k < samples; ++k) {
+      const double d = start + (len - start) * (k + 0.5) / samples;
       const double v = Sample(f, f.shear_rate, x0 + d * c, y0 + d * s);
       if (std::isfinite(v)) {
         sum += v;
         ++n;
       }
     }
-    if (total == 0 || n < min_valid * total) return kNaN;
+    if (n < min_valid * samples) return kNaN;
     return sum / n;
   }
 };
@@ -85,7 +97,15 @@ ShearBand FindShearBand(const CoarseFields& f, const PlatePose& plate, double su
     return NoBand(band, "no angle to scan between " + Deg(o.min_angle) + " and " + Deg(hi));
 
   const double skip = o.skip > 0.0 ? o.skip : 2.0 * f.mean_diameter;
-  const LineScan scan{f, plate.x0, plate.y0, surface_y - plate.y0, skip, o.min_valid_fraction};
+  const double top = o.top_margin > 0.0     ? o.top_margin
+                     : f.kernel_width > 0.0 ? f.kernel_width
+                                            : f.mean_diameter;
+  if (!(surface_y - top - plate.y0 > skip))
+    return NoBand(band, "the plate's lower edge is too close to the surface for a band");
+  const double width = f.kernel_width > 0.0 ? f.kernel_width : f.mean_diameter;
+  const double clearance = o.face_clearance > 0.0 ? o.face_clearance : 2.0 * width;
+  const LineScan scan{f,    plate.x0, plate.y0,  surface_y - top - plate.y0,
+                      skip, a,        clearance, o.min_valid_fraction};
 
   // Coarse scan.
   int best = -1;

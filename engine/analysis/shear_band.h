@@ -21,8 +21,16 @@ struct ShearBandOptions {
   double tolerance = 1.7453292519943296e-4;  // rad (0.01 deg), golden-section refinement
   // Samples nearer the lower edge than this are left out: every line passes through the
   // edge, whose shear is shared by all and blurs the contrast. 0 = two mean diameters.
-  double skip = 0.0;                // m
-  double min_valid_fraction = 0.5;  // a line needs this share of finite samples
+  double skip = 0.0;  // m
+  // Lines stop this far below the surface, where the kernel still sees material on all
+  // sides (above, the fields fade and are masked); 0 = one kernel width.
+  double top_margin = 0.0;  // m
+  // Only the part of each line at least this far from the plate's face counts: the
+  // grains sliding along the face shear too, in a layer the kernel smears over ~ 2 w.
+  // 0 = two kernel widths. A band closer to the face than that cannot be told from it.
+  double face_clearance = 0.0;      // m
+  double min_valid_fraction = 0.5;  // a line needs this share of its length, and of its
+                                    // samples finite
   double min_contrast = 1.5;        // peak / background below this: no band
 };
 

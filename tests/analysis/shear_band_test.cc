@@ -7,6 +7,8 @@
 #include <limits>
 #include <random>
 
+#include "tests/analysis/synthetic.h"
+
 namespace furrow {
 namespace {
 
@@ -72,10 +74,10 @@ TEST(ShearBandTest, FindsASyntheticBandWithinOneDegree) {
       const CoarseFields f = BandField(theta, a, 8.0, 42);
       const ShearBand b = FindShearBand(f, Plate(a), kSurface);
       ASSERT_TRUE(b.found) << b.message << " A " << a << " theta " << theta;
-      // The line mean is a smooth function of angle peaking at the band: the noise
-      // (20 % per cell, averaged over ~50 cells of a line) moves the peak by far less
-      // than the 1 degree.
-      EXPECT_NEAR(b.angle_degrees(), theta, 1.0) << "A " << a;
+      // The line mean is a smooth function of angle peaking at the band; the noise (20 %
+      // per cell, averaged over a line) and the face layer and hot spot pull it by up to
+      // 0.55 deg (measured: A = 90, theta = 24), inside the 1 degree.
+      EXPECT_NEAR(b.angle_degrees(), theta, 1.0) << "A " << a << " theta " << theta;
       EXPECT_NEAR(b.surface_x, 0.2 + 0.08 / std::tan(b.angle), 1e-12);
       EXPECT_EQ(b.surface_y, kSurface);
       EXPECT_GE(b.contrast, ShearBandOptions().min_contrast);
@@ -85,6 +87,55 @@ TEST(ShearBandTest, FindsASyntheticBandWithinOneDegree) {
       if (!std::isnan(b.half_width)) {
         EXPECT_GT(b.half_width, 1.0 * kDeg);
       }
+    }
+  }
+}
+
+// End to end on grains: a hexagonal bed (surface at ~0.21 m) with the wedge of the model
+// moving as a rigid block up a band at theta (velocity 0.1 m/s along it), the bed below
+// the band at rest, grains behind the plate moving with it (0.1 m/s along x) and none
+// where the plate is. Coarse-grained with the defaults, the shear rate peaks on the
+// band (smeared over ~ 2 kernel widths) and along the face; the band is found within the
+// issue's 1 degree (measured errors up to 0.25 deg).
+TEST(ShearBandTest, FindsTheBandOfASlidingWedgeOfGrains) {
+  for (double a : {45.0, 60.0}) {
+    for (double theta : {15.0, 20.0, 25.0}) {
+      Snapshot s = testing::HexLattice(60, 24, 0.005, 2550.0);
+      const double surface = s.free_surface;
+      PlatePose p;
+      p.x0 = 0.2;
+      p.y0 = surface - 0.08;
+      p.x1 = p.x0 + 0.15 * std::cos(a * kDeg);
+      p.y1 = p.y0 + 0.15 * std::sin(a * kDeg);
+      const double ux = std::cos(a * kDeg), uy = std::sin(a * kDeg);
+      const double t = theta * kDeg, v = 0.1;
+      Snapshot kept = s;
+      kept.x.clear(), kept.y.clear(), kept.radius.clear(), kept.mass.clear();
+      kept.vx.clear(), kept.vy.clear();
+      for (size_t k = 0; k < s.x.size(); ++k) {
+        const double x = s.x[k] - p.x0, y = s.y[k] - p.y0;
+        const double along = x * ux + y * uy, across = x * uy - y * ux;              // + in front
+        if (along > -0.005 && along < 0.155 && std::fabs(across) < 0.007) continue;  // plate
+        double vx = 0.0, vy = 0.0;
+        if (across > 0.0 && x * std::sin(t) - y * std::cos(t) < 0.0) {
+          vx = v * std::cos(t);  // the wedge slides up the band
+          vy = v * std::sin(t);
+        } else if (across < 0.0 && y > -0.005) {
+          vx = v;  // carried along behind the plate
+        }
+        kept.x.push_back(s.x[k]);
+        kept.y.push_back(s.y[k]);
+        kept.radius.push_back(s.radius[k]);
+        kept.mass.push_back(s.mass[k]);
+        kept.vx.push_back(vx);
+        kept.vy.push_back(vy);
+      }
+      CoarseGrainOptions o;
+      o.fields = kFieldShearRate;
+      const CoarseFields f = CoarseGrainer(o).Compute(kept);
+      const ShearBand b = FindShearBand(f, p, surface);
+      ASSERT_TRUE(b.found) << b.message << " A " << a << " theta " << theta;
+      EXPECT_NEAR(b.angle_degrees(), theta, 1.0) << "A " << a;
     }
   }
 }

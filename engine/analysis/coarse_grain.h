@@ -20,7 +20,8 @@
 //   -sum m v' (x) v' W with v' = v_i - v(r). Pressure P = -tr(sigma) / 2, compression
 //   positive. Inertial number I = gamma_dot d / sqrt(P / rho_grain), d the mean grain
 //   diameter; NaN where P <= 0.
-// - Stress is per unit length (2D, grains are 1 m cylinders): Pa = N/m per m.
+// - 2D sums over grains that are 1 m cylinders: sum m W is kg/m^2 and sum f l W is N/m,
+//   which for the 1 m deep bed are the density in kg/m^3 and the stress in Pa.
 // - Near the container walls and the free surface part of each kernel falls outside
 //   the material, so densities and stresses drop there over ~ one cut-off radius: read
 //   the fields away from the edges.
@@ -97,7 +98,7 @@ struct CoarseFields {
   int snapshots = 0;           // averaged over this many snapshots
 
   std::vector<double> packing_fraction;  // 1
-  std::vector<double> density;           // kg/m^3 (mass per area of the 2D bed)
+  std::vector<double> density;           // kg/m^3 (of the 1 m deep bed)
   std::vector<double> vx, vy;            // m/s
   // L_ab = d v_a / d x_b, 1/s
   std::vector<double> grad_xx, grad_xy, grad_yx, grad_yy;

@@ -93,7 +93,7 @@ PileAnalysis AnalysePile(const Snapshot& s, double band_angle, double gravity,
 
   // Front slope: from the peak forward while the profile stays above fit_low h; keep
   // the columns between fit_low h and fit_high h and fit y = c0 + c1 x.
-  const double min_h = o.min_height > 0.0 ? o.min_height : 2.0 * d;
+  const double min_h = o.min_height > 0.0 ? o.min_height : d;
   if (!(a.height >= min_h)) {
     char buf[160];
     std::snprintf(buf, sizeof buf, "the pile is %.4f m high, below the %.4f m needed for a slope",

@@ -37,7 +37,8 @@ struct PileOptions {
   // line by least squares through the columns' top grains, from the peak forward until
   // the profile first falls below fit_low of the height).
   double fit_low = 0.2, fit_high = 0.8;
-  double min_height = 0.0;  // m, lower piles have no repose angle; 0 = two diameters
+  double min_height = 0.0;  // m, lower piles have no repose angle; 0 = one diameter (read
+                            // fit_points and fit_rms: a low pile gives a rough angle)
   int min_fit_points = 3;
 };
 

@@ -845,6 +845,11 @@ struct Renderer::Impl {
 
   void DrawFooter(const Frame& f) {
     const int bp = L->body_px;
+    // Items that would run past the picture's right margin are left out, whole.
+    const double limit = width - L->margin;
+    auto fits = [&](double pen, double graphic, const std::string& label) {
+      return pen + graphic + std::round(bp * 0.45) + font->Measure(label, bp) <= limit;
+    };
     const double base = L->footer_baseline;
     const double mid = base - font->Ascent(bp) * 0.45;  // optical middle of the text line
     const double space = std::round(bp * 1.4), pad = std::round(bp * 0.45);
@@ -858,6 +863,7 @@ struct Renderer::Impl {
       else if (2 * len <= target) len *= 2;
       const double px = std::round(len * L->px_per_m);
       const double th = std::max(2.0, std::round(bp * 0.22));
+      if (!fits(pen, px, LengthLabel(len))) return;
       Rect(pen, std::round(mid - th * 0.5), px, th, kInk);
       Rect(pen, std::round(mid - th * 1.5), lw, th * 3, kInk);
       Rect(pen + px - lw, std::round(mid - th * 1.5), lw, th * 3, kInk);
@@ -866,8 +872,6 @@ struct Renderer::Impl {
     }
     if (f.arrows.legend_length > 0.0 && Finite(f.arrows.legend_length)) {
       const double px = f.arrows.legend_length * f.arrows.scale * L->px_per_m;
-      if (px >= 1.0) AddArrow(pen, mid, px, 0.0, f.arrows.color);
-      pen += px + pad;
       char buf[160];
       std::snprintf(buf, sizeof buf, "%s%s%g %s", f.arrows.legend_label.c_str(),
                     f.arrows.legend_label.empty() ? "" : " ",
@@ -878,17 +882,22 @@ struct Renderer::Impl {
         std::snprintf(buf, sizeof buf, " (drawn \u00d7%g)", f.arrows.scale);
         label += buf;
       }
+      if (!fits(pen, px, label)) return;
+      if (px >= 1.0) AddArrow(pen, mid, px, 0.0, f.arrows.color);
+      pen += px + pad;
       pen += Text(label, pen, base, bp, kInk) + space;
     }
     const double sample = std::round(bp * 2.2);
     for (const Polyline& p : f.polylines) {
       if (p.label.empty()) continue;
+      if (!fits(pen, sample, p.label)) return;
       const double w = std::max(1.0, p.width_px * L->scale_factor);
       Path({{pen, mid}, {pen + sample, mid}}, w, p.color, p.dashed);
       pen += sample + pad;
       pen += Text(p.label, pen, base, bp, kInk) + space;
     }
     if (f.grid && f.grid->contour_level && !f.grid->contour_label.empty()) {
+      if (!fits(pen, sample, f.grid->contour_label)) return;
       const double w = std::max(1.2, 2.0 * L->scale_factor);
       Line(pen, mid, pen + sample, mid, w, f.grid->contour_color, 0);
       pen += sample + pad;
@@ -923,29 +932,39 @@ struct Renderer::Impl {
       ylo = 0.0;
       yhi = 1.0;
     }
-    // Provisional axes box to choose tick counts, then the real one from the label widths.
-    const int xt = std::max(2, static_cast<int>(P.w / (sp * 5.0)));
-    const int yt = std::max(2, static_cast<int>(P.h / (sp * 2.6)));
-    NiceRange(&xlo, &xhi, xt);
-    NiceRange(&ylo, &yhi, yt);
-    const std::vector<Tick> xticks = LinearTicks(xlo, xhi, xt);
-    const std::vector<Tick> yticks = LinearTicks(ylo, yhi, yt);
-    double ylab_w = 0.0;
-    for (const Tick& t : yticks) ylab_w = std::max(ylab_w, double(font->Measure(t.label, sp)));
     const std::string xtitle = AxisTitle(c.x_label, c.x_unit);
     const std::string ytitle = AxisTitle(c.y_label, c.y_unit);
-    const double last_half =
-        xticks.empty() ? 0.0 : 0.5 * font->Measure(xticks.back().label, sp);
-
-    PixelRect A;
-    A.x = std::round(P.x + pad + (ytitle.empty() ? 0.0 : asc + desc + pad * 0.6) + ylab_w +
-                     tick + pad * 0.5);
-    A.y = std::round(P.y + pad + asc * 0.5);
-    const double right = std::round(P.Right() - pad - std::max(0.0, last_half - pad));
-    const double bottom = std::round(P.Bottom() - pad - (xtitle.empty() ? 0.0 : asc + desc + pad * 0.4) -
-                                     (asc + desc) - tick - pad * 0.3);
-    A.w = right - A.x;
-    A.h = bottom - A.y;
+    // The axes box depends on the tick labels' widths and the tick counts on the box: start
+    // from the panel, settle in two rounds. Ticks at least ~5 (x) and ~2.4 (y) text sizes apart.
+    const double x_lo0 = xlo, x_hi0 = xhi, y_lo0 = ylo, y_hi0 = yhi;
+    PixelRect A = {P.x, P.y, P.w, P.h};
+    std::vector<Tick> xticks, yticks;
+    for (int round = 0; round < 2; ++round) {
+      const int xt = std::max(2, static_cast<int>(A.w / (sp * 5.0)));
+      const int yt = std::max(2, static_cast<int>(A.h / (sp * 2.4)));
+      xlo = x_lo0;
+      xhi = x_hi0;
+      ylo = y_lo0;
+      yhi = y_hi0;
+      NiceRange(&xlo, &xhi, xt);
+      NiceRange(&ylo, &yhi, yt);
+      xticks = LinearTicks(xlo, xhi, xt);
+      yticks = LinearTicks(ylo, yhi, yt);
+      double ylab_w = 0.0;
+      for (const Tick& t : yticks) ylab_w = std::max(ylab_w, double(font->Measure(t.label, sp)));
+      const double last_half =
+          xticks.empty() ? 0.0 : 0.5 * font->Measure(xticks.back().label, sp);
+      A.x = std::round(P.x + pad + (ytitle.empty() ? 0.0 : asc + desc + pad * 0.6) + ylab_w +
+                       tick + pad * 0.5);
+      // Below the legend row (and half a label, so the top tick label fits).
+      A.y = std::round(P.y + pad + (c.series.empty() ? 0.0 : asc + desc + pad * 0.5) + asc * 0.5);
+      const double right = std::round(P.Right() - pad - std::max(0.0, last_half - pad));
+      const double bottom =
+          std::round(P.Bottom() - pad - (xtitle.empty() ? 0.0 : asc + desc + pad * 0.4) -
+                     (asc + desc) - tick - pad * 0.3);
+      A.w = right - A.x;
+      A.h = bottom - A.y;
+    }
     if (A.w < 20 || A.h < 20) return;  // too small to say anything
 
     // Panel, grid lines, box, ticks, labels.
@@ -1008,18 +1027,19 @@ struct Renderer::Impl {
     FlushTri();
     NoScissor();
 
-    // Legend in the axes' top-left corner.
+    // Legend: one row above the axes, right-aligned, so that it never hides a curve.
     if (!c.series.empty()) {
-      double lx = A.x + pad, ly = A.y + pad;
-      const double sample = std::round(sp * 1.6), row = std::round((asc + desc) * 1.25);
-      double wmax = 0.0;
-      for (const ChartSeries& s : c.series) wmax = std::max(wmax, double(font->Measure(s.label, sp)));
-      Rect(lx - pad * 0.4, ly - pad * 0.3, sample + pad + wmax + pad * 0.8,
-           row * c.series.size() + pad * 0.3, {1.0f, 1.0f, 1.0f, 0.85f});
+      const double sample = std::round(sp * 1.6), space = std::round(sp * 1.0);
+      double total = 0.0;
+      for (const ChartSeries& s : c.series) {
+        total += sample + pad * 0.5 + font->Measure(s.label, sp) + space;
+      }
+      double lx = std::max(A.x, A.Right() - (total - space));
+      const double base = std::round(P.y + pad + asc);
       for (size_t i = 0; i < c.series.size(); ++i) {
-        const double base = ly + i * row + asc;
         Line(lx, base - asc * 0.4, lx + sample, base - asc * 0.4, sw, colors[i], 0);
-        Text(c.series[i].label, lx + sample + pad * 0.5, base, sp, kInk);
+        lx += sample + pad * 0.5;
+        lx += Text(c.series[i].label, lx, base, sp, kInk) + space;
       }
       FlushTri();
       FlushText();

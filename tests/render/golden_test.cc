@@ -1,0 +1,98 @@
+// Golden-image regression: each scene rendered headless and compared with media/golden/.
+// Exact match first; else it fails when more than 0.1 % of pixels differ by more than 2/255,
+// any by more than 32/255, or the RMS is above 1.0 (ImageTolerance). On failure the actual
+// picture and a difference image go to <cwd>/golden_out/. A missing golden image fails.
+// FURROW_UPDATE_GOLDEN=1 (make update-golden) writes the goldens instead of comparing.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "render/frame_json.h"
+#include "render/image_compare.h"
+#include "render/png_io.h"
+#include "render/renderer.h"
+#include "tests/render/test_scenes.h"
+
+namespace furrow {
+namespace {
+
+void CheckGolden(const std::string& name, const Image& actual) {
+  const std::filesystem::path golden =
+      std::filesystem::path(FURROW_GOLDEN_DIR) / (name + ".png");
+  if (std::getenv("FURROW_UPDATE_GOLDEN")) {
+    std::filesystem::create_directories(golden.parent_path());
+    PngOptions small;
+    small.compression_level = 9;
+    ASSERT_EQ(WritePng(actual, golden.string(), small), "");
+    std::printf("wrote %s\n", golden.string().c_str());
+    return;
+  }
+  Image expected;
+  const std::string read_error = ReadPng(golden.string(), &expected);
+  const std::filesystem::path out_dir = std::filesystem::current_path() / "golden_out";
+  const std::filesystem::path actual_path = out_dir / (name + ".actual.png");
+  if (!read_error.empty()) {
+    std::filesystem::create_directories(out_dir);
+    WritePng(actual, actual_path.string());
+    FAIL() << "golden image missing: " << read_error << "\n  actual picture: " << actual_path
+           << "\n  (make update-golden writes the goldens; review them before committing)";
+  }
+  const ImageDiff diff = CompareImages(actual, expected);
+  if (Matches(diff)) return;
+  std::filesystem::create_directories(out_dir);
+  const std::filesystem::path diff_path = out_dir / (name + ".diff.png");
+  WritePng(actual, actual_path.string());
+  if (diff.same_size) WritePng(DifferenceImage(actual, expected), diff_path.string());
+  FAIL() << name << " differs from " << golden << ": " << Describe(diff)
+         << "\n  actual: " << actual_path << "\n  difference: " << diff_path;
+}
+
+Image RenderScene(const Frame& frame, int width, int height) {
+  std::string error;
+  auto renderer = Renderer::Create(width, height, DefaultFontPath(), &error);
+  EXPECT_TRUE(renderer) << error;
+  Image image;
+  if (renderer) {
+    EXPECT_EQ(renderer->Render(frame, &image), "");
+  }
+  return image;
+}
+
+class GoldenScene : public testing::TestWithParam<const char*> {};
+
+TEST_P(GoldenScene, MatchesGolden) {
+  const std::string name = GetParam();
+  int w = 640, h = 360;
+  if (name == "chart_16x9") {
+    w = 800;
+    h = 450;
+  } else if (name == "layout_4x3") {
+    w = 640;
+    h = 480;
+  }
+  const Image image = RenderScene(test::GoldenScene(name), w, h);
+  ASSERT_EQ(image.width, w);
+  CheckGolden(name, image);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, GoldenScene,
+                         testing::Values("flat_grains", "viridis_speed", "arrows_magma",
+                                         "grid_log_magma", "diverging_grid", "chart_16x9",
+                                         "layout_4x3"),
+                         [](const testing::TestParamInfo<const char*>& info) {
+                           return std::string(info.param);
+                         });
+
+// One frame of a short fixed simulation, stored as JSON (tests/data/sim_frame.json; see
+// tests/render/make_sim_frame.py for where it comes from and how to replace it).
+TEST(GoldenSimFrame, MatchesGolden) {
+  Frame frame;
+  ASSERT_EQ(ReadFrameJson(std::string(FURROW_TEST_DATA) + "/sim_frame.json", &frame), "");
+  ASSERT_GT(frame.circles.size(), 100u);
+  CheckGolden("sim_frame", RenderScene(frame, 800, 450));
+}
+
+}  // namespace
+}  // namespace furrow

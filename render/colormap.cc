@@ -9,7 +9,7 @@ namespace {
 
 // The sequential maps are matplotlib's 256-entry tables (viridis and magma: van der Walt & Smith,
 // CC0; cividis: Nunez, Anderton & Renslow 2018), taken every 8th entry plus the last (33 knots)
-// and interpolated linearly. Tests compare against original entries between the knots.
+// and interpolated linearly: within ~1/255 of the original entries between the knots (tests).
 constexpr int kKnots = 33;
 using Table = std::array<std::array<float, 3>, kKnots>;
 
@@ -160,10 +160,21 @@ const std::array<std::array<float, 3>, 256>& CoolWarmTable() {
   return table;
 }
 
-template <size_t N>
-Rgba Interpolate(const std::array<std::array<float, 3>, N>& table, double t) {
-  const double x = t * (N - 1);
-  const int i = std::min(static_cast<int>(x), static_cast<int>(N) - 2);
+// Knot k of a sequential table is entry min(8k, 255) of the 256-entry original; t in [0, 1]
+// addresses the original's entries as t * 255, as matplotlib's ListedColormap does.
+Rgba InterpolateKnots(const Table& table, double t) {
+  const double index = t * 255.0;
+  const int k = std::min(static_cast<int>(index / 8.0), kKnots - 2);
+  const double lo = 8.0 * k, hi = std::min(8.0 * k + 8.0, 255.0);
+  const float f = static_cast<float>((index - lo) / (hi - lo));
+  const auto& a = table[k];
+  const auto& b = table[k + 1];
+  return {a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1]), a[2] + f * (b[2] - a[2]), 1.0f};
+}
+
+Rgba InterpolateUniform(const std::array<std::array<float, 3>, 256>& table, double t) {
+  const double x = t * 255.0;
+  const int i = std::min(static_cast<int>(x), 254);
   const float f = static_cast<float>(x - i);
   const auto& a = table[i];
   const auto& b = table[i + 1];
@@ -176,12 +187,12 @@ Rgba MapColor(Colormap map, double t) {
   if (!(t >= 0.0)) t = 0.0;  // also catches NaN
   if (t > 1.0) t = 1.0;
   switch (map) {
-    case Colormap::kViridis: return Interpolate(kViridis, t);
-    case Colormap::kMagma: return Interpolate(kMagma, t);
-    case Colormap::kCividis: return Interpolate(kCividis, t);
-    case Colormap::kDiverging: return Interpolate(CoolWarmTable(), t);
+    case Colormap::kViridis: return InterpolateKnots(kViridis, t);
+    case Colormap::kMagma: return InterpolateKnots(kMagma, t);
+    case Colormap::kCividis: return InterpolateKnots(kCividis, t);
+    case Colormap::kDiverging: return InterpolateUniform(CoolWarmTable(), t);
   }
-  return Interpolate(kViridis, t);
+  return InterpolateKnots(kViridis, t);
 }
 
 bool ParseColormap(const std::string& name, Colormap* map) {

@@ -10,6 +10,7 @@
 #include <string>
 #include <unistd.h>
 
+#include "render/frame_sink.h"
 #include "render/png_io.h"
 #include "render/renderer.h"
 
@@ -114,6 +115,34 @@ void BM_WritePng1080p(benchmark::State& state) {
   std::remove(path.c_str());
 }
 BENCHMARK(BM_WritePng1080p)->Arg(1)->Arg(6)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// A run that renders every frame and hands it to the FrameSink (PNG on a background thread):
+// the time per frame the simulation loop would wait.
+void BM_RenderIntoFrameSink1080p(benchmark::State& state) {
+  std::string error;
+  auto r = Renderer::Create(1920, 1080, DefaultFontPath(), &error);
+  if (!r) {
+    state.SkipWithError(error.c_str());
+    return;
+  }
+  const Frame frame = BenchFrame();
+  FrameSink sink;
+  FrameSinkOptions options;
+  options.frames_dir = "render_bench_frames_" + std::to_string(getpid());
+  if (std::string e = sink.Open(options, 1920, 1080); !e.empty()) {
+    state.SkipWithError(e.c_str());
+    return;
+  }
+  for (auto _ : state) {
+    Image image;
+    r->Render(frame, &image);
+    sink.Submit(std::move(image));
+  }
+  sink.Close();
+  for (int k = 1; k <= sink.frames_submitted(); ++k) std::remove(FramePath(options.frames_dir, k).c_str());
+  std::remove(options.frames_dir.c_str());
+}
+BENCHMARK(BM_RenderIntoFrameSink1080p)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace furrow

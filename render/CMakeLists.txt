@@ -5,7 +5,9 @@ set_target_properties(furrow_render PROPERTIES LINKER_LANGUAGE CXX)
 target_include_directories(furrow_render PUBLIC ${PROJECT_SOURCE_DIR})
 # Only libOSMesa: linking libGL too sends every GL call to glvnd (PLATFORM.md P1).
 # nlohmann_json: the Frame <-> JSON reader/writer (frame_json.h).
+# Threads: FrameSink writes frames on a background thread.
+find_package(Threads REQUIRED)
 target_link_libraries(furrow_render PUBLIC PkgConfig::OSMESA PNG::PNG Freetype::Freetype
-    PRIVATE nlohmann_json::nlohmann_json)
+    Threads::Threads PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(furrow_render PRIVATE GL_GLEXT_PROTOTYPES=1
     FURROW_FONT_PATH="/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf")

@@ -326,6 +326,24 @@ std::string ValidateFrame(const Frame& f) {
   if (!Finite(f.arrows.scale) || f.arrows.scale < 0.0) {
     return "frame.arrows.scale must be finite and >= 0";
   }
+  if (!Finite(f.arrows.legend_length) || !Finite(f.arrows.legend_unit_factor)) {
+    return "frame.arrows.legend_length and legend_unit_factor must be finite";
+  }
+  if (!Finite(f.circle_alpha)) return "frame.circle_alpha must be finite (0..1)";
+  if (f.grid && !Finite(f.grid->opacity)) return "frame.grid.opacity must be finite (0..1)";
+  if (f.chart && (!Finite(f.chart->inset_width) || !Finite(f.chart->inset_height))) {
+    return "frame.chart.inset_width and inset_height must be finite (fractions of the plot)";
+  }
+  for (const Polyline& p : f.polylines) {
+    if (!Finite(p.width_px) || p.width_px < 0.0) {
+      return "frame.polylines: width_px must be finite and >= 0 (line '" + p.label + "')";
+    }
+  }
+  for (const TextItem& t : f.texts) {
+    if (!Finite(t.size) || t.size <= 0.0) {
+      return "frame.texts: size must be finite and > 0 (text '" + t.text + "')";
+    }
+  }
   return "";
 }
 

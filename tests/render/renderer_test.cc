@@ -328,6 +328,26 @@ TEST(RendererBadInput, ChartSeriesOfUnequalLengthIsAnError) {
   EXPECT_THAT(r->Render(f, &img), HasSubstr("'drag' has 3 x values and 2 y values"));
 }
 
+TEST(RendererBadInput, NonFiniteSettingsAreErrors) {
+  auto r = MakeRenderer();
+  Image img;
+  Frame f = BareFrame();
+  f.circle_alpha = NAN;
+  EXPECT_THAT(r->Render(f, &img), HasSubstr("circle_alpha"));
+  f = BareFrame();
+  f.texts.push_back({"t = 1 s"});
+  f.texts.back().size = 0.0;
+  EXPECT_THAT(r->Render(f, &img), HasSubstr("size must be finite and > 0 (text 't = 1 s')"));
+  f = BareFrame();
+  f.chart = Chart();
+  f.chart->inset_width = INFINITY;
+  EXPECT_THAT(r->Render(f, &img), HasSubstr("inset_width"));
+  f = BareFrame();
+  f.arrows.scale = -1.0;
+  EXPECT_THAT(r->Render(f, &img), HasSubstr("frame.arrows.scale"));
+  EXPECT_EQ(img.width, 0);
+}
+
 TEST(RendererBadInput, SizesOutOfRangeAreRefused) {
   std::string error;
   EXPECT_EQ(Renderer::Create(0, 360, DefaultFontPath(), &error), nullptr);

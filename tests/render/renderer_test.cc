@@ -348,6 +348,34 @@ TEST(RendererBadInput, NonFiniteSettingsAreErrors) {
   EXPECT_EQ(img.width, 0);
 }
 
+TEST(RendererBadInput, DegenerateDataStillRenders) {
+  auto r = MakeRenderer();
+  Image img;
+  // A chart at the start of a run: an empty series, one point, a NaN gap, a flat line.
+  Frame f = BareFrame();
+  f.chart = Chart();
+  f.chart->series = {{"empty", {}, {}},
+                     {"one", {0.0}, {5.0}},
+                     {"gap", {0.0, 1.0, 2.0}, {1.0, NAN, 3.0}},
+                     {"flat", {0.0, 0.0}, {2.0, 2.0}}};
+  EXPECT_EQ(r->Render(f, &img), "");
+  // A grid with nothing finite in it (log scale too), and one whose values are all equal.
+  f = BareFrame();
+  ScalarGrid g;
+  g.nx = 4;
+  g.ny = 2;
+  g.cell_w = g.cell_h = 0.05;
+  g.values.assign(8, NAN);
+  g.scale.log = true;
+  g.contour_level = 1e-3;
+  f.grid = g;
+  EXPECT_EQ(r->Render(f, &img), "");
+  f.grid->values.assign(8, 0.5);
+  f.grid->scale.log = false;
+  EXPECT_EQ(r->Render(f, &img), "");
+  EXPECT_LT(r->last_layout().bars[0].scale.min, r->last_layout().bars[0].scale.max);
+}
+
 TEST(RendererBadInput, SizesOutOfRangeAreRefused) {
   std::string error;
   EXPECT_EQ(Renderer::Create(0, 360, DefaultFontPath(), &error), nullptr);

@@ -70,6 +70,7 @@ std::unique_ptr<Font> Font::Open(const std::string& path, std::string* error) {
     return nullptr;
   }
   font->face_ = face;
+  font->has_kerning_ = FT_HAS_KERNING(face);
   font->atlas_.assign(static_cast<size_t>(kAtlasSize) * kAtlasSize, 0);
   return font;
 }
@@ -124,10 +125,25 @@ const Font::Glyph* Font::Get(uint32_t code_point, int pixel_size) {
   return &glyphs_.emplace(key, g).first->second;
 }
 
+int Font::Kerning(uint32_t left, uint32_t right, int pixel_size) {
+  if (!has_kerning_ || left == 0) return 0;
+  SetSize(std::clamp(pixel_size, 4, 256));
+  FT_Face face = static_cast<FT_Face>(face_);
+  FT_Vector k = {0, 0};
+  if (FT_Get_Kerning(face, FT_Get_Char_Index(face, left), FT_Get_Char_Index(face, right),
+                     FT_KERNING_DEFAULT, &k) != 0) {
+    return 0;
+  }
+  return static_cast<int>((k.x + 32) >> 6);
+}
+
 int Font::Measure(const std::string& text, int pixel_size) {
   int w = 0;
+  uint32_t prev = 0;
   for (uint32_t cp : DecodeUtf8(text)) {
+    w += Kerning(prev, cp, pixel_size);
     if (const Glyph* g = Get(cp, pixel_size)) w += g->advance;
+    prev = cp;
   }
   return w;
 }

@@ -32,7 +32,10 @@ class Font {
   // nullptr only if the atlas is full.
   const Glyph* Get(uint32_t code_point, int pixel_size);
 
-  // Advance width of a UTF-8 string, px.
+  // Kerning between two code points (px, usually <= 0: "AV", "Te" sit closer).
+  int Kerning(uint32_t left, uint32_t right, int pixel_size);
+
+  // Advance width of a UTF-8 string with kerning, px.
   int Measure(const std::string& text, int pixel_size);
   // Distance from the baseline up to the top of capitals / down to the bottom of descenders.
   int Ascent(int pixel_size);
@@ -51,6 +54,7 @@ class Font {
   void* face_ = nullptr;     // FT_Face
   int current_size_ = 0;
   std::map<uint64_t, Glyph> glyphs_;  // key: pixel_size << 32 | code point
+  bool has_kerning_ = false;
   std::vector<uint8_t> atlas_;
   int shelf_x_ = 0, shelf_y_ = 0, shelf_h_ = 0;  // shelf packing cursor
   uint64_t generation_ = 0;

@@ -133,7 +133,7 @@ Layout ComputeLayout(const Frame& frame, int width, int height, Font& font) {
   double right_w = 0.0;
   for (ColorBarLayout& b : L.bars) {
     std::vector<Tick> t = b.scale.log ? LogTicks(b.scale.min, b.scale.max, 6)
-                                      : LinearTicks(b.scale.min, b.scale.max, 5);
+                                      : LinearTicksAtMost(b.scale.min, b.scale.max, 7);
     double lw = 0.0;
     for (const Tick& k : t) lw = std::max(lw, static_cast<double>(font.Measure(k.label, L.small_px)));
     lw += font.Measure("0", L.small_px);
@@ -178,7 +178,7 @@ Layout ComputeLayout(const Frame& frame, int width, int height, Font& font) {
     b.bar = {bx + gap, L.plot.y, bar_w, L.plot.h};
     const int target = std::max(2, static_cast<int>(L.plot.h / (L.small_px * 2.5)));
     b.ticks = b.scale.log ? LogTicks(b.scale.min, b.scale.max, target)
-                          : LinearTicks(b.scale.min, b.scale.max, std::min(target, 6));
+                          : LinearTicksAtMost(b.scale.min, b.scale.max, std::min(target, 7));
     b.label_x = b.bar.Right() + b.tick_length + 0.3 * L.small_px;
     b.title_x = bx + block_w[i] - L.body_px * 0.55;
     bx += block_w[i];

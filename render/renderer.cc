@@ -522,7 +522,10 @@ struct Renderer::Impl {
     y = std::round(y);
     const double inv = 1.0 / Font::kAtlasSize;
     int pen = 0;
+    uint32_t prev = 0;
     for (uint32_t cp : DecodeUtf8(s)) {
+      pen += font->Kerning(prev, cp, px);
+      prev = cp;
       const Font::Glyph* g = font->Get(cp, px);
       if (!g) continue;
       if (g->width > 0) {
@@ -952,22 +955,22 @@ struct Renderer::Impl {
     }
     const std::string xtitle = AxisTitle(c.x_label, c.x_unit);
     const std::string ytitle = AxisTitle(c.y_label, c.y_unit);
+    // x spans the data exactly; y the data and 0, with 5 % room above and below (a flat or
+    // single-point series gets a unit of room).
+    if (!(xhi > xlo)) {
+      xlo -= 0.5;
+      xhi += 0.5;
+    }
+    const double ypad = yhi > ylo ? 0.05 * (yhi - ylo) : 1.0;
+    ylo -= ypad;
+    yhi += ypad;
     // The axes box depends on the tick labels' widths and the tick counts on the box: start
-    // from the panel, settle in two rounds. Ticks at least ~5 (x) and ~2.4 (y) text sizes apart.
-    const double x_lo0 = xlo, x_hi0 = xhi, y_lo0 = ylo, y_hi0 = yhi;
+    // from the panel, settle in two rounds. Ticks at least ~4 (x) and ~2.2 (y) text sizes apart.
     PixelRect A = {P.x, P.y, P.w, P.h};
     std::vector<Tick> xticks, yticks;
     for (int round = 0; round < 2; ++round) {
-      const int xt = std::max(2, static_cast<int>(A.w / (sp * 5.0)));
-      const int yt = std::max(2, static_cast<int>(A.h / (sp * 2.4)));
-      xlo = x_lo0;
-      xhi = x_hi0;
-      ylo = y_lo0;
-      yhi = y_hi0;
-      NiceRange(&xlo, &xhi, xt);
-      NiceRange(&ylo, &yhi, yt);
-      xticks = LinearTicks(xlo, xhi, xt);
-      yticks = LinearTicks(ylo, yhi, yt);
+      xticks = LinearTicksAtMost(xlo, xhi, static_cast<int>(A.w / (sp * 4.0)) + 1);
+      yticks = LinearTicksAtMost(ylo, yhi, static_cast<int>(A.h / (sp * 2.2)) + 1);
       double ylab_w = 0.0;
       for (const Tick& t : yticks) ylab_w = std::max(ylab_w, double(font->Measure(t.label, sp)));
       const double last_half =

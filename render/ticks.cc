@@ -5,6 +5,9 @@
 #include <cstdio>
 
 namespace furrow {
+namespace {
+std::vector<Tick> TicksWithStep(double lo, double hi, double step);
+}  // namespace
 
 double NiceStep(double range, int target_count) {
   if (!(range > 0.0) || !std::isfinite(range)) return 1.0;
@@ -49,9 +52,14 @@ std::string FormatTick(double v, double step) {
 }
 
 std::vector<Tick> LinearTicks(double lo, double hi, int target_count) {
+  if (!std::isfinite(lo) || !std::isfinite(hi) || !(hi > lo)) return {};
+  return TicksWithStep(lo, hi, NiceStep(hi - lo, target_count));
+}
+
+namespace {
+
+std::vector<Tick> TicksWithStep(double lo, double hi, double step) {
   std::vector<Tick> ticks;
-  if (!std::isfinite(lo) || !std::isfinite(hi) || !(hi > lo)) return ticks;
-  const double step = NiceStep(hi - lo, target_count);
   const double first = std::ceil(lo / step - 1e-9);
   const double last = std::floor(hi / step + 1e-9);
   for (double k = first; k <= last && ticks.size() < 100; k += 1.0) {
@@ -59,6 +67,25 @@ std::vector<Tick> LinearTicks(double lo, double hi, int target_count) {
     ticks.push_back({v, (v - lo) / (hi - lo), FormatTick(v, step)});
   }
   return ticks;
+}
+
+}  // namespace
+
+std::vector<Tick> LinearTicksAtMost(double lo, double hi, int max_count) {
+  if (!std::isfinite(lo) || !std::isfinite(hi) || !(hi > lo)) return {};
+  max_count = std::max(2, max_count);
+  double step = std::pow(10.0, std::floor(std::log10((hi - lo) / max_count)) - 1.0);
+  static const double kMantissa[3] = {1.0, 2.0, 5.0};
+  for (int guard = 0; guard < 60; ++guard) {
+    const double decade = step;
+    for (double m : kMantissa) {
+      const double s = m * decade;
+      const double n = std::floor(hi / s + 1e-9) - std::ceil(lo / s - 1e-9) + 1.0;
+      if (n <= max_count) return TicksWithStep(lo, hi, s);
+    }
+    step = decade * 10.0;
+  }
+  return {};
 }
 
 std::string PowerOfTenLabel(int exponent) {

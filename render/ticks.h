@@ -21,6 +21,10 @@ void NiceRange(double* lo, double* hi, int target_count);
 // Ticks inside [lo, hi] on a linear axis, labelled with as many decimals as the step needs.
 std::vector<Tick> LinearTicks(double lo, double hi, int target_count);
 
+// Ticks inside [lo, hi] with the smallest 1-2-5 step that gives at most max_count of them
+// (at least 2 where the range allows): for axes with little room.
+std::vector<Tick> LinearTicksAtMost(double lo, double hi, int max_count);
+
 // Ticks on a log axis over [lo, hi] (both > 0): the decades 10^k inside, thinned to at most
 // max_count; when fewer than two decades fit, linear nice ticks placed at their log positions.
 std::vector<Tick> LogTicks(double lo, double hi, int max_count);

@@ -36,7 +36,11 @@ TEST(Font, MeasuresAndRasterises) {
   // Proportional font: "W" is wider than "i"; widths add up; doubling the size about doubles it.
   const int wide = font->Measure("W", 20), narrow = font->Measure("i", 20);
   EXPECT_GT(wide, narrow);
-  EXPECT_EQ(font->Measure("Wi", 20), wide + narrow);
+  EXPECT_EQ(font->Measure("Wi", 20), wide + narrow + font->Kerning('W', 'i', 20));
+  // DejaVu Sans kerns "AV" and "Te" (FreeType: -3 and -7 px at 40 px).
+  EXPECT_LT(font->Kerning('A', 'V', 40), 0);
+  EXPECT_LT(font->Kerning('T', 'e', 40), 0);
+  EXPECT_EQ(font->Measure("AV", 40), font->Measure("A", 40) + font->Measure("V", 40) + font->Kerning('A', 'V', 40));
   EXPECT_NEAR(font->Measure("drag = 123.4 N/m", 40), 2 * font->Measure("drag = 123.4 N/m", 20), 6);
   // DejaVu Sans has the Greek and micro sign glyphs (not an empty box of zero advance).
   const Font::Glyph* mu = font->Get(0x3BC, 20);

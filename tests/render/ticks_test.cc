@@ -56,6 +56,18 @@ TEST(LinearTicks, ValuesPositionsLabels) {
   EXPECT_TRUE(LinearTicks(NAN, 1.0, 5).empty());
 }
 
+TEST(LinearTicksAtMost, SmallestStepWithinTheCount) {
+  // -10.5 .. 132.6 with room for 3 ticks: step 50 gives 0, 50, 100.
+  EXPECT_THAT(Labels(LinearTicksAtMost(-10.5, 132.6, 3)), testing::ElementsAre("0", "50", "100"));
+  // Room for 6: step 20 gives 7 ticks (0 .. 120), one too many, and there is no 1-2-5 step
+  // between 20 and 50.
+  EXPECT_EQ(LinearTicksAtMost(-10.5, 132.6, 6).size(), 3u);
+  EXPECT_EQ(LinearTicksAtMost(-10.5, 132.6, 7).size(), 7u);
+  EXPECT_THAT(Labels(LinearTicksAtMost(0.0, 100.0, 6)), testing::ElementsAre("0", "20", "40", "60", "80", "100"));
+  for (int n = 2; n <= 12; ++n) EXPECT_LE(LinearTicksAtMost(0.0, 0.1, n).size(), size_t(n)) << n;
+  EXPECT_TRUE(LinearTicksAtMost(1.0, 1.0, 5).empty());
+}
+
 TEST(FormatTick, DecimalsFromTheStep) {
   EXPECT_EQ(FormatTick(0.25, 0.25), "0.25");
   EXPECT_EQ(FormatTick(120.0, 20.0), "120");

@@ -920,6 +920,8 @@ struct Renderer::Impl {
     if (f.grid && f.grid->contour_level && !f.grid->contour_label.empty()) {
       if (!fits(pen, sample, f.grid->contour_label)) return;
       const double w = std::max(1.2, 2.0 * L->scale_factor);
+      // A dark edge under the sample: the usual white contour would vanish on the page.
+      Line(pen, mid, pen + sample, mid, w + 2.0, {0.0f, 0.0f, 0.0f, 0.6f}, 0);
       Line(pen, mid, pen + sample, mid, w, f.grid->contour_color, 0);
       pen += sample + pad;
       pen += Text(f.grid->contour_label, pen, base, bp, kInk) + space;

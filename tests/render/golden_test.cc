@@ -40,7 +40,10 @@ void CheckGolden(const std::string& name, const Image& actual) {
            << "\n  (make update-golden writes the goldens; review them before committing)";
   }
   const ImageDiff diff = CompareImages(actual, expected);
-  if (Matches(diff)) return;
+  if (Matches(diff)) {
+    if (!diff.identical) std::printf("note: %s is within tolerance, not identical: %s\n", name.c_str(), Describe(diff).c_str());
+    return;
+  }
   std::filesystem::create_directories(out_dir);
   const std::filesystem::path diff_path = out_dir / (name + ".diff.png");
   WritePng(actual, actual_path.string());

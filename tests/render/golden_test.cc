@@ -3,6 +3,7 @@
 // any by more than 32/255, or the RMS is above 1.0 (ImageTolerance). On failure the actual
 // picture and a difference image go to <cwd>/golden_out/. A missing golden image fails.
 // FURROW_UPDATE_GOLDEN=1 (make update-golden) writes the goldens instead of comparing.
+#include <gtest/gtest-spi.h>
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -18,7 +19,9 @@
 namespace furrow {
 namespace {
 
-void CheckGolden(const std::string& name, const Image& actual) {
+// out_name: the stem of the files written on failure (default: the golden's name).
+void CheckGolden(const std::string& name, const Image& actual, std::string out_name = "") {
+  if (out_name.empty()) out_name = name;
   const std::filesystem::path golden =
       std::filesystem::path(FURROW_GOLDEN_DIR) / (name + ".png");
   if (std::getenv("FURROW_UPDATE_GOLDEN")) {
@@ -32,7 +35,7 @@ void CheckGolden(const std::string& name, const Image& actual) {
   Image expected;
   const std::string read_error = ReadPng(golden.string(), &expected);
   const std::filesystem::path out_dir = std::filesystem::current_path() / "golden_out";
-  const std::filesystem::path actual_path = out_dir / (name + ".actual.png");
+  const std::filesystem::path actual_path = out_dir / (out_name + ".actual.png");
   if (!read_error.empty()) {
     std::filesystem::create_directories(out_dir);
     WritePng(actual, actual_path.string());
@@ -45,7 +48,7 @@ void CheckGolden(const std::string& name, const Image& actual) {
     return;
   }
   std::filesystem::create_directories(out_dir);
-  const std::filesystem::path diff_path = out_dir / (name + ".diff.png");
+  const std::filesystem::path diff_path = out_dir / (out_name + ".diff.png");
   WritePng(actual, actual_path.string());
   if (diff.same_size) WritePng(DifferenceImage(actual, expected), diff_path.string());
   FAIL() << name << " differs from " << golden << ": " << Describe(diff)
@@ -95,6 +98,28 @@ TEST(GoldenSimFrame, MatchesGolden) {
   ASSERT_EQ(ReadFrameJson(std::string(FURROW_TEST_DATA) + "/sim_frame.json", &frame), "");
   ASSERT_GT(frame.circles.size(), 100u);
   CheckGolden("sim_frame", RenderScene(frame, 800, 450));
+}
+
+// The comparison itself: a missing golden and a changed picture fail, with the files written.
+Image g_probe;  // EXPECT_FATAL_FAILURE's statement may not use locals
+
+TEST(GoldenCheck, MissingGoldenFails) {
+  if (std::getenv("FURROW_UPDATE_GOLDEN")) GTEST_SKIP() << "would write the golden";
+  g_probe = RenderScene(test::GoldenScene("flat_grains"), 640, 360);
+  EXPECT_FATAL_FAILURE(CheckGolden("no_such_scene", g_probe), "golden image missing");
+  EXPECT_TRUE(std::filesystem::exists("golden_out/no_such_scene.actual.png"));
+}
+
+TEST(GoldenCheck, ChangedPictureFailsWithADifferenceImage) {
+  if (std::getenv("FURROW_UPDATE_GOLDEN")) GTEST_SKIP() << "would write the golden";
+  g_probe = RenderScene(test::GoldenScene("flat_grains"), 640, 360);
+  // A 20 x 20 px black square: 0.17 % of the pixels, far beyond 32/255.
+  for (int y = 200; y < 220; ++y) {
+    for (int x = 300; x < 320; ++x) g_probe.Pixel(x, y)[0] = g_probe.Pixel(x, y)[1] = g_probe.Pixel(x, y)[2] = 0;
+  }
+  std::filesystem::remove("golden_out/changed_probe.diff.png");
+  EXPECT_FATAL_FAILURE(CheckGolden("flat_grains", g_probe, "changed_probe"), "differs from");
+  EXPECT_TRUE(std::filesystem::exists("golden_out/changed_probe.diff.png"));
 }
 
 }  // namespace

@@ -96,6 +96,35 @@ void BM_Render1080p(benchmark::State& state) {
 }
 BENCHMARK(BM_Render1080p)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// One layer of the frame above at a time: 0 grains, 1 arrows, 2 grid, 3 chart, 4 nothing
+// (the fixed cost: clear, margins, read-back). Where the time goes.
+void BM_Render1080pLayer(benchmark::State& state) {
+  std::string error;
+  auto r = Renderer::Create(1920, 1080, DefaultFontPath(), &error);
+  if (!r) {
+    state.SkipWithError(error.c_str());
+    return;
+  }
+  const Frame full = BenchFrame();
+  Frame frame;
+  frame.world = full.world;
+  if (state.range(0) == 0) {
+    frame.circles = full.circles;
+    frame.circle_scale = full.circle_scale;
+    frame.circle_alpha = full.circle_alpha;
+  } else if (state.range(0) == 1) {
+    frame.arrows = full.arrows;
+  } else if (state.range(0) == 2) {
+    frame.grid = full.grid;
+  } else if (state.range(0) == 3) {
+    frame.chart = full.chart;
+  }
+  Image image;
+  r->Render(frame, &image);
+  for (auto _ : state) r->Render(frame, &image);
+}
+BENCHMARK(BM_Render1080pLayer)->DenseRange(0, 4)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 void BM_WritePng1080p(benchmark::State& state) {
   std::string error;
   auto r = Renderer::Create(1920, 1080, DefaultFontPath(), &error);

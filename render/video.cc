@@ -89,6 +89,17 @@ std::string Wait(pid_t pid, const std::string& log_path, const std::string& what
   return what + ": ffmpeg failed (" + LogTail(log_path) + "; log: " + log_path + ")";
 }
 
+// The video's folder must exist: ffmpeg would fail with a less helpful message.
+std::string CheckFolder(const std::string& path) {
+  const size_t slash = path.rfind('/');
+  const std::string dir = slash == std::string::npos ? "." : path.substr(0, slash);
+  struct stat st;
+  if (!dir.empty() && (stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))) {
+    return "video " + path + ": the folder " + dir + " does not exist";
+  }
+  return "";
+}
+
 std::vector<std::string> EncoderArgs(const VideoOptions& o, const std::string& path) {
   // pad: x264 with yuv420p needs even sizes; a 1-pixel black edge is added to odd ones.
   return {"-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libx264", "-preset", o.preset,
@@ -129,6 +140,7 @@ std::string VideoEncoder::Open(const std::string& path, int width, int height,
   if (width <= 0 || height <= 0) return "video " + path + ": frame size must be > 0";
   if (options.fps <= 0) return "video " + path + ": fps must be > 0";
   if (!IsFfmpegAvailable(options.ffmpeg)) return FfmpegMissingMessage(options.ffmpeg);
+  if (std::string e = CheckFolder(path); !e.empty()) return e;
   std::vector<std::string> args = {options.ffmpeg, "-y", "-hide_banner", "-loglevel", "error",
                                    "-f", "rawvideo", "-pix_fmt", "rgba", "-s",
                                    std::to_string(width) + "x" + std::to_string(height),
@@ -199,6 +211,7 @@ std::string VideoEncoder::Close() {
 std::string EncodePngSequence(const std::string& dir, const std::string& path,
                               const VideoOptions& options) {
   if (!IsFfmpegAvailable(options.ffmpeg)) return FfmpegMissingMessage(options.ffmpeg);
+  if (std::string e = CheckFolder(path); !e.empty()) return e;
   if (access(FramePath(dir, 1).c_str(), R_OK) != 0) {
     return "video " + path + ": no frames (" + FramePath(dir, 1) + " is missing)";
   }

@@ -87,6 +87,14 @@ TEST(Video, FfmpegThatDiesIsAnErrorNotACrash) {
   EXPECT_FALSE(enc.is_open());
 }
 
+TEST(Video, MissingFolderIsNamed) {
+  if (!IsFfmpegAvailable()) GTEST_SKIP() << FfmpegMissingMessage();
+  VideoEncoder enc;
+  EXPECT_THAT(enc.Open("/nonexistent/dir/v.mp4", 320, 180),
+              HasSubstr("the folder /nonexistent/dir does not exist"));
+  EXPECT_FALSE(enc.is_open());
+}
+
 TEST(Video, PipesFramesIntoAnMp4) {
   if (!IsFfmpegAvailable()) GTEST_SKIP() << FfmpegMissingMessage();
   const std::string path = (TempDir() / "piped.mp4").string();

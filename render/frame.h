@@ -65,6 +65,9 @@ struct ScalarGrid {
   std::vector<double> values;  // nx * ny, row-major from the bottom row: values[j * nx + i]
   ColorScale scale;            // min >= max: the range of the finite values (positive ones if log)
   double opacity = 1.0;
+  // false: flat cells (honest about the grid's resolution); true: colours interpolated
+  // bilinearly between cell centres (smoother figures; masked cells fade out at the edges).
+  bool smooth = false;
   std::optional<double> contour_level;  // draws the iso-line at this value (e.g. I = 1e-3)
   Rgba contour_color = {1.0f, 1.0f, 1.0f, 1.0f};
   std::string contour_label;  // legend entry for the contour, e.g. "I = 10⁻³"

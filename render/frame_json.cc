@@ -8,7 +8,7 @@
 //   "arrows": {"scale", "legend_length", "legend_unit", "legend_unit_factor", "legend_label",
 //              "color", "items": [[x, y, dx, dy], ...]},
 //   "grid": {"x0", "y0", "cell_w", "cell_h", "nx", "ny", "values": [...], "scale": {...},
-//            "opacity", "contour_level", "contour_color", "contour_label"},
+//            "opacity", "smooth", "contour_level", "contour_color", "contour_label"},
 //   "grid_over_circles", "polylines": [{"points": [[x, y], ...], "color", "width_px",
 //   "dashed", "label"}], "chart": {"series": [{"label", "x", "y", "color"}], "x_label",
 //   "x_unit", "y_label", "y_unit", "placement": "auto"|"top-right"|"top-left"|"below",
@@ -165,6 +165,7 @@ void Parse(const json& j, Frame* f) {
     g.values = Numbers(it->value("values", json::array()), gw + ".values");
     g.scale = Scale(*it, "scale", gw);
     g.opacity = Get<double>(*it, "opacity", 1.0, gw);
+    g.smooth = Get<bool>(*it, "smooth", false, gw);
     if (it->contains("contour_level") && !(*it)["contour_level"].is_null()) {
       g.contour_level = Get<double>(*it, "contour_level", 0.0, gw);
     }
@@ -297,6 +298,7 @@ std::string FrameToJson(const Frame& f) {
     const ScalarGrid& g = *f.grid;
     json gj = {{"x0", N(g.x0)}, {"y0", N(g.y0)}, {"cell_w", N(g.cell_w)}, {"cell_h", N(g.cell_h)},
                {"nx", g.nx}, {"ny", g.ny}, {"scale", S(g.scale)}, {"opacity", N(g.opacity)},
+               {"smooth", g.smooth},
                {"contour_color", C(g.contour_color)}, {"contour_label", g.contour_label}};
     gj["values"] = json::array();
     for (double v : g.values) gj["values"].push_back(N(v));

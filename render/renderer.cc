@@ -133,7 +133,8 @@ void main() {
 }
 )";
 
-// Textured quads: mode 0 = glyph coverage (R8) times the vertex colour, mode 1 = RGBA image.
+// Textured quads: mode 0 = glyph coverage (R8) times the vertex colour, mode 1 = RGBA image,
+// mode 2 = premultiplied RGBA image.
 constexpr const char* kTexVertex = R"(
 layout(location = 0) in vec2 a_pos;
 layout(location = 1) in vec2 a_uv;
@@ -156,8 +157,10 @@ void main() {
   vec4 t = texture(u_tex, v_uv);
   if (u_mode == 0) {
     o_color = vec4(v_color.rgb, v_color.a * t.r);
-  } else {
+  } else if (u_mode == 1) {
     o_color = vec4(t.rgb, t.a * v_color.a);
+  } else {  // premultiplied texels (filtered without dark fringes), blended as such
+    o_color = t * v_color.a;
   }
   if (o_color.a <= 0.0) discard;
 }
@@ -660,7 +663,20 @@ struct Renderer::Impl {
     TexVertex(x0, y0, 0, 0, c);
     TexVertex(x1, y1, 1, 1, c);
     TexVertex(x0, y1, 0, 1, c);
-    // Opaque cells need no blending (masked ones are discarded): about twice as fast.
+    if (g.smooth) {
+      // Bilinear between cell centres. Masked texels are (0, 0, 0, 0), valid ones opaque, so
+      // the texture is premultiplied as it stands and filters without dark fringes.
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+      glBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+      DrawTextured(grid_tex, 2);
+      glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+      return;
+    }
+    // Opaque cells need no blending (masked ones are discarded), which skips reading the
+    // framebuffer back (~10 % of the grid's cost).
     if (opacity >= 1.0f) glDisable(GL_BLEND);
     DrawTextured(grid_tex, 1);
     glEnable(GL_BLEND);

@@ -181,6 +181,31 @@ TEST(Renderer, ColorBarMapsTheGridRangeToTheMapEnds) {
   EXPECT_LE(Delta(img, x_max, y_max, MapColor(Colormap::kViridis, 1.0)), 1);
 }
 
+TEST(Renderer, SmoothGridInterpolatesBetweenCellCentres) {
+  auto r = MakeRenderer();
+  Frame f = BareFrame();
+  ScalarGrid g;
+  g.nx = 2;
+  g.ny = 1;
+  g.cell_w = 0.3;
+  g.cell_h = 0.3;
+  g.values = {0.0, 1.0};
+  g.scale = {Colormap::kViridis, 0.0, 1.0, false, "", ""};
+  g.smooth = true;
+  f.grid = g;
+  Image img;
+  ASSERT_EQ(r->Render(f, &img), "");
+  const Layout& L = r->last_layout();
+  const int y = static_cast<int>(L.ToPixelY(0.15));
+  const Rgba lo = MapColor(Colormap::kViridis, 0.0), hi = MapColor(Colormap::kViridis, 1.0);
+  // At the cell centres the map's ends; half-way between them the mean of the two colours
+  // (colours are interpolated, in 8 bits: within 2/255).
+  EXPECT_LE(Delta(img, static_cast<int>(L.ToPixelX(0.15)), y, lo), 2);
+  EXPECT_LE(Delta(img, static_cast<int>(L.ToPixelX(0.45)), y, hi), 2);
+  const Rgba mid = {(lo.r + hi.r) / 2, (lo.g + hi.g) / 2, (lo.b + hi.b) / 2, 1.0f};
+  EXPECT_LE(Delta(img, static_cast<int>(L.ToPixelX(0.3)), y, mid), 2);
+}
+
 TEST(Renderer, LogScalePutsOneThousandthWhereItsTickSays) {
   auto r = MakeRenderer();
   Frame f = BareFrame();

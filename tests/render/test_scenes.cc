@@ -229,9 +229,10 @@ Frame GoldenScene(const std::string& name) {
     for (Circle& c : f.circles) c.color = {1.0f, 1.0f, 1.0f, 1.0f};
     AddOverlayLines(&f);
   } else if (name == "diverging_grid") {
-    f.title = "Vertical velocity (grid only)";
+    f.title = "Vertical velocity (grid only, smoothed)";
     f.circles.clear();
     AddVerticalVelocityGrid(&f);
+    f.grid->smooth = true;
     AddOverlayLines(&f);
   } else if (name == "chart_16x9" || name == "layout_4x3") {
     AddHeader(&f);

@@ -69,9 +69,35 @@ void AddWallsAndPlate(const Snapshot& s, Frame& frame) {
   }
 }
 
+// 1, 2 or 5 times a power of ten, at most v.
+double NiceFloor(double v) {
+  const double p = std::pow(10.0, std::floor(std::log10(v)));
+  for (double m : {5.0, 2.0, 1.0}) {
+    if (m * p <= v) return m * p;
+  }
+  return p;
+}
+
+// Automatic scale: the 98th percentile displacement drawn ~2.5 mean diameters long.
+double AutoArrowScale(const Snapshot& s) {
+  std::vector<double> length;
+  double mean_r = 0.0;
+  for (size_t k = 0; k < s.dx.size(); ++k) {
+    length.push_back(std::hypot(s.dx[k], s.dy[k]));
+    mean_r += s.radius[k];
+  }
+  if (length.empty()) return 1.0;
+  mean_r /= double(length.size());
+  const size_t at = size_t(0.98 * double(length.size() - 1));
+  std::nth_element(length.begin(), length.begin() + at, length.end());
+  const double big = length[at];
+  return big > 0.0 ? NiceFloor(5.0 * mean_r / big) : 1.0;
+}
+
 void AddArrows(const RenderSpec& spec, const Snapshot& s, Frame& frame) {
-  frame.arrows.scale = spec.arrow_scale;
-  frame.arrows.legend_length = 0.005;  // 5 mm of displacement
+  frame.arrows.scale = spec.arrow_scale > 0.0 ? spec.arrow_scale : AutoArrowScale(s);
+  // A legend arrow drawn about two grain diameters long, of a round length.
+  frame.arrows.legend_length = NiceFloor(0.02 / frame.arrows.scale);
   frame.arrows.legend_unit = "mm";
   frame.arrows.legend_unit_factor = 1e3;
   frame.arrows.legend_label = "displacement";
@@ -164,6 +190,9 @@ void AddChart(const std::vector<ForceLogRow>& history, Frame& frame) {
   }
   if (drag.x.size() < 2) return;
   chart.series = {std::move(drag), std::move(lift)};
+  // Above the bed's surface (0.2 m of the 0.3 m box) in the top-right corner.
+  chart.inset_width = 0.34;
+  chart.inset_height = 0.27;
   frame.chart = std::move(chart);
 }
 
@@ -196,7 +225,11 @@ Frame BuildFrame(const Scene& scene, const RenderSpec& spec, const Snapshot& s,
       frame.texts.push_back({text});
     }
   }
-  if (HasLayer(spec, "chart")) AddChart(history, frame);
+  if (HasLayer(spec, "chart")) {
+    AddChart(history, frame);
+    // Head room for the inset chart above the pile.
+    if (frame.chart) frame.world.y1 += 0.04;
+  }
   frame.scale_bar = HasLayer(spec, "scalebar");
   return frame;
 }

@@ -29,6 +29,7 @@
 
 #include "app/force_log_row.h"
 #include "engine/scene.h"
+#include "engine/analysis/coarse_grain.h"  // FieldGrid
 #include "engine/snapshot.h"
 
 namespace furrow {
@@ -64,13 +65,9 @@ struct RunFileOptions {
   double flush_seconds = 2.0;  // wall time after which buffered rows are flushed anyway
 };
 
-// A regular grid: cell (ix, iy) has its centre at (x0 + (ix + 0.5) cell, y0 + (iy + 0.5) cell).
+// A stored field on a FieldGrid (engine/analysis/coarse_grain.h): cell (ix, iy) has its
+// centre at (x0 + (ix + 0.5) cell, y0 + (iy + 0.5) cell).
 // Values are stored row by row: values[iy * nx + ix].
-struct FieldGrid {
-  double x0 = 0.0, y0 = 0.0;  // m, lower-left corner of the grid
-  double cell = 0.0;          // m, cell size
-  int nx = 0, ny = 0;
-};
 
 struct StoredField {
   FieldGrid grid;

@@ -230,7 +230,10 @@ std::vector<TableSpec> BuildSchema() {
        .choices = {"flat", "speed", "displacement", "size"},
        .meaning = "what the grains' colour shows"},
       {.name = "arrow_scale", .field = FURROW_FIELD(double, render.arrow_scale),
-       .range = Above(0), .meaning = "m drawn per m of displacement"},
+       .range = AtLeast(0), .origin = ours,
+       .meaning = "metres drawn per metre of displacement; 0 = chosen per frame so that the "
+                  "largest displacements are drawn about 2.5 grain diameters long (a 1-2-5 "
+                  "value, stated in the legend)"},
       {.name = "video", .field = FURROW_FIELD(bool, render.video),
        .meaning = "encode the frames to video.mp4 (needs ffmpeg)"},
       {.name = "video_fps", .field = FURROW_FIELD(double, render.video_fps), .unit = "per s",

@@ -98,7 +98,7 @@ struct RenderSpec {
   double frames_per_second = 30.0;   // frames per s of simulated time
   std::string colormap = "viridis";
   std::string grain_color = "flat";  // "flat", "speed", "displacement", "size"
-  double arrow_scale = 5.0;          // m drawn per m of displacement
+  double arrow_scale = 0.0;          // m drawn per m of displacement; 0 = automatic
   bool video = true;
   double video_fps = 30.0;
 };

@@ -187,8 +187,17 @@ ShearBand FindShearBand(const CoarseFields& f, const PlatePose& plate, double su
                   Deg(band.angle).c_str(), band.contrast, o.min_contrast);
     return NoBand(band, buf);
   }
-  if (band.angle - o.min_angle < 0.5 * o.scan_step || hi - band.angle < 0.5 * o.scan_step)
-    return NoBand(band, "the best line lies at the end of the scan (" + Deg(band.angle) + ")");
+  // A maximum at either end of the measurable lines is no peak: the band may lie beyond
+  // them (too close to the face, or masked).
+  double first = kNaN, last = kNaN;
+  for (size_t k = 0; k < band.scan_mean.size(); ++k) {
+    if (!std::isfinite(band.scan_mean[k])) continue;
+    if (std::isnan(first)) first = band.scan_angle[k];
+    last = band.scan_angle[k];
+  }
+  if (band.angle - first < 0.5 * o.scan_step || last - band.angle < 0.5 * o.scan_step)
+    return NoBand(band, "the best line lies at the end of the measurable lines (" +
+                            Deg(first) + " .. " + Deg(last) + "): " + Deg(band.angle));
   band.found = true;
   band.message = "shear band at theta = " + Deg(band.angle);
   return band;

@@ -148,6 +148,16 @@ TEST(ShearBandTest, SaysWhenThereIsNoBand) {
   EXPECT_THAT(b.message, HasSubstr("no shear band"));
 }
 
+TEST(ShearBandTest, SaysWhenTheBandIsTooCloseToTheFace) {
+  // At 38 deg, 7 deg from a 45 deg face: lines that steep run within two kernel widths of
+  // the face for more than half their length, so none is measured there (the last one
+  // is ~29 deg) and the best measured line lies at the end of the range: not a peak.
+  const CoarseFields f = BandField(38.0, 45.0, 8.0, 1);
+  const ShearBand b = FindShearBand(f, Plate(45.0), kSurface);
+  EXPECT_FALSE(b.found);
+  EXPECT_THAT(b.message, HasSubstr("end of the measurable lines"));
+}
+
 TEST(ShearBandTest, SaysWhenTheFieldIsEmpty) {
   CoarseFields f = BandField(17.5, 45.0, 8.0, 1);
   for (double& v : f.shear_rate) v = std::numeric_limits<double>::quiet_NaN();

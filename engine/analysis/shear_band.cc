@@ -103,7 +103,7 @@ ShearBand FindShearBand(const CoarseFields& f, const PlatePose& plate, double su
   if (!(surface_y - top - plate.y0 > skip))
     return NoBand(band, "the plate's lower edge is too close to the surface for a band");
   const double width = f.kernel_width > 0.0 ? f.kernel_width : f.mean_diameter;
-  const double clearance = o.face_clearance > 0.0 ? o.face_clearance : 2.0 * width;
+  const double clearance = o.face_clearance > 0.0 ? o.face_clearance : width;
   const LineScan scan{f,    plate.x0, plate.y0,  surface_y - top - plate.y0,
                       skip, a,        clearance, o.min_valid_fraction};
 
@@ -196,8 +196,8 @@ ShearBand FindShearBand(const CoarseFields& f, const PlatePose& plate, double su
     last = band.scan_angle[k];
   }
   if (band.angle - first < 0.5 * o.scan_step || last - band.angle < 0.5 * o.scan_step)
-    return NoBand(band, "the best line lies at the end of the measurable lines (" +
-                            Deg(first) + " .. " + Deg(last) + "): " + Deg(band.angle));
+    return NoBand(band, "the best line lies at the end of the measurable lines (" + Deg(first) +
+                            " .. " + Deg(last) + "): " + Deg(band.angle));
   band.found = true;
   band.message = "shear band at theta = " + Deg(band.angle);
   return band;

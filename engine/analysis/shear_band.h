@@ -26,8 +26,10 @@ struct ShearBandOptions {
   // sides (above, the fields fade and are masked); 0 = one kernel width.
   double top_margin = 0.0;  // m
   // Only the part of each line at least this far from the plate's face counts: the
-  // grains sliding along the face shear too, in a layer the kernel smears over ~ 2 w.
-  // 0 = two kernel widths. A band closer to the face than that cannot be told from it.
+  // grains sliding along the face shear too, in a layer the kernel smears over ~ w.
+  // 0 = one kernel width. A band closer to the face than that cannot be told from it.
+  // (Two widths lost the band of a real run at A = 45 deg, x = 6 cm: ~33 deg, 12 deg
+  // from the face; the synthetic tests pass with either.)
   double face_clearance = 0.0;      // m
   double min_valid_fraction = 0.5;  // a line needs this share of its length, and of its
                                     // samples finite

@@ -149,9 +149,9 @@ TEST(ShearBandTest, SaysWhenThereIsNoBand) {
 }
 
 TEST(ShearBandTest, SaysWhenTheBandIsTooCloseToTheFace) {
-  // At 38 deg, 7 deg from a 45 deg face: lines that steep run within two kernel widths of
+  // At 38 deg, 7 deg from a 45 deg face: lines that steep run within one kernel width of
   // the face for more than half their length, so none is measured there (the last one
-  // is ~29 deg) and the best measured line lies at the end of the range: not a peak.
+  // is ~35 deg) and the best measured line lies at the end of the range: not a peak.
   const CoarseFields f = BandField(38.0, 45.0, 8.0, 1);
   const ShearBand b = FindShearBand(f, Plate(45.0), kSurface);
   EXPECT_FALSE(b.found);

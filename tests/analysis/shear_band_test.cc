@@ -76,7 +76,7 @@ TEST(ShearBandTest, FindsASyntheticBandWithinOneDegree) {
       ASSERT_TRUE(b.found) << b.message << " A " << a << " theta " << theta;
       // The line mean is a smooth function of angle peaking at the band; the noise (20 %
       // per cell, averaged over a line) and the face layer and hot spot pull it by up to
-      // 0.55 deg (measured: A = 90, theta = 24), inside the 1 degree.
+      // 0.5 deg (measured: A = 90, theta = 24), inside the 1 degree.
       EXPECT_NEAR(b.angle_degrees(), theta, 1.0) << "A " << a << " theta " << theta;
       EXPECT_NEAR(b.surface_x, 0.2 + 0.08 / std::tan(b.angle), 1e-12);
       EXPECT_EQ(b.surface_y, kSurface);
@@ -96,7 +96,7 @@ TEST(ShearBandTest, FindsASyntheticBandWithinOneDegree) {
 // the band at rest, grains behind the plate moving with it (0.1 m/s along x) and none
 // where the plate is. Coarse-grained with the defaults, the shear rate peaks on the
 // band (smeared over ~ 2 kernel widths) and along the face; the band is found within the
-// issue's 1 degree (measured errors up to 0.25 deg).
+// issue's 1 degree (measured errors up to 0.3 deg).
 TEST(ShearBandTest, FindsTheBandOfASlidingWedgeOfGrains) {
   for (double a : {45.0, 60.0}) {
     for (double theta : {15.0, 20.0, 25.0}) {

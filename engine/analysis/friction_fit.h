@@ -17,7 +17,11 @@ enum class FitTarget {
 
 struct FrictionFitOptions {
   FitTarget target = FitTarget::kTotalForce;
-  double x_min = 0.0;    // m, travel window [x_min, x_max]
+  // m, travel window [x_min, x_max]. From 2 cm by default: in the derived form the wedge
+  // locks (no finite force) below x ~ 1 cm for the paper's cases (theta(x) + phi_d >= A
+  // up to x = 10.6 mm at A = 30 deg, phi_d = 10 deg) and diverges just above; the DEM
+  // curve's start-up transient is no wedge either.
+  double x_min = 0.02;
   double x_max = 1e300;  // m
   double phi_min = 0.0;  // rad, search interval (0, 60 deg) by default
   double phi_max = 1.0471975511965976;

@@ -129,6 +129,28 @@ TEST(FrictionFitTest, WindowSelectsThePoints) {
   EXPECT_LT(f.rms_residual, 1e-3);
 }
 
+// A whole run's curve from x = 0.5 mm: the default window starts at 2 cm, past the
+// derived model's locked start (x < 3.7 mm here), where a DEM curve is finite.
+TEST(FrictionFitTest, DefaultWindowSkipsTheLockedStart) {
+  WedgeModelParams p = Case(45, WedgeForm::kDerived);
+  p.friction_angle = 12 * kDeg;
+  std::vector<double> x, f;
+  for (int k = 1; k <= 200; ++k) {
+    x.push_back(0.0005 * k);
+    const double m = TotalForce(p, x.back());
+    f.push_back(x.back() < 0.02 ? 50.0 : m);  // a start-up transient, not the model
+  }
+  const FrictionFit fit = FitDynamicFrictionAngle(p, x, f, {});
+  ASSERT_TRUE(fit.ok) << fit.message;
+  EXPECT_NEAR(fit.phi_d / kDeg, 12.0, 1e-3);
+  // With the start in the window only a phi_d small enough for the model to stay finite
+  // at x = 0.5 mm is admissible (< ~4.5 deg): the fit is dragged far off.
+  FrictionFitOptions all;
+  all.x_min = 0.0;
+  const FrictionFit bad = FitDynamicFrictionAngle(p, x, f, {}, all);
+  EXPECT_GT(std::fabs(bad.phi_d / kDeg - 12.0), 5.0) << bad.message;
+}
+
 TEST(FrictionFitTest, SaysWhenACurveCannotBeFitted) {
   const WedgeModelParams p = Case(45, WedgeForm::kDerived);
   const Curve c = Synthetic(p, 12.0, 10.0, 3);

@@ -103,7 +103,7 @@ ShearBand FindShearBand(const CoarseFields& f, const PlatePose& plate, double su
   if (!(surface_y - top - plate.y0 > skip))
     return NoBand(band, "the plate's lower edge is too close to the surface for a band");
   const double width = f.kernel_width > 0.0 ? f.kernel_width : f.mean_diameter;
-  const double clearance = o.face_clearance > 0.0 ? o.face_clearance : 2.0 * width;
+  const double clearance = o.face_clearance > 0.0 ? o.face_clearance : width;
   const LineScan scan{f,    plate.x0, plate.y0,  surface_y - top - plate.y0,
                       skip, a,        clearance, o.min_valid_fraction};
 
@@ -187,8 +187,17 @@ ShearBand FindShearBand(const CoarseFields& f, const PlatePose& plate, double su
                   Deg(band.angle).c_str(), band.contrast, o.min_contrast);
     return NoBand(band, buf);
   }
-  if (band.angle - o.min_angle < 0.5 * o.scan_step || hi - band.angle < 0.5 * o.scan_step)
-    return NoBand(band, "the best line lies at the end of the scan (" + Deg(band.angle) + ")");
+  // A maximum at either end of the measurable lines is no peak: the band may lie beyond
+  // them (too close to the face, or masked).
+  double first = kNaN, last = kNaN;
+  for (size_t k = 0; k < band.scan_mean.size(); ++k) {
+    if (!std::isfinite(band.scan_mean[k])) continue;
+    if (std::isnan(first)) first = band.scan_angle[k];
+    last = band.scan_angle[k];
+  }
+  if (band.angle - first < 0.5 * o.scan_step || last - band.angle < 0.5 * o.scan_step)
+    return NoBand(band, "the best line lies at the end of the measurable lines (" + Deg(first) +
+                            " .. " + Deg(last) + "): " + Deg(band.angle));
   band.found = true;
   band.message = "shear band at theta = " + Deg(band.angle);
   return band;

@@ -9,6 +9,7 @@
 #include <iostream>
 
 #include "app/bed_cache.h"
+#include "app/figures.h"
 #include "app/force_csv.h"
 #include "app/frame_recorder.h"
 #include "app/run_analysis.h"
@@ -203,6 +204,16 @@ int RunCommand(const RunOptions& options) {
     if (analysis) o.model_theta = analysis->ModelBandAngle(x);
     return o;
   };
+  // Figures after the paper's need a rendered, analysed run: Fig. 8 at x = 6 d.
+  const bool figures = frames && frames->ok() && analysis;
+  bool figure8_done = false;
+  auto figure8 = [&] {
+    if (!figures || figure8_done) return;
+    if (sim.state().plate.displacement < Figure8Displacement(scene)) return;
+    figure8_done = true;
+    const furrow::Snapshot snap = sim.TakeSnapshot(true);
+    WriteFigure8(scene, *frames, snap, analysis->Analyse(snap), dir);
+  };
   auto record_frame = [&] {
     if (!frames || !frames->Due(sim.state().plate.displacement, sim.plate_time())) return;
     const furrow::Snapshot snap = sim.TakeSnapshot(false);
@@ -264,6 +275,7 @@ int RunCommand(const RunOptions& options) {
       }
       if (snapshot_due()) take_snapshot();
       record_frame();
+      figure8();
       progress.Update(k + 1, sim.plate_time());
     }
     progress.EndPhase(plow_steps_done, sim.plate_time());
@@ -280,6 +292,11 @@ int RunCommand(const RunOptions& options) {
   summary.forces = ComputeTravelWindows(sinks.rows(), scene.plate.travel, scene.output.windows,
                                         scene.plate.angle);
   if (analysis) summary.extra["analysis"] = analysis->Summary(sinks.rows());
+  if (figures && status == "complete") {
+    const furrow::Snapshot snap = sim.TakeSnapshot(true);
+    WriteFigure10(scene, *frames, snap, analysis->Analyse(snap), sinks.rows(),
+                  summary.extra["analysis"], dir);
+  }
   if (frames) {
     const std::string line = frames->Close();
     if (!options.quiet) std::cerr << line << "\n";

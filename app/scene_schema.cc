@@ -74,6 +74,11 @@ std::vector<TableSpec> BuildSchema() {
                   "paper gives no e)"},
       {.name = "friction", .field = FURROW_FIELD(double, contact.friction), .range = AtLeast(0),
        .origin = paper, .meaning = "inter-particle friction coefficient mu_p"},
+      {.name = "tangential_damping", .field = FURROW_FIELD(double, contact.tangential_damping),
+       .range = AtLeast(0), .origin = ours,
+       .meaning = "tangential dashpot c_t as a multiple of c_n (the paper has none; without "
+                  "it stuck contacts ring and a settled bed never comes to rest; 0.5 is "
+                  "LAMMPS's gran/hooke/history default; 0 = the paper's law strictly)"},
   }});
 
   schema.push_back(TableSpec{"container", "the box: left wall at x = 0, bottom at y = 0", {
@@ -92,7 +97,8 @@ std::vector<TableSpec> BuildSchema() {
        .meaning = "sets the number of grains: phi * width * depth / <pi r^2>"},
       {.name = "settle_friction", .field = FURROW_FIELD(double, bed.settle_friction),
        .range = AtLeast(0), .origin = ours,
-       .meaning = "mu_p while settling: 0.46 packs the soft bed to 0.84, 0 to ~0.88"},
+       .meaning = "mu_p while settling: 0.5 packs the soft bed to 0.84 +- 0.01 (the paper's "
+                  "0.46 packs it a little denser, 0 to ~0.88); the run then uses contact.friction"},
       {.name = "settle_time_max", .field = FURROW_FIELD(double, bed.settle_time_max),
        .unit = "s", .range = Above(0), .origin = ours,
        .meaning = "simulated time before settling gives up"},

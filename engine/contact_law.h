@@ -25,16 +25,20 @@ inline double NormalDamping(double beta, double effective_mass, double stiffness
 }
 
 struct ContactLawParams {
-  double kn = 0.0;          // N/m
-  double ks = 0.0;          // N/m
-  double mu_over_ks = 0.0;  // m/N: Coulomb cap on |F_s| / F_n, over K_s (saves a division)
+  double kn = 0.0;      // N/m
+  double ks = 0.0;      // N/m
+  double inv_ks = 0.0;  // m/N (saves a division per contact)
+  double mu = 0.0;      // Coulomb cap on |F_s| / F_n
+  double tangential_damping = 0.0;  // c_t / c_n (the paper has no tangential dashpot)
 };
 
-inline ContactLawParams MakeContactLaw(double kn, double ks, double mu) {
-  return {kn, ks, mu / ks};
+inline ContactLawParams MakeContactLaw(double kn, double ks, double mu,
+                                       double tangential_damping) {
+  return {kn, ks, 1.0 / ks, mu, tangential_damping};
 }
 
 // One contact, evaluated branch-free so that the pair loop vectorises.
+//   damping:       c_n, N s/m; the tangential dashpot is law.tangential_damping * c_n
 //   overlap:       delta_n, m (> 0 when touching; otherwise everything is zeroed)
 //   overlap_rate:  d(delta_n)/dt, m/s (> 0 while approaching)
 //   slip_velocity: tangential velocity of the other body's surface relative to this one's
@@ -44,15 +48,20 @@ inline ContactLawParams MakeContactLaw(double kn, double ks, double mu) {
 // rate; here the rate is the approach rate, so the dashpot term enters with a plus sign.
 // F_n is not clamped at zero: the linear dashpot pulls slightly at the end of a contact,
 // which is what the analytic restitution assumes; the Coulomb cap uses max(F_n, 0).
+// The cap holds spring + dashpot together; when it bites, the spring keeps what the
+// dashpot leaves (as LAMMPS's linear_history does), so sliding is exact Coulomb, and the
+// spring alone never holds more than the cap (zero when mu = 0).
 inline double LinearContactForce(const ContactLawParams& law, double damping, double overlap,
                                  double overlap_rate, double slip_velocity, double dt,
                                  double& xi, double& fs) {
   const double touching = overlap > 0.0 ? 1.0 : 0.0;
   const double fn = touching * (law.kn * overlap + damping * overlap_rate);
-  const double cap = law.mu_over_ks * std::max(fn, 0.0);
+  const double cap = law.mu * std::max(fn, 0.0);
   const double trial = touching * (xi + slip_velocity * dt);
-  xi = std::clamp(trial, -cap, cap);
-  fs = law.ks * xi;
+  const double dashpot = touching * law.tangential_damping * damping * slip_velocity;
+  fs = std::clamp(law.ks * trial + dashpot, -cap, cap);
+  const double xi_cap = cap * law.inv_ks;
+  xi = std::clamp((fs - dashpot) * law.inv_ks, -xi_cap, xi_cap);
   return fn;
 }
 

@@ -63,7 +63,8 @@ void PairBlock(const ContactLawParams& law, double dt, int64_t begin, int64_t en
 
 void ComputePairForces(const Model& model, State& state) {
   PairList& pairs = state.pairs;
-  const ContactLawParams law = MakeContactLaw(model.kn, model.ks, state.friction);
+  const ContactLawParams law =
+      MakeContactLaw(model.kn, model.ks, state.friction, model.tangential_damping);
   const int64_t m = int64_t(pairs.size());
   const int64_t blocks = (m + kPairBlock - 1) / kPairBlock;
 #pragma omp for schedule(static)
@@ -140,7 +141,8 @@ void BoundaryContact(const ContactLawParams& law, double stiffness_for_damping, 
 
 void AddBoundaryForces(const Model& model, State& state) {
   Grains& g = state.grains;
-  const ContactLawParams wall_law = MakeContactLaw(model.kn, model.ks, state.friction);
+  const ContactLawParams wall_law =
+      MakeContactLaw(model.kn, model.ks, state.friction, model.tangential_damping);
   BoundaryList& walls = state.walls;
   for (size_t c = 0; c < walls.grain.size(); ++c) {
     const int32_t k = walls.grain[c];
@@ -160,7 +162,8 @@ void AddBoundaryForces(const Model& model, State& state) {
   plate.fx = plate.fy = 0.0;
   if (!plate.present) return;
   const ContactLawParams plate_law =
-      MakeContactLaw(model.plate_kn, model.plate_ks, model.plate_friction);
+      MakeContactLaw(model.plate_kn, model.plate_ks, model.plate_friction,
+                     model.tangential_damping);
   BoundaryList& list = state.plate_contacts;
   for (size_t c = 0; c < list.grain.size(); ++c) {
     const int32_t k = list.grain[c];

@@ -14,6 +14,7 @@ Model MakeModel(const Scene& scene) {
   m.beta = DampingRatio(scene.contact.restitution);
   m.kn = scene.contact.normal_stiffness;
   m.ks = m.kn * scene.contact.tangential_stiffness_ratio;
+  m.tangential_damping = scene.contact.tangential_damping;
   m.plate_kn = m.kn * scene.plate.stiffness_factor;
   m.plate_ks = m.ks * scene.plate.stiffness_factor;
   m.plate_friction = scene.plate.friction;

@@ -14,6 +14,7 @@ struct Model {
   double gravity = kGravity;    // m/s^2, along -y
   double beta = 0.0;            // damping ratio from e
   double kn = 0.0, ks = 0.0;    // N/m, grain-grain and grain-wall
+  double tangential_damping = 0.0;  // c_t / c_n
   double plate_kn = 0.0;        // N/m
   double plate_ks = 0.0;        // N/m
   double plate_friction = 0.0;

@@ -22,6 +22,10 @@ struct ContactSpec {
   double tangential_stiffness_ratio = 1.0;  // K_s / K_n (the paper gives no K_s: ours)
   double restitution = 0.5;             // e in (0, 1] (the paper gives no e: ours)
   double friction = 0.46;               // mu_p
+  // c_t / c_n. The paper's Eq. 2 has no tangential dashpot; without one, stuck contacts
+  // ring for ever and a settled bed never comes to rest (I ~ 1e-3 everywhere instead of
+  // the paper's quasi-static bulk). 0.5 is LAMMPS's gran/hooke/history default; 0 = strict.
+  double tangential_damping = 0.5;
 };
 
 struct ContainerSpec {
@@ -32,8 +36,8 @@ struct ContainerSpec {
 struct BedSpec {
   double depth = 0.2;              // m, target settled depth (ours: the paper does not say)
   double packing_fraction = 0.84;  // sets the number of grains: phi * width * depth / <pi r^2>
-  double settle_friction = 0.46;   // mu_p while settling: the paper's 0.46 packs the soft
-                                   // (K_n = 1e5) bed to 0.84; 0 packs it to ~0.88
+  double settle_friction = 0.5;    // mu_p while settling: 0.5 packs the soft (K_n = 1e5) bed
+                                   // to 0.832-0.842 (seeds 1-6); the paper's 0.46 to 0.838-0.853
   double settle_time_max = 3.0;    // s of simulated time before settling gives up
   double settle_kinetic_energy = 1e-7;  // J per grain: settled below this
   bool cache = true;               // reuse a prepared bed with the same parameters and seed
@@ -78,7 +82,7 @@ struct AnalysisSpec {
                                      // "inertial_number"; empty = none computed
   std::string kernel = "gaussian";   // "gaussian" or "lucy"
   double kernel_width = 0.0;         // m; 0 = one mean diameter
-  double kernel_cutoff = 3.0;        // in kernel widths
+  double kernel_cutoff = 4.0;        // in kernel widths (3 leaves 2-5 % errors in gradients)
   int grid_nx = 200;
   int grid_ny = 100;
   double time_window = 0.0;          // s averaged around each snapshot; 0 = one snapshot

@@ -1,0 +1,33 @@
+// Figures after the paper's: Fig. 8 (the inertial number around the plate at x = 6 d)
+// and Fig. 10 (pile height and total force, measured against the wedge model). Drawn
+// at the end of a run whose scene renders and analyses.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "app/force_log_row.h"
+#include "app/frame_recorder.h"
+#include "app/run_analysis.h"
+#include "engine/scene.h"
+#include "engine/snapshot.h"
+
+namespace furrow {
+
+// Plate displacement of the paper's Fig. 8: six mean grain diameters.
+double Figure8Displacement(const Scene& scene);
+
+// Writes fig8_inertial_number.png from a snapshot near x = 6 d and its analysis.
+// Returns the path, or "" with a line on stderr saying why not.
+std::string WriteFigure8(const Scene& scene, FrameRecorder& recorder, const Snapshot& snapshot,
+                         const SnapshotAnalysis& analysis, const std::string& dir);
+
+// Writes fig10a_pile_height.png and fig10b_total_force.png from the final snapshot, its
+// analysis and the run's summary of the wedge model ("analysis" of summary.json).
+std::vector<std::string> WriteFigure10(const Scene& scene, FrameRecorder& recorder,
+                                       const Snapshot& snapshot, const SnapshotAnalysis& analysis,
+                                       const std::vector<ForceLogRow>& rows,
+                                       const nlohmann::json& summary, const std::string& dir);
+
+}  // namespace furrow

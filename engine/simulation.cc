@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <utility>
 
 #include "engine/forces.h"
 #include "engine/integrator.h"
@@ -119,6 +120,12 @@ void Simulation::StartPlate() {
 }
 
 void Simulation::SetFriction(double mu) { state_.friction = mu; }
+
+void Simulation::RestoreState(State state) {
+  state_ = std::move(state);
+  instability_.reset();
+  watchdog_.Arm(state_, Diagnose());
+}
 
 double Simulation::plate_time() const {
   return state_.plate_start_time < 0.0 ? -1.0 : state_.time - state_.plate_start_time;

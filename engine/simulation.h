@@ -55,6 +55,10 @@ class Simulation {
 
   Snapshot TakeSnapshot(bool with_contacts) const;
 
+  // Replaces the whole state (a checkpoint being loaded, engine/checkpoint.h) and re-arms
+  // the watchdog on it. The state must belong to this scene's model.
+  void RestoreState(State state);
+
   const Scene& scene() const { return scene_; }
   const Model& model() const { return model_; }
   const State& state() const { return state_; }

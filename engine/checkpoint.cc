@@ -1,0 +1,373 @@
+#include "engine/checkpoint.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <stdexcept>
+#include <string_view>
+#include <system_error>
+#include <type_traits>
+#include <vector>
+
+#include "engine/model.h"
+#include "engine/state.h"
+
+namespace furrow {
+
+namespace {
+
+constexpr char kMagic[8] = {'F', 'U', 'R', 'R', 'O', 'W', 'C', 'K'};
+constexpr uint32_t kByteOrderMark = 0x01020304u;
+constexpr size_t kHeaderBytes = sizeof kMagic + 4 + 4 + 8;
+
+uint64_t Fnv1a64(std::string_view bytes) {
+  uint64_t hash = 14695981039346656037ull;
+  for (unsigned char c : bytes) {
+    hash ^= c;
+    hash *= 1099511628211ull;
+  }
+  return hash;
+}
+
+class Writer {
+ public:
+  template <typename T>
+  void Put(const T& value) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    out_.append(reinterpret_cast<const char*>(&value), sizeof value);
+  }
+  template <typename T>
+  void PutVector(const std::vector<T>& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    Put(uint64_t(v.size()));
+    out_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+  }
+  std::string& bytes() { return out_; }
+
+ private:
+  std::string out_;
+};
+
+// Reads from a byte range that has already been checked against the header and the
+// hash; every read is still bounds-checked so that no input can read past the end.
+class Reader {
+ public:
+  Reader(std::string_view bytes, const std::string& path) : bytes_(bytes), path_(path) {}
+
+  template <typename T>
+  T Get(const char* field) {
+    T value;
+    Need(sizeof value, field);
+    std::memcpy(&value, bytes_.data() + at_, sizeof value);
+    at_ += sizeof value;
+    return value;
+  }
+  template <typename T>
+  std::vector<T> GetVector(const char* field) {
+    const uint64_t count = Get<uint64_t>(field);
+    if (count > (bytes_.size() - at_) / sizeof(T)) {
+      Fail(std::string("the length of ") + field + " (" + std::to_string(count) +
+           ") runs past the end of the data");
+    }
+    std::vector<T> v(count);
+    std::memcpy(v.data(), bytes_.data() + at_, count * sizeof(T));
+    at_ += count * sizeof(T);
+    return v;
+  }
+  bool AtEnd() const { return at_ == bytes_.size(); }
+  [[noreturn]] void Fail(const std::string& what) const {
+    throw std::runtime_error("checkpoint " + path_ + ": " + what);
+  }
+
+ private:
+  void Need(size_t n, const char* field) const {
+    if (bytes_.size() - at_ < n) Fail(std::string("data ends inside ") + field);
+  }
+  std::string_view bytes_;
+  const std::string& path_;
+  size_t at_ = 0;
+};
+
+// The Model constants a scene fixes; a checkpoint is only valid for the same values.
+struct ModelField {
+  const char* name;
+  double Model::*member;
+};
+constexpr ModelField kModelFields[] = {
+    {"dt", &Model::dt},
+    {"beta (contact.restitution)", &Model::beta},
+    {"kn (contact.normal_stiffness)", &Model::kn},
+    {"ks (contact.tangential_stiffness_ratio)", &Model::ks},
+    {"plate_kn (plate.stiffness_factor)", &Model::plate_kn},
+    {"plate_ks", &Model::plate_ks},
+    {"plate_friction (plate.friction)", &Model::plate_friction},
+    {"width (container.width)", &Model::width},
+    {"height (container.height)", &Model::height},
+    {"mean_radius (grains.mean_radius)", &Model::mean_radius},
+    {"max_radius (grains.polydispersity)", &Model::max_radius},
+    {"skin", &Model::skin},
+    {"grain_density (grains.density)", &Model::grain_density},
+};
+
+void PutBoundary(Writer& w, const BoundaryList& list) {
+  w.PutVector(list.grain);
+  w.PutVector(list.wall);
+  w.PutVector(list.xi);
+  w.PutVector(list.fx);
+  w.PutVector(list.fy);
+  w.PutVector(list.cx);
+  w.PutVector(list.cy);
+}
+
+BoundaryList GetBoundary(Reader& r) {
+  BoundaryList list;
+  list.grain = r.GetVector<int32_t>("boundary grain");
+  list.wall = r.GetVector<int32_t>("boundary wall");
+  list.xi = r.GetVector<double>("boundary xi");
+  list.fx = r.GetVector<double>("boundary fx");
+  list.fy = r.GetVector<double>("boundary fy");
+  list.cx = r.GetVector<double>("boundary cx");
+  list.cy = r.GetVector<double>("boundary cy");
+  return list;
+}
+
+// Everything the next steps index must be consistent, or they would read out of bounds.
+void Validate(const Reader& r, const State& s) {
+  const Grains& g = s.grains;
+  const size_t n = g.x.size();
+  auto same = [&](size_t size, size_t want, const char* what) {
+    if (size != want) {
+      r.Fail(std::string(what) + " has " + std::to_string(size) + " entries, expected " +
+             std::to_string(want));
+    }
+  };
+  same(g.id.size(), n, "grains.id");
+  for (const auto* v : {&g.y, &g.vx, &g.vy, &g.omega, &g.fx, &g.fy, &g.torque, &g.radius,
+                        &g.inv_mass, &g.inv_inertia, &g.x_ref, &g.y_ref, &s.x_build,
+                        &s.y_build}) {
+    same(v->size(), n, "a grain array");
+  }
+  if (!s.kinematics.empty()) same(s.kinematics.size(), n, "kinematics");
+  for (size_t k = 0; k < n; ++k) {
+    if (!(g.radius[k] > 0.0) || !(g.inv_mass[k] > 0.0) || !(g.inv_inertia[k] > 0.0)) {
+      r.Fail("grain " + std::to_string(k) + " has a radius, mass or inertia <= 0");
+    }
+  }
+  const PairList& p = s.pairs;
+  const size_t m = p.i.size();
+  for (const auto* v : {&p.radius_sum, &p.damping, &p.xi, &p.fx, &p.fy, &p.fs}) {
+    same(v->size(), m, "a pair array");
+  }
+  same(p.j.size(), m, "pairs.j");
+  for (size_t q = 0; q < m; ++q) {
+    if (p.i[q] < 0 || p.j[q] <= p.i[q] || size_t(p.j[q]) >= n) {
+      r.Fail("pair " + std::to_string(q) + " has grains out of range");
+    }
+  }
+  same(p.gather_start.size(), n + 1, "pairs.gather_start");
+  same(p.gather_pair.size(), 2 * m, "pairs.gather_pair");
+  same(p.gather_sign.size(), 2 * m, "pairs.gather_sign");
+  if (p.gather_start[0] != 0 || size_t(p.gather_start[n]) != 2 * m) {
+    r.Fail("pairs.gather_start does not span the gather list");
+  }
+  for (size_t k = 0; k < n; ++k) {
+    if (p.gather_start[k + 1] < p.gather_start[k]) r.Fail("pairs.gather_start decreases");
+  }
+  for (int32_t q : p.gather_pair) {
+    if (q < 0 || size_t(q) >= m) r.Fail("pairs.gather_pair has a pair out of range");
+  }
+  auto check_list = [&](const BoundaryList& list, bool plate, const char* what) {
+    const size_t c = list.grain.size();
+    for (const auto* v : {&list.xi, &list.fx, &list.fy, &list.cx, &list.cy}) {
+      same(v->size(), c, what);
+    }
+    same(list.wall.size(), c, what);
+    for (size_t k = 0; k < c; ++k) {
+      const bool wall_ok = plate ? list.wall[k] == -4 : list.wall[k] <= -1 && list.wall[k] >= -3;
+      if (list.grain[k] < 0 || size_t(list.grain[k]) >= n || !wall_ok) {
+        r.Fail(std::string(what) + " entry " + std::to_string(k) + " is out of range");
+      }
+    }
+  };
+  check_list(s.walls, false, "the wall list");
+  check_list(s.plate_contacts, true, "the plate list");
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("checkpoint " + path + ": cannot open for reading");
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw std::runtime_error("checkpoint " + path + ": read error");
+  return bytes;
+}
+
+}  // namespace
+
+void SaveCheckpoint(const std::string& path, const Simulation& sim) {
+  const State& s = sim.state();
+  const Model& model = sim.model();
+  Writer w;
+  for (const ModelField& f : kModelFields) w.Put(model.*f.member);
+  w.Put(model.gravity);
+  w.Put(model.background_damping);
+
+  const Grains& g = s.grains;
+  w.PutVector(g.id);
+  for (const auto* v : {&g.x, &g.y, &g.vx, &g.vy, &g.omega, &g.fx, &g.fy, &g.torque, &g.radius,
+                        &g.inv_mass, &g.inv_inertia, &g.x_ref, &g.y_ref}) {
+    w.PutVector(*v);
+  }
+  std::vector<double> kin(s.kinematics.size() * 8);
+  if (!kin.empty()) std::memcpy(kin.data(), s.kinematics.data(), kin.size() * sizeof(double));
+  w.PutVector(kin);
+
+  const PairList& p = s.pairs;
+  w.PutVector(p.i);
+  w.PutVector(p.j);
+  for (const auto* v : {&p.radius_sum, &p.damping, &p.xi, &p.fx, &p.fy, &p.fs}) w.PutVector(*v);
+  w.PutVector(p.gather_start);
+  w.PutVector(p.gather_pair);
+  w.PutVector(p.gather_sign);
+  PutBoundary(w, s.walls);
+  PutBoundary(w, s.plate_contacts);
+
+  const Plate& pl = s.plate;
+  w.Put(uint32_t(pl.present ? 1 : 0));
+  for (double v : {pl.x0, pl.y0, pl.ux, pl.uy, pl.length, pl.half_thickness, pl.vx,
+                   pl.displacement, pl.fx, pl.fy, pl.x_at_build}) {
+    w.Put(v);
+  }
+  w.Put(s.time);
+  w.Put(s.plate_start_time);
+  w.Put(s.step);
+  w.Put(s.work_in);
+  w.Put(s.friction);
+  w.PutVector(s.x_build);
+  w.PutVector(s.y_build);
+  w.Put(s.grid_y_max);
+  w.Put(s.rebuilds);
+
+  const std::string& payload = w.bytes();
+  Writer file;
+  file.bytes().append(kMagic, sizeof kMagic);
+  file.Put(kCheckpointVersion);
+  file.Put(kByteOrderMark);
+  file.Put(uint64_t(payload.size()));
+  file.bytes() += payload;
+  file.Put(Fnv1a64(payload));
+
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("checkpoint " + path + ": cannot open " + tmp);
+    out.write(file.bytes().data(), std::streamsize(file.bytes().size()));
+    out.flush();
+    if (!out) throw std::runtime_error("checkpoint " + path + ": write to " + tmp + " failed");
+  }
+  std::error_code error;
+  std::filesystem::rename(tmp, path, error);
+  if (error) {
+    std::filesystem::remove(tmp, error);
+    throw std::runtime_error("checkpoint " + path + ": cannot rename " + tmp + ": " +
+                             error.message());
+  }
+}
+
+Simulation LoadCheckpoint(const std::string& path, const Scene& scene) {
+  const std::string bytes = ReadFile(path);
+  auto fail = [&](const std::string& what) {
+    throw std::runtime_error("checkpoint " + path + ": " + what);
+  };
+  if (bytes.size() < sizeof kMagic || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) {
+    fail("not a furrow checkpoint (the file does not start with \"FURROWCK\")");
+  }
+  if (bytes.size() < kHeaderBytes) fail("truncated inside the header");
+  Reader header(std::string_view(bytes).substr(sizeof kMagic, kHeaderBytes - sizeof kMagic),
+                path);
+  const auto version = header.Get<uint32_t>("version");
+  const auto mark = header.Get<uint32_t>("byte-order mark");
+  const auto payload_size = header.Get<uint64_t>("payload size");
+  if (mark != kByteOrderMark) fail("written on a machine of the other byte order");
+  if (version != kCheckpointVersion) {
+    fail("format version " + std::to_string(version) + ", this build reads version " +
+         std::to_string(kCheckpointVersion));
+  }
+  const uint64_t available = bytes.size() - kHeaderBytes;
+  if (available < 8 || payload_size > available - 8) {
+    fail("truncated: " + std::to_string(bytes.size()) + " bytes, the header announces " +
+         std::to_string(payload_size + kHeaderBytes + 8));
+  }
+  if (payload_size != available - 8) fail("unexpected bytes after the end of the data");
+  const std::string_view payload = std::string_view(bytes).substr(kHeaderBytes, payload_size);
+  uint64_t stored_hash;
+  std::memcpy(&stored_hash, bytes.data() + kHeaderBytes + payload_size, sizeof stored_hash);
+  if (Fnv1a64(payload) != stored_hash) fail("corrupt (checksum mismatch)");
+
+  Reader r(payload, path);
+  Simulation sim(scene, Snapshot{});
+  const Model& model = sim.model();
+  for (const ModelField& f : kModelFields) {
+    const double saved = r.Get<double>(f.name);
+    if (!(saved == model.*f.member)) {
+      char buf[256];
+      std::snprintf(buf, sizeof buf,
+                    "written for another scene: model %s is %.17g in the file, %.17g here",
+                    f.name, saved, model.*f.member);
+      fail(buf);
+    }
+  }
+  const double gravity = r.Get<double>("gravity");
+  const double background_damping = r.Get<double>("background damping");
+
+  State s;
+  Grains& g = s.grains;
+  g.id = r.GetVector<uint32_t>("grains.id");
+  for (auto* v : {&g.x, &g.y, &g.vx, &g.vy, &g.omega, &g.fx, &g.fy, &g.torque, &g.radius,
+                  &g.inv_mass, &g.inv_inertia, &g.x_ref, &g.y_ref}) {
+    *v = r.GetVector<double>("a grain array");
+  }
+  const std::vector<double> kin = r.GetVector<double>("kinematics");
+  if (kin.size() % 8 != 0) fail("kinematics is not a whole number of grains");
+  s.kinematics.resize(kin.size() / 8);
+  if (!kin.empty()) std::memcpy(s.kinematics.data(), kin.data(), kin.size() * sizeof(double));
+
+  PairList& p = s.pairs;
+  p.i = r.GetVector<int32_t>("pairs.i");
+  p.j = r.GetVector<int32_t>("pairs.j");
+  for (auto* v : {&p.radius_sum, &p.damping, &p.xi, &p.fx, &p.fy, &p.fs}) {
+    *v = r.GetVector<double>("a pair array");
+  }
+  p.gather_start = r.GetVector<int32_t>("pairs.gather_start");
+  p.gather_pair = r.GetVector<int32_t>("pairs.gather_pair");
+  p.gather_sign = r.GetVector<double>("pairs.gather_sign");
+  s.walls = GetBoundary(r);
+  s.plate_contacts = GetBoundary(r);
+
+  Plate& pl = s.plate;
+  pl.present = r.Get<uint32_t>("plate.present") != 0;
+  for (double* v : {&pl.x0, &pl.y0, &pl.ux, &pl.uy, &pl.length, &pl.half_thickness, &pl.vx,
+                    &pl.displacement, &pl.fx, &pl.fy, &pl.x_at_build}) {
+    *v = r.Get<double>("plate");
+  }
+  s.time = r.Get<double>("time");
+  s.plate_start_time = r.Get<double>("plate_start_time");
+  s.step = r.Get<int64_t>("step");
+  s.work_in = r.Get<double>("work_in");
+  s.friction = r.Get<double>("friction");
+  s.x_build = r.GetVector<double>("x_build");
+  s.y_build = r.GetVector<double>("y_build");
+  s.grid_y_max = r.Get<double>("grid_y_max");
+  s.rebuilds = r.Get<int64_t>("rebuilds");
+  if (!r.AtEnd()) fail("unexpected bytes after the last field");
+  Validate(r, s);
+
+  sim.SetGravity(gravity);
+  sim.SetBackgroundDamping(background_damping);
+  sim.RestoreState(std::move(s));
+  return sim;
+}
+
+}  // namespace furrow

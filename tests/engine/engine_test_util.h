@@ -1,0 +1,105 @@
+// Small scenes and helpers shared by the engine tests.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <numbers>
+#include <vector>
+
+#include "engine/bed.h"
+#include "engine/forces.h"
+#include "engine/scene.h"
+#include "engine/simulation.h"
+#include "engine/snapshot.h"
+#include "engine/state.h"
+
+namespace furrow::testing {
+
+struct Disk {
+  double x = 0.0, y = 0.0, radius = 0.005;
+  double vx = 0.0, vy = 0.0, omega = 0.0;
+};
+
+inline Snapshot MakeDisks(const std::vector<Disk>& disks) {
+  Snapshot s;
+  for (size_t k = 0; k < disks.size(); ++k) {
+    s.id.push_back(uint32_t(k));
+    s.x.push_back(disks[k].x);
+    s.y.push_back(disks[k].y);
+    s.radius.push_back(disks[k].radius);
+    s.vx.push_back(disks[k].vx);
+    s.vy.push_back(disks[k].vy);
+    s.omega.push_back(disks[k].omega);
+  }
+  return s;
+}
+
+// Simulation::SetGravity changes the model only: the forces of t = 0, computed by the
+// constructor with gravity on, would still give the first half kick -g dt / 2. This
+// re-gathers them. Only for a state with no wall contact touching yet (AddBoundaryForces
+// would advance a touching contact's tangential spring a second time).
+inline void SetGravityFromStart(Simulation& sim, double gravity) {
+  sim.SetGravity(gravity);
+  GatherForces(sim.model(), sim.mutable_state());
+  AddBoundaryForces(sim.model(), sim.mutable_state());
+}
+
+inline double DiskMass(double density, double radius) {
+  return density * std::numbers::pi * radius * radius;
+}
+
+// A small bed for the property tests: 0.2 m x 0.08 m, ~170 grains of the paper's kind,
+// settled with the paper's time step (a second or so of wall time).
+inline Scene SmallBedScene() {
+  Scene scene;
+  scene.container.width = 0.2;
+  scene.container.height = 0.2;
+  scene.bed.depth = 0.08;
+  scene.time.dt = 6.2e-5;
+  scene.plate.depth = 0.03;
+  scene.plate.rear_gap = 0.04;
+  scene.plate.height_above_surface = 0.03;
+  scene.plate.travel = 0.02;
+  scene.plate.relax_steps = 200;
+  return scene;
+}
+
+// FNV-1a over the bytes of a few arrays: equal hashes mean bit-identical arrays.
+class StateHash {
+ public:
+  template <typename T>
+  void Add(const std::vector<T>& v) {
+    const auto* p = reinterpret_cast<const unsigned char*>(v.data());
+    for (size_t k = 0; k < v.size() * sizeof(T); ++k) {
+      hash_ ^= p[k];
+      hash_ *= 1099511628211ull;
+    }
+  }
+  void Add(double value) { Add(std::vector<double>{value}); }
+  uint64_t value() const { return hash_; }
+
+ private:
+  uint64_t hash_ = 14695981039346656037ull;
+};
+
+// Everything of the state that the next step reads or that a run reports.
+inline uint64_t HashState(const State& s) {
+  StateHash h;
+  const Grains& g = s.grains;
+  for (const auto* v : {&g.x, &g.y, &g.vx, &g.vy, &g.omega, &g.fx, &g.fy, &g.torque}) h.Add(*v);
+  h.Add(g.id);
+  h.Add(s.pairs.i);
+  h.Add(s.pairs.j);
+  h.Add(s.pairs.xi);
+  h.Add(s.walls.xi);
+  h.Add(s.plate_contacts.xi);
+  h.Add(s.plate.x0);
+  h.Add(s.plate.fx);
+  h.Add(s.plate.fy);
+  h.Add(s.work_in);
+  h.Add(s.time);
+  return h.value();
+}
+
+}  // namespace furrow::testing

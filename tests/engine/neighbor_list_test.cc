@@ -1,0 +1,173 @@
+// The neighbour lists: complete against a brute-force search, and the tangential
+// history of every contact carried across rebuilds.
+#include "engine/neighbor_list.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <utility>
+
+#include "engine/bed.h"
+#include "engine/simulation.h"
+#include "tests/engine/engine_test_util.h"
+
+namespace furrow {
+namespace {
+
+using testing::Disk;
+using testing::MakeDisks;
+
+TEST(NeighborList, FindsEveryPairAndWallContactWithinReach) {
+  Scene scene;
+  scene.container.width = 0.3;
+  Random random(11);
+  std::vector<Disk> disks;
+  for (int k = 0; k < 600; ++k) {
+    const double r = random.Uniform(0.004, 0.006);
+    // Overlapping freely, some below the floor or past the walls' faces.
+    disks.push_back({random.Uniform(0.0, 0.3), random.Uniform(-0.002, 0.15), r});
+  }
+  Simulation sim(scene, MakeDisks(disks));
+  const State& s = sim.state();
+  const Grains& g = s.grains;
+  const double skin = sim.model().skin;
+
+  std::set<std::pair<int32_t, int32_t>> expected, found;
+  for (size_t a = 0; a < g.size(); ++a) {
+    for (size_t b = a + 1; b < g.size(); ++b) {
+      if (std::hypot(g.x[b] - g.x[a], g.y[b] - g.y[a]) < g.radius[a] + g.radius[b] + skin) {
+        expected.insert({int32_t(a), int32_t(b)});
+      }
+    }
+  }
+  for (size_t p = 0; p < s.pairs.size(); ++p) {
+    ASSERT_LT(s.pairs.i[p], s.pairs.j[p]);
+    if (p > 0) {
+      // Sorted by (i, j): the merge walk that carries history depends on it.
+      ASSERT_LT(std::make_pair(s.pairs.i[p - 1], s.pairs.j[p - 1]),
+                std::make_pair(s.pairs.i[p], s.pairs.j[p]));
+    }
+    found.insert({s.pairs.i[p], s.pairs.j[p]});
+    EXPECT_EQ(s.pairs.radius_sum[p], g.radius[s.pairs.i[p]] + g.radius[s.pairs.j[p]]);
+  }
+  EXPECT_EQ(found, expected);
+  ASSERT_GT(expected.size(), 500u);
+
+  // Every pair is gathered once by each of its grains, +1 for i and -1 for j.
+  std::vector<int> seen(s.pairs.size(), 0);
+  for (size_t k = 0; k < g.size(); ++k) {
+    for (int32_t e = s.pairs.gather_start[k]; e < s.pairs.gather_start[k + 1]; ++e) {
+      const int32_t p = s.pairs.gather_pair[e];
+      const bool is_i = s.pairs.i[p] == int32_t(k);
+      ASSERT_TRUE(is_i || s.pairs.j[p] == int32_t(k));
+      EXPECT_EQ(s.pairs.gather_sign[e], is_i ? 1.0 : -1.0);
+      ++seen[p];
+    }
+  }
+  EXPECT_TRUE(std::all_of(seen.begin(), seen.end(), [](int c) { return c == 2; }));
+
+  std::set<std::pair<int32_t, int32_t>> walls_expected, walls_found;
+  for (size_t k = 0; k < g.size(); ++k) {
+    const double reach = g.radius[k] + skin;
+    if (g.x[k] < reach) walls_expected.insert({int32_t(k), int32_t(Wall::kLeft)});
+    if (0.3 - g.x[k] < reach) walls_expected.insert({int32_t(k), int32_t(Wall::kRight)});
+    if (g.y[k] < reach) walls_expected.insert({int32_t(k), int32_t(Wall::kBottom)});
+  }
+  for (size_t c = 0; c < s.walls.grain.size(); ++c) {
+    walls_found.insert({s.walls.grain[c], s.walls.wall[c]});
+  }
+  EXPECT_EQ(walls_found, walls_expected);
+}
+
+// A three-disk pyramid on the floor (the top disk wedges the bottom two apart; floor
+// and pair friction hold them) and a lone disk given 5 mm/s along the floor: too slow
+// to break the static friction (the spring's amplitude v0 / omega_t, omega_t =
+// sqrt(3 K_s / m), stays below mu m g / K_s), so it rings on its stretched spring.
+struct StickingScene {
+  Scene scene;
+  Snapshot disks;
+};
+
+StickingScene MakeStickingScene() {
+  StickingScene s;
+  s.scene.container.width = 0.5;
+  s.scene.grains.polydispersity = 0.0;
+  s.scene.contact.friction = 0.5;
+  const double r = 0.005, m = testing::DiskMass(s.scene.grains.density, r);
+  const double sag = m * kGravity / s.scene.contact.normal_stiffness;
+  s.disks = MakeDisks({{0.1, r - sag, r},
+                       {0.1 + 2.0 * r, r - sag, r},
+                       {0.1 + r, r + std::sqrt(3.0) * r, r},
+                       {0.3, r - sag, r, 0.005, 0.0, 0.0}});
+  return s;
+}
+
+enum class Rebuilds { kOnlyWhenNeeded, kEveryStep, kEveryStepForgetting };
+
+Simulation RunSticking(Rebuilds rebuilds, int steps) {
+  const StickingScene setup = MakeStickingScene();
+  Simulation sim(setup.scene, setup.disks);
+  for (int step = 0; step < steps; ++step) {
+    sim.Step();
+    if (rebuilds == Rebuilds::kOnlyWhenNeeded) continue;
+    State& state = sim.mutable_state();
+    if (rebuilds == Rebuilds::kEveryStepForgetting) {
+      std::fill(state.pairs.xi.begin(), state.pairs.xi.end(), 0.0);
+      std::fill(state.walls.xi.begin(), state.walls.xi.end(), 0.0);
+    }
+    BuildNeighborLists(sim.model(), state);
+  }
+  return sim;
+}
+
+TEST(NeighborList, TangentialHistorySurvivesRebuilds) {
+  const int steps = 6000;  // 0.1 s, ~20 periods of the tangential ringing
+  const Simulation plain = RunSticking(Rebuilds::kOnlyWhenNeeded, steps);
+  const Simulation rebuilt = RunSticking(Rebuilds::kEveryStep, steps);
+  const Simulation forgetting = RunSticking(Rebuilds::kEveryStepForgetting, steps);
+  const State& a = plain.state();
+  const State& b = rebuilt.state();
+  ASSERT_FALSE(plain.instability());
+  EXPECT_GE(b.rebuilds, steps);
+  EXPECT_LT(a.rebuilds, 10);
+
+  // The springs are stretched and holding: history exists to be carried.
+  const Grains& g = a.grains;
+  int stretched = 0;
+  for (double xi : a.pairs.xi) stretched += xi != 0.0;
+  for (double xi : a.walls.xi) stretched += xi != 0.0;
+  EXPECT_GE(stretched, 4);
+  // Sticking: the pyramid stays within microns of where it started: the top's weight
+  // pushes each foot out with m g tan(30 deg) / 2 = 0.57 N, which the springs hold at a
+  // stretch below 0.57 N / K_s = 5.7 um (measured: 1.2 um; 7.8 mm in the control
+  // below). (The lone disk sticks at its contact point but rolls on: no rolling
+  // resistance in this law.)
+  const StickingScene setup = MakeStickingScene();
+  auto spread = [&](const Grains& grains) {
+    return std::max(std::abs(grains.x[0] - setup.disks.x[0]),
+                    std::abs(grains.x[1] - setup.disks.x[1]));
+  };
+  EXPECT_LT(spread(g), 5.7e-6);
+  EXPECT_NEAR(g.x[2], setup.disks.x[2], 5.7e-6);
+  // The lone disk's contact holds: its slip speed v + omega r rings below v0.
+  EXPECT_LT(std::abs(g.vx[3] + g.omega[3] * g.radius[3]), 0.005);
+
+  // Bit for bit the same with a rebuild after every step.
+  EXPECT_EQ(a.pairs.xi, b.pairs.xi);
+  EXPECT_EQ(a.walls.xi, b.walls.xi);
+  EXPECT_EQ(a.grains.x, b.grains.x);
+  EXPECT_EQ(a.grains.vx, b.grains.vx);
+  EXPECT_EQ(a.grains.omega, b.grains.omega);
+  EXPECT_EQ(testing::HashState(a), testing::HashState(b));
+
+  // Control: forgetting the history at each rebuild leaves only one step's slip in
+  // each spring, so the comparison above can fail: the pyramid's feet slide apart.
+  const Grains& f = forgetting.state().grains;
+  EXPECT_NE(testing::HashState(forgetting.state()), testing::HashState(a));
+  EXPECT_GT(spread(f), 10.0 * spread(g));
+}
+
+}  // namespace
+}  // namespace furrow

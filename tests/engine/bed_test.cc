@@ -56,9 +56,9 @@ TEST(Bed, PapersSceneSettlesToItsPackingAndDepth) {
   scene.time.dt = 6.2e-5;
   const PreparedBed bed = PrepareBed(scene);
   EXPECT_TRUE(bed.settled) << bed.note;
-  RecordProperty("packing_fraction", std::to_string(bed.packing_fraction));
-  RecordProperty("free_surface", std::to_string(bed.free_surface));
-  RecordProperty("settle_time", std::to_string(bed.settle_time));
+  RecordProperty("packing_fraction", testing::Sci(bed.packing_fraction));
+  RecordProperty("free_surface", testing::Sci(bed.free_surface));
+  RecordProperty("settle_time", testing::Sci(bed.settle_time));
   EXPECT_EQ(bed.grains.x.size(), size_t(BedGrainCount(scene)));
   // 0.84 +- 0.01: the lead measured 0.838-0.845 over seeds 1-4 with settle_friction
   // 0.46; the spread between seeds is ~0.004, so 0.01 is 2.5 spreads.

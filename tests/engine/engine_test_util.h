@@ -3,7 +3,9 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
+#include <string>
 #include <numbers>
 #include <vector>
 
@@ -43,6 +45,13 @@ inline void SetGravityFromStart(Simulation& sim, double gravity) {
   sim.SetGravity(gravity);
   GatherForces(sim.model(), sim.mutable_state());
   AddBoundaryForces(sim.model(), sim.mutable_state());
+}
+
+// For RecordProperty: std::to_string prints 6 fixed decimals.
+inline std::string Sci(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3e", value);
+  return text;
 }
 
 inline double DiskMass(double density, double radius) {

@@ -59,7 +59,7 @@ TEST(Integrator, ConservesEnergyWithoutDampingOrFriction) {
   // move, holds with room for the per-impact errors' random walk.
   EXPECT_LT(worst, 0.005 * e0);
   EXPECT_LT(worst, 0.005 * available);
-  RecordProperty("worst_relative_energy_error", std::to_string(worst / available));
+  RecordProperty("worst_relative_energy_error", testing::Sci(worst / available));
 }
 
 TEST(Integrator, ConservesLinearMomentumInAFreeCluster) {

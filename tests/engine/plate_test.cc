@@ -115,16 +115,16 @@ TEST(Plate, FrictionlessPlatePushesAlongItsNormal) {
     // only error is the round-off of the sums (1e-9 is ~1e7 ulps).
     EXPECT_NEAR(run.mean_drag / run.mean_lift, tan_a, 1e-9 * tan_a);
     EXPECT_LT(run.worst_step_ratio_error, 1e-9);
-    RecordProperty("drag_" + std::to_string(int(degrees)), std::to_string(run.mean_drag));
+    RecordProperty("drag_" + std::to_string(int(degrees)), testing::Sci(run.mean_drag));
     RecordProperty("worst_" + std::to_string(int(degrees)),
-                   std::to_string(run.worst_step_ratio_error));
+                   testing::Sci(run.worst_step_ratio_error));
   }
   // Control: a plate with friction is pushed off its normal; the same comparison fails.
   scene.plate.angle = 45.0 * kDegree;
   scene.plate.friction = 0.3;
   const PlateRun rough = DragPlate(scene, bed);
   EXPECT_GT(std::abs(rough.mean_drag / rough.mean_lift - 1.0), 0.03);
-  RecordProperty("rough_ratio", std::to_string(rough.mean_drag / rough.mean_lift));
+  RecordProperty("rough_ratio", testing::Sci(rough.mean_drag / rough.mean_lift));
 }
 
 }  // namespace

@@ -1,0 +1,90 @@
+// The watchdog stops a run that has gone unstable, naming the step, the cause and the
+// setting to change.
+#include "engine/watchdog.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <string>
+
+#include "engine/bed.h"
+#include "engine/simulation.h"
+#include "engine/time_step.h"
+#include "tests/engine/engine_test_util.h"
+
+namespace furrow {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::MatchesRegex;
+
+// Steps until the watchdog speaks, at most max_steps.
+void RunUntilUnstable(Simulation& sim, int max_steps) {
+  for (int step = 0; step < max_steps && !sim.instability(); ++step) sim.Step();
+}
+
+TEST(Watchdog, TimeStepFarAboveTheStableRangeStopsTheRun) {
+  Scene scene = testing::SmallBedScene();
+  const PreparedBed bed = PrepareBed(scene);
+  // 5 t_c, which scene validation would refuse: the plate-free bed's grain contacts
+  // (t_c of the grain pair is sqrt(10) x the scene's) are integrated at omega dt ~ 2.5,
+  // beyond Verlet's limit of 2, so every contact's energy grows each step.
+  scene.time.dt = 5.0 * SceneCriticalTimeStep(scene);
+  Simulation sim(scene, bed.grains);
+  RunUntilUnstable(sim, 1000);
+  ASSERT_TRUE(sim.instability());
+  const Instability& why = *sim.instability();
+  EXPECT_EQ(why.step % kCheckInterval, 0);
+  EXPECT_LE(why.step, 1000);
+  const std::string message = why.Message();
+  EXPECT_THAT(message, HasSubstr("unstable at step " + std::to_string(why.step)));
+  // A cause with its numbers, then the advice naming dt and its ratio to t_c.
+  EXPECT_THAT(why.cause, MatchesRegex(".*(overlap reached|energy appeared|non-finite|left the "
+                                      "box).*"));
+  EXPECT_THAT(message, HasSubstr("dt is 5 t_c"));
+  EXPECT_THAT(message, HasSubstr("time.dt"));
+}
+
+TEST(Watchdog, NaNInAVelocityIsCaught) {
+  const Scene scene = testing::SmallBedScene();
+  Simulation sim(scene, PrepareBed(scene).grains);
+  for (int step = 0; step < 5; ++step) sim.Step();
+  ASSERT_FALSE(sim.instability());
+  // Index 0: the first non-finite grain the diagnostics report, whatever the NaN
+  // reaches through its contacts before the check.
+  sim.mutable_state().grains.vx[0] = std::numeric_limits<double>::quiet_NaN();
+  const uint32_t id = sim.state().grains.id[0];
+  RunUntilUnstable(sim, kCheckInterval);
+  ASSERT_TRUE(sim.instability());
+  EXPECT_EQ(sim.instability()->step, kCheckInterval);
+  EXPECT_THAT(sim.instability()->Message(),
+              HasSubstr("grain " + std::to_string(id) + " has a non-finite position or velocity"));
+}
+
+TEST(Watchdog, StaysQuietOnAStableRun) {
+  Scene scene = testing::SmallBedScene();
+  const PreparedBed bed = PrepareBed(scene);
+  Simulation sim(scene, bed.grains);
+  sim.InsertPlate(bed.free_surface);
+  sim.StartPlate();
+  for (int step = 0; step < 2000; ++step) sim.Step();
+  EXPECT_FALSE(sim.instability()) << sim.instability()->Message();
+}
+
+TEST(Watchdog, EnergyFromNowhereIsCaught) {
+  const Scene scene = testing::SmallBedScene();
+  Simulation sim(scene, PrepareBed(scene).grains);
+  for (int step = 0; step < 5; ++step) sim.Step();
+  // Lift every grain by 3 mean radii at once: energy appears with no work put in,
+  // ~3x the watchdog's energy scale (the weight lifted by one mean radius), against a
+  // bound of 0.1x.
+  Grains& g = sim.mutable_state().grains;
+  for (double& y : g.y) y += 3.0 * scene.grains.mean_radius;
+  RunUntilUnstable(sim, kCheckInterval);
+  ASSERT_TRUE(sim.instability());
+  EXPECT_THAT(sim.instability()->cause, HasSubstr("of energy appeared"));
+}
+
+}  // namespace
+}  // namespace furrow

@@ -146,8 +146,7 @@ void Validate(const Reader& r, const State& s) {
   };
   same(g.id.size(), n, "grains.id");
   for (const auto* v : {&g.y, &g.vx, &g.vy, &g.omega, &g.fx, &g.fy, &g.torque, &g.radius,
-                        &g.inv_mass, &g.inv_inertia, &g.x_ref, &g.y_ref, &s.x_build,
-                        &s.y_build}) {
+                        &g.inv_mass, &g.inv_inertia, &g.x_ref, &g.y_ref, &s.x_build, &s.y_build}) {
     same(v->size(), n, "a grain array");
   }
   if (!s.kinematics.empty()) same(s.kinematics.size(), n, "kinematics");
@@ -236,8 +235,8 @@ void SaveCheckpoint(const std::string& path, const Simulation& sim) {
 
   const Plate& pl = s.plate;
   w.Put(uint32_t(pl.present ? 1 : 0));
-  for (double v : {pl.x0, pl.y0, pl.ux, pl.uy, pl.length, pl.half_thickness, pl.vx,
-                   pl.displacement, pl.fx, pl.fy, pl.x_at_build}) {
+  for (double v : {pl.x0, pl.y0, pl.ux, pl.uy, pl.length, pl.half_thickness, pl.vx, pl.displacement,
+                   pl.fx, pl.fy, pl.x_at_build}) {
     w.Put(v);
   }
   w.Put(s.time);
@@ -285,8 +284,7 @@ Simulation LoadCheckpoint(const std::string& path, const Scene& scene) {
     fail("not a furrow checkpoint (the file does not start with \"FURROWCK\")");
   }
   if (bytes.size() < kHeaderBytes) fail("truncated inside the header");
-  Reader header(std::string_view(bytes).substr(sizeof kMagic, kHeaderBytes - sizeof kMagic),
-                path);
+  Reader header(std::string_view(bytes).substr(sizeof kMagic, kHeaderBytes - sizeof kMagic), path);
   const auto version = header.Get<uint32_t>("version");
   const auto mark = header.Get<uint32_t>("byte-order mark");
   const auto payload_size = header.Get<uint64_t>("payload size");
@@ -314,8 +312,8 @@ Simulation LoadCheckpoint(const std::string& path, const Scene& scene) {
     if (!(saved == model.*f.member)) {
       char buf[256];
       std::snprintf(buf, sizeof buf,
-                    "written for another scene: model %s is %.17g in the file, %.17g here",
-                    f.name, saved, model.*f.member);
+                    "written for another scene: model %s is %.17g in the file, %.17g here", f.name,
+                    saved, model.*f.member);
       fail(buf);
     }
   }

@@ -4,6 +4,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstring>
@@ -12,8 +13,6 @@
 #include <iterator>
 #include <stdexcept>
 #include <string>
-
-#include <unistd.h>
 
 #include "engine/bed.h"
 #include "tests/engine/engine_test_util.h"
@@ -52,9 +51,9 @@ void ExpectSameState(const State& a, const State& b) {
   const Grains& ga = a.grains;
   const Grains& gb = b.grains;
   EXPECT_EQ(ga.id, gb.id);
-  for (auto member : {&Grains::x, &Grains::y, &Grains::vx, &Grains::vy, &Grains::omega,
-                      &Grains::fx, &Grains::fy, &Grains::torque, &Grains::radius,
-                      &Grains::inv_mass, &Grains::inv_inertia, &Grains::x_ref, &Grains::y_ref}) {
+  for (auto member : {&Grains::x, &Grains::y, &Grains::vx, &Grains::vy, &Grains::omega, &Grains::fx,
+                      &Grains::fy, &Grains::torque, &Grains::radius, &Grains::inv_mass,
+                      &Grains::inv_inertia, &Grains::x_ref, &Grains::y_ref}) {
     EXPECT_EQ(ga.*member, gb.*member);
   }
   EXPECT_EQ(a.pairs.i, b.pairs.i);

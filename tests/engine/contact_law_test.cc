@@ -197,8 +197,7 @@ TEST(ContactLaw, WallIsTheLimitOfAnInfiniteGrainDamped) {
     // dashpot force jumps to c v, shifts the peak force by as much).
     EXPECT_NEAR(grain.restitution - floor.restitution, -(1.0 + e) * m_over_big,
                 2.0 * step_error * e);
-    EXPECT_NEAR(grain.peak_force / floor.peak_force - 1.0, -0.5 * m_over_big,
-                2.0 * step_error);
+    EXPECT_NEAR(grain.peak_force / floor.peak_force - 1.0, -0.5 * m_over_big, 2.0 * step_error);
   }
 }
 

@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
-#include <string>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include "engine/bed.h"

@@ -41,8 +41,8 @@ TEST(Integrator, ConservesEnergyWithoutDampingOrFriction) {
   Simulation sim(scene, loose);
   double lowest_potential = 0.0;
   for (size_t k = 0; k < loose.x.size(); ++k) {
-    lowest_potential += testing::DiskMass(scene.grains.density, loose.radius[k]) * kGravity *
-                        loose.radius[k];
+    lowest_potential +=
+        testing::DiskMass(scene.grains.density, loose.radius[k]) * kGravity * loose.radius[k];
   }
   const double e0 = TotalEnergy(sim.Diagnose());
   // The energy that can move: all of it above every grain resting on the floor.

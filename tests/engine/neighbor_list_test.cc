@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <set>
 #include <utility>
 
@@ -79,6 +80,48 @@ TEST(NeighborList, FindsEveryPairAndWallContactWithinReach) {
     walls_found.insert({s.walls.grain[c], s.walls.wall[c]});
   }
   EXPECT_EQ(walls_found, walls_expected);
+}
+
+TEST(NeighborList, ContactsFromBeyondTheSkinAreFoundInTime) {
+  // Two disks 5 cm apart (28 skins) closing at 2 m/s, and a vertical plate driven at
+  // 0.1 m/s into a disk 12 cm ahead: the lists must be rebuilt before either contact
+  // starts, or the overlap would jump far past a step's worth (v dt) before any force.
+  Scene scene;
+  scene.container.width = 0.6;
+  scene.grains.polydispersity = 0.0;
+  scene.time.dt = 2e-5;
+  scene.plate.angle = std::numbers::pi / 2.0;
+  scene.plate.rear_gap = 0.12;
+  scene.plate.depth = 0.048;  // lowest point 2 mm above the floor for a surface at 5 cm
+  scene.plate.height_above_surface = 0.02;
+  const double r = 0.005;
+  Simulation sim(
+      scene,
+      MakeDisks({{0.3, 0.25, r, 1.0, 0.0, 0.0}, {0.35, 0.25, r, -1.0, 0.0, 0.0}, {0.25, r, r}}));
+  testing::SetGravityFromStart(sim, 0.0);
+  sim.InsertPlate(0.05);
+  sim.StartPlate();
+  const Grains& g = sim.state().grains;
+  double worst_ratio = 0.0;
+  auto step = [&] {
+    sim.Step();
+    worst_ratio = std::max(worst_ratio, sim.Diagnose().max_overlap_ratio);
+  };
+  // The pair bounces: each disk ends up moving away from the other.
+  for (int k = 0; k < 10000 && !(g.vx[0] < 0.0 && g.vx[1] > 0.0); ++k) step();
+  EXPECT_LT(g.vx[0], 0.0);
+  EXPECT_GT(g.vx[1], 0.0);
+  // The plate reaches the lone disk and pushes it.
+  for (int k = 0; k < 80000 && g.vx[2] < 0.05; ++k) step();
+  EXPECT_GT(g.vx[2], 0.05);
+  ASSERT_FALSE(sim.instability()) << sim.instability()->Message();
+  // Impact overlaps: 2 m/s closing, m_eff = m/2 => v sqrt(m_eff / K_n) = 2 mm = 0.4 r
+  // undamped, 0.3 r with e = 0.5 (measured 0.295); the plate's 0.1 m/s at 10 K_n =>
+  // 0.1 * sqrt(m / 1e6) = 45 um. A contact found late would start at an overlap of up
+  // to a skin (0.35 r) and peak well above 0.45.
+  EXPECT_LT(worst_ratio, 0.45);
+  RecordProperty("worst_overlap_ratio", testing::Sci(worst_ratio));
+  EXPECT_GT(sim.state().rebuilds, 2);
 }
 
 // A three-disk pyramid on the floor (the top disk wedges the bottom two apart; floor

@@ -167,6 +167,38 @@ TEST(Integrator, SlidingDiskDeceleratesAtMuGThenRolls) {
   EXPECT_NEAR(sum_v / samples, v_star, 0.01 * v_star);
 }
 
+TEST(Integrator, StickingTangentialSpringConservesEnergy) {
+  // A disk on the floor given 5 mm/s, too slow to slip (see neighbor_list_test.cc): its
+  // contact rings on the undamped tangential spring while it rolls on. With e = 1 the
+  // normal force stays at m g, and kinetic (translation and rotation) plus the spring's
+  // 0.5 K_s xi^2 must stay constant: this checks the spring's torque sign and its
+  // energy in Diagnose as well as the integration.
+  const double v0 = 0.005;
+  FloorDisk f = MakeFloorDisk(0.5);
+  f.scene.contact.restitution = 1.0;
+  const double y0 = f.r - f.m * kGravity / f.scene.contact.normal_stiffness;
+  Simulation sim(f.scene, MakeDisks({{0.3, y0, f.r, v0, 0.0, 0.0}}));
+  const double e0 = TotalEnergy(sim.Diagnose());
+  const double ringing = 0.5 * f.m * v0 * v0;
+  double worst = 0.0, largest_xi = 0.0;
+  for (int step = 0; step < 4000; ++step) {  // 0.06 s, ~12 periods
+    sim.Step();
+    worst = std::max(worst, std::abs(TotalEnergy(sim.Diagnose()) - e0));
+    largest_xi = std::max(largest_xi, std::abs(sim.state().walls.xi[0]));
+  }
+  const double ks = f.scene.contact.normal_stiffness * f.scene.contact.tangential_stiffness_ratio;
+  const double omega_t = std::sqrt(3.0 * ks / f.m);
+  // The spring really works: the slip starts at v0 and rings about zero, so the
+  // stretch's amplitude is v0 / omega_t (4 um), below the Coulomb cap mu m g / K_s
+  // (10 um).
+  EXPECT_NEAR(largest_xi, v0 / omega_t, 0.05 * v0 / omega_t);
+  EXPECT_LT(largest_xi, 0.5 * f.m * kGravity / ks);
+  RecordProperty("worst_over_ringing", testing::Sci(worst / ringing));
+  // Verlet's bounded energy error, ~(omega_t dt)^2 = 6e-4 of the ringing energy
+  // (measured 5e-5).
+  EXPECT_LT(worst, 4e-3 * ringing);
+}
+
 TEST(Integrator, DiskRollingWithoutSlipKeepsItsSpeed) {
   const double v0 = 0.2;
   FloorDisk f = MakeFloorDisk(0.46);

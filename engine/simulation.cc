@@ -138,6 +138,12 @@ void Simulation::StartPlate() {
 
 void Simulation::SetFriction(double mu) { state_.friction = mu; }
 
+void Simulation::SetGravity(double g) {
+  Grains& grains = state_.grains;
+  for (size_t k = 0; k < grains.size(); ++k) grains.fy[k] += grains.Mass(k) * (model_.gravity - g);
+  model_.gravity = g;
+}
+
 void Simulation::RestoreState(State state) {
   state_ = std::move(state);
   instability_.reset();

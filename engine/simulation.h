@@ -41,7 +41,8 @@ class Simulation {
   void StartPlate();
 
   void SetFriction(double mu);
-  void SetGravity(double g) { model_.gravity = g; }
+  // Also corrects the forces already computed for the next half kick.
+  void SetGravity(double g);
   void SetBackgroundDamping(double gamma) { model_.background_damping = gamma; }
 
   // Diagnostics now, and the watchdog's verdict on them.

@@ -31,7 +31,8 @@ TEST(ContactLaw, DampingRatioGivesBackRestitution) {
 
 TEST(ContactLaw, CoulombCapAndStickingSpring) {
   const double kn = 1e5, ks = 5e4, mu = 0.4, dt = 1e-5;
-  const ContactLawParams law = MakeContactLaw(kn, ks, mu);
+  // The paper's law: no tangential dashpot.
+  const ContactLawParams law = MakeContactLaw(kn, ks, mu, 0.0);
   const double overlap = 1e-4, rate = 0.01, damping = 20.0;
   const double fn_expected = kn * overlap + damping * rate;
 
@@ -63,6 +64,30 @@ TEST(ContactLaw, CoulombCapAndStickingSpring) {
   EXPECT_EQ(fn, 0.0);
   EXPECT_EQ(xi, 0.0);
   EXPECT_EQ(fs, 0.0);
+}
+
+TEST(ContactLaw, TangentialDashpotInsideTheCoulombCap) {
+  const double kn = 1e5, ks = 5e4, mu = 0.4, dt = 1e-5, ratio = 0.5;
+  const ContactLawParams law = MakeContactLaw(kn, ks, mu, ratio);
+  const double overlap = 1e-4, rate = 0.0, damping = 20.0, slip = 0.002;
+  // Below the cap: F_s = K_s xi + c_t slip with c_t = ratio c_n; the spring stretches as
+  // without the dashpot.
+  double xi = 1e-7, fs = 0.0;
+  const double fn = LinearContactForce(law, damping, overlap, rate, slip, dt, xi, fs);
+  const double xi_expected = 1e-7 + slip * dt;
+  EXPECT_NEAR(xi, xi_expected, 1e-15 * xi_expected);
+  EXPECT_NEAR(fs, ks * xi_expected + ratio * damping * slip, 1e-12);
+  // Sliding: the cap holds spring + dashpot together, the spring alone stays within it.
+  xi = 0.0;
+  LinearContactForce(law, damping, overlap, rate, 50.0, dt, xi, fs);
+  EXPECT_NEAR(fs, mu * fn, 1e-12 * mu * fn);
+  EXPECT_LE(std::abs(ks * xi), mu * fn * (1.0 + 1e-12));
+  // Frictionless: neither the spring nor the dashpot acts, and no history builds up.
+  const ContactLawParams smooth = MakeContactLaw(kn, ks, 0.0, ratio);
+  xi = 0.0;
+  LinearContactForce(smooth, damping, overlap, rate, 1.0, dt, xi, fs);
+  EXPECT_EQ(fs, 0.0);
+  EXPECT_EQ(xi, 0.0);
 }
 
 // Two equal disks in the middle of a wide box (no wall within reach), no gravity.

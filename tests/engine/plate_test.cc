@@ -119,11 +119,13 @@ TEST(Plate, FrictionlessPlatePushesAlongItsNormal) {
     RecordProperty("worst_" + std::to_string(int(degrees)),
                    testing::Sci(run.worst_step_ratio_error));
   }
-  // Control: a plate with friction is pushed off its normal; the same comparison fails.
+  // Control: a plate with friction is pushed off its normal; the same comparisons fail
+  // by far more than their tolerance (1 % on the mean, per step much more).
   scene.plate.angle = 45.0 * kDegree;
   scene.plate.friction = 0.3;
   const PlateRun rough = DragPlate(scene, bed);
-  EXPECT_GT(std::abs(rough.mean_drag / rough.mean_lift - 1.0), 0.03);
+  EXPECT_GT(std::abs(rough.mean_drag / rough.mean_lift - 1.0), 0.01);
+  EXPECT_GT(rough.worst_step_ratio_error, 0.05);
   RecordProperty("rough_ratio", testing::Sci(rough.mean_drag / rough.mean_lift));
 }
 

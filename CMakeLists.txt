@@ -9,8 +9,9 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 # No -march=native and no -ffast-math: results must be the same on every machine
 # of this kind, bit for bit.
-# -fno-math-errno only lets sqrt vectorise (no errno store); it changes no result.
-add_compile_options(-Wall -Wextra -fno-math-errno)
+# -fno-math-errno (no errno store after sqrt) and -fno-trapping-math (comparisons may be
+# if-converted: we never enable FP traps) let the pair loop vectorise; neither changes a result.
+add_compile_options(-Wall -Wextra -fno-math-errno -fno-trapping-math)
 # x86-64-v3 (AVX2 + FMA) runs the pair loop four wide: ~1.5x the grain-steps per second.
 # Every machine of this project's kind has it; elsewhere it is turned off. Results are
 # the same for the same build on any machine, not across the two builds (FMA rounds once).

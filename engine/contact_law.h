@@ -59,9 +59,9 @@ inline double LinearContactForce(const ContactLawParams& law, double damping, do
   const double cap = law.mu * std::max(fn, 0.0);
   const double trial = touching * (xi + slip_velocity * dt);
   const double dashpot = touching * law.tangential_damping * damping * slip_velocity;
-  fs = std::clamp(law.ks * trial + dashpot, -cap, cap);
+  fs = std::min(std::max(law.ks * trial + dashpot, -cap), cap);
   const double xi_cap = cap * law.inv_ks;
-  xi = std::clamp((fs - dashpot) * law.inv_ks, -xi_cap, xi_cap);
+  xi = std::min(std::max((fs - dashpot) * law.inv_ks, -xi_cap), xi_cap);
   return fn;
 }
 

@@ -31,7 +31,8 @@ Diagnostics Diagnose(const Model& model, const State& state) {
   const PairList& pairs = state.pairs;
   for (size_t p = 0; p < pairs.size(); ++p) {
     const int32_t a = pairs.i[p], b = pairs.j[p];
-    const double dist = std::hypot(g.x[b] - g.x[a], g.y[b] - g.y[a]);
+    const double dx = g.x[b] - g.x[a], dy = g.y[b] - g.y[a];
+    const double dist = std::sqrt(dx * dx + dy * dy);  // not hypot: 10x slower, no gain here
     spring(model.kn, model.ks, pairs.radius_sum[p] - dist, pairs.xi[p],
            std::min(g.radius[a], g.radius[b]));
   }

@@ -27,7 +27,7 @@ double DistanceToPlate(const Plate& plate, double px, double py, double& cx, dou
                               plate.length);
   cx = plate.x0 + s * plate.ux;
   cy = plate.y0 + s * plate.uy;
-  return std::hypot(px - cx, py - cy);
+  return std::sqrt((px - cx) * (px - cx) + (py - cy) * (py - cy));
 }
 
 namespace {

@@ -1,5 +1,7 @@
 #include "engine/simulation.h"
 
+#include <omp.h>
+
 #include <chrono>
 #include <cmath>
 #include <utility>
@@ -74,7 +76,7 @@ void Simulation::Step() {
 
   // One parallel region per step: each stage's loop is shared among the threads, and
   // each thread always takes the same slice, so results do not depend on the count.
-#pragma omp parallel
+#pragma omp parallel if (omp_get_max_threads() > 1)
   {
     // Serial parts run on the master thread (it also keeps the stage clock).
     KickDrift(model_, state_);
@@ -190,7 +192,7 @@ Snapshot Simulation::TakeSnapshot(bool with_contacts) const {
   for (size_t p = 0; p < pairs.size(); ++p) {
     const int32_t a = pairs.i[p], b = pairs.j[p];
     const double dx = g.x[b] - g.x[a], dy = g.y[b] - g.y[a];
-    const double dist = std::hypot(dx, dy);
+    const double dist = std::sqrt(dx * dx + dy * dy);
     if (dist >= pairs.radius_sum[p]) continue;
     const double ra = g.radius[a] / dist;
     s.contacts.push_back({a, b, pairs.fx[p], pairs.fy[p], g.x[a] + ra * dx, g.y[a] + ra * dy});

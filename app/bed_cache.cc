@@ -1,5 +1,7 @@
 #include "app/bed_cache.h"
 
+#include "app/scene_schema.h"
+
 #include <unistd.h>
 
 #include <atomic>
@@ -16,7 +18,7 @@ namespace furrow {
 namespace {
 
 // Bumped whenever the saved layout or the meaning of a cached bed changes.
-constexpr const char* kBedCacheFormat = "furrow bed v1";
+constexpr const char* kBedCacheFormat = "furrow bed v2";
 
 void Line(std::string& out, const char* name, double value) {
   char text[64];
@@ -34,7 +36,7 @@ void Line(std::string& out, const char* name, const std::string& value) {
   out += "\"\n";
 }
 
-void Line(std::string& out, const char* name, uint64_t value) {
+void Line(std::string& out, const char* name, int64_t value) {
   out += name;
   out += " = ";
   out += std::to_string(value);
@@ -68,28 +70,20 @@ uint64_t Fnv1a64(const std::string& bytes) {
   return hash;
 }
 
+// Every setting that shapes the prepared bed: the seed and the grain, contact, container,
+// bed and time tables (from the scene schema, so a new setting cannot be forgotten),
+// without the cache's own location and switch.
 std::string BedCacheCanonicalText(const Scene& s) {
   std::string text;
   Line(text, "format", std::string(kBedCacheFormat));
   Line(text, "version", std::string(FURROW_VERSION));
-  Line(text, "seed", s.seed);
-  Line(text, "grains.mean_radius", s.grains.mean_radius);
-  Line(text, "grains.polydispersity", s.grains.polydispersity);
-  Line(text, "grains.density", s.grains.density);
-  Line(text, "contact.law", s.contact.law);
-  Line(text, "contact.normal_stiffness", s.contact.normal_stiffness);
-  Line(text, "contact.tangential_stiffness_ratio", s.contact.tangential_stiffness_ratio);
-  Line(text, "contact.restitution", s.contact.restitution);
-  Line(text, "contact.friction", s.contact.friction);
-  Line(text, "container.width", s.container.width);
-  Line(text, "container.height", s.container.height);
-  Line(text, "bed.depth", s.bed.depth);
-  Line(text, "bed.packing_fraction", s.bed.packing_fraction);
-  Line(text, "bed.settle_friction", s.bed.settle_friction);
-  Line(text, "bed.settle_time_max", s.bed.settle_time_max);
-  Line(text, "bed.settle_kinetic_energy", s.bed.settle_kinetic_energy);
-  Line(text, "time.dt", s.time.dt);
-  Line(text, "time.dt_fraction", s.time.dt_fraction);
+  for (const auto& [key, value] : SceneSettings(s)) {
+    const std::string table = key.substr(0, key.find('.'));
+    const bool shapes_bed = key == "seed" || table == "grains" || table == "contact" ||
+                            table == "container" || table == "bed" || table == "time";
+    if (!shapes_bed || key == "bed.cache" || key == "bed.cache_dir") continue;
+    std::visit([&](const auto& v) { Line(text, key.c_str(), v); }, value);
+  }
   return text;
 }
 

@@ -123,10 +123,10 @@ std::vector<std::string> WriteFigure10(const Scene& scene, FrameRecorder& record
     }
     const double phi = (*wedge)["fit"]["phi_d_deg"].get<double>();
     char label[96];
-    std::snprintf(label, sizeof label, "Eq. 6 derived, φ_d = %.1f°", phi);
+    std::snprintf(label, sizeof label, "Eq. 6, φ_d = %.1f°", phi);
     chart.series = {measured, Series(label, derived["x_m"], derived["F_N_per_m"], 1.0),
-                    Series("Eq. 6 as printed", printed["x_m"], printed["F_N_per_m"], 1.0)};
-    chart.inset_width = 0.34;
+                    Series("as printed", printed["x_m"], printed["F_N_per_m"], 1.0)};
+    chart.inset_width = 0.42;
     chart.inset_height = 0.27;
     frame.chart = chart;
     frame.world.y1 += 0.04;

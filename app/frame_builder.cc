@@ -158,11 +158,15 @@ void AddShearBands(const Snapshot& s, const FrameOverlays& o, Frame& frame) {
   }
 }
 
-void AddPile(const PileAnalysis& pile, Frame& frame) {
+void AddPile(const Snapshot& s, const PileAnalysis& pile, Frame& frame) {
+  // The profile ahead of the plate's lowest point, clear of the far wall.
+  const double x_low = s.plate.y0 <= s.plate.y1 ? s.plate.x0 : s.plate.x1;
+  const double x_far = s.container_width - pile.profile.dx;
   Polyline line;
   for (size_t k = 0; k < pile.profile.height.size(); ++k) {
-    if (!std::isfinite(pile.profile.height[k])) continue;
-    line.points.push_back({pile.profile.ColumnX(int(k)), pile.profile.height[k]});
+    const double x = pile.profile.ColumnX(int(k));
+    if (!std::isfinite(pile.profile.height[k]) || x < x_low || x > x_far) continue;
+    line.points.push_back({x, pile.profile.height[k]});
   }
   if (line.points.size() < 2) return;
   line.color = {0.05f, 0.55f, 0.25f, 1.0f};
@@ -216,7 +220,7 @@ Frame BuildFrame(const Scene& scene, const RenderSpec& spec, const Snapshot& s,
     AddInertialNumber(spec, *overlays.fields, frame);
   }
   if (HasLayer(spec, "shear_band")) AddShearBands(s, overlays, frame);
-  if (HasLayer(spec, "pile") && overlays.pile) AddPile(*overlays.pile, frame);
+  if (HasLayer(spec, "pile") && overlays.pile) AddPile(s, *overlays.pile, frame);
   if (HasLayer(spec, "text")) {
     for (std::string text :
          {Printf("t = %.3f s", std::max(s.time, 0.0)),

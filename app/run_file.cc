@@ -1,5 +1,7 @@
 #include "app/run_file.h"
 
+#include "app/scene_schema.h"
+
 #include <H5Cpp.h>
 #include <fcntl.h>
 #include <unistd.h>
@@ -378,75 +380,9 @@ RunMeta MakeRunMeta(const Scene& scene, const std::string& version, double dt,
   meta.threads = scene.threads;
   meta.dt = dt;
   meta.grain_count = grain_count;
-  auto& out = meta.settings;
-  auto number = [&](const char* key, double value) { out.emplace_back(key, value); };
-  auto integer = [&](const char* key, int64_t value) { out.emplace_back(key, value); };
-  auto text = [&](const char* key, const std::string& value) { out.emplace_back(key, value); };
-  auto list = [&](const char* key, const std::vector<std::string>& values) {
-    std::string joined;
-    for (const std::string& v : values) joined += (joined.empty() ? "" : ",") + v;
-    out.emplace_back(key, joined);
-  };
-  constexpr double kDeg = 180.0 / 3.14159265358979323846;
-  number("grains.mean_radius", scene.grains.mean_radius);
-  number("grains.polydispersity", scene.grains.polydispersity);
-  number("grains.density", scene.grains.density);
-  text("contact.law", scene.contact.law);
-  number("contact.normal_stiffness", scene.contact.normal_stiffness);
-  number("contact.tangential_stiffness_ratio", scene.contact.tangential_stiffness_ratio);
-  number("contact.restitution", scene.contact.restitution);
-  number("contact.friction", scene.contact.friction);
-  number("container.width", scene.container.width);
-  number("container.height", scene.container.height);
-  number("bed.depth", scene.bed.depth);
-  number("bed.packing_fraction", scene.bed.packing_fraction);
-  number("bed.settle_friction", scene.bed.settle_friction);
-  number("bed.settle_time_max", scene.bed.settle_time_max);
-  number("bed.settle_kinetic_energy", scene.bed.settle_kinetic_energy);
-  integer("bed.cache", scene.bed.cache);
-  text("bed.cache_dir", scene.bed.cache_dir);
-  number("plate.angle_deg", scene.plate.angle * kDeg);
-  number("plate.depth", scene.plate.depth);
-  number("plate.speed", scene.plate.speed);
-  number("plate.travel", scene.plate.travel);
-  number("plate.rear_gap", scene.plate.rear_gap);
-  number("plate.height_above_surface", scene.plate.height_above_surface);
-  number("plate.thickness", scene.plate.thickness);
-  number("plate.stiffness_factor", scene.plate.stiffness_factor);
-  number("plate.friction", scene.plate.friction);
-  integer("plate.relax_steps", scene.plate.relax_steps);
-  number("time.dt", scene.time.dt);
-  number("time.dt_fraction", scene.time.dt_fraction);
-  number("output.log_interval", scene.output.log_interval);
-  number("output.snapshot_interval", scene.output.snapshot_interval);
-  integer("output.windows", scene.output.windows);
-  integer("output.csv", scene.output.csv);
-  integer("output.hdf5", scene.output.hdf5);
-  number("watchdog.max_overlap", scene.watchdog.max_overlap);
-  number("watchdog.energy_tolerance", scene.watchdog.energy_tolerance);
-  list("analysis.fields", scene.analysis.fields);
-  text("analysis.kernel", scene.analysis.kernel);
-  number("analysis.kernel_width", scene.analysis.kernel_width);
-  number("analysis.kernel_cutoff", scene.analysis.kernel_cutoff);
-  integer("analysis.grid_nx", scene.analysis.grid_nx);
-  integer("analysis.grid_ny", scene.analysis.grid_ny);
-  number("analysis.time_window", scene.analysis.time_window);
-  integer("analysis.shear_band", scene.analysis.shear_band);
-  integer("analysis.pile", scene.analysis.pile);
-  integer("analysis.wedge_model", scene.analysis.wedge_model);
-  integer("analysis.fit", scene.analysis.fit);
-  integer("analysis.printed_form", scene.analysis.printed_form);
-  integer("render.enabled", scene.render.enabled);
-  list("render.layers", scene.render.layers);
-  integer("render.width", scene.render.width);
-  integer("render.height", scene.render.height);
-  number("render.frames_per_mm", scene.render.frames_per_mm);
-  number("render.frames_per_second", scene.render.frames_per_second);
-  text("render.colormap", scene.render.colormap);
-  text("render.grain_color", scene.render.grain_color);
-  number("render.arrow_scale", scene.render.arrow_scale);
-  integer("render.video", scene.render.video);
-  number("render.video_fps", scene.render.video_fps);
+  for (auto& [key, value] : SceneSettings(scene)) {
+    std::visit([&](auto& v) { meta.settings.emplace_back(key, AttributeValue(v)); }, value);
+  }
   return meta;
 }
 

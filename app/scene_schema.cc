@@ -487,4 +487,38 @@ std::string SceneSchemaMarkdown() {
   return text;
 }
 
+std::vector<std::pair<std::string, SettingValue>> SceneSettings(const Scene& scene) {
+  Scene copy = scene;  // the schema's accessors take a mutable Scene
+  std::vector<std::pair<std::string, SettingValue>> out;
+  for (const TableSpec& table : SceneSchema()) {
+    for (const KeySpec& key : table.keys) {
+      std::string name = table.name.empty() ? std::string(key.name)
+                                            : std::string(table.name) + "." + std::string(key.name);
+      SettingValue value = std::visit(
+          [&](auto field) -> SettingValue {
+            using F = decltype(field);
+            if constexpr (std::is_same_v<F, DoubleField>) {
+              return field(copy) / key.scale;
+            } else if constexpr (std::is_same_v<F, IntField> || std::is_same_v<F, BoolField>) {
+              return int64_t(field(copy));
+            } else if constexpr (std::is_same_v<F, Uint64Field>) {
+              return int64_t(field(copy));
+            } else if constexpr (std::is_same_v<F, StringField>) {
+              return field(copy);
+            } else if constexpr (std::is_same_v<F, StringListField>) {
+              std::string joined;
+              for (const std::string& v : field(copy)) joined += (joined.empty() ? "" : ",") + v;
+              return joined;
+            } else {
+              const auto [a, b] = field(copy);
+              return std::to_string(*a) + "," + std::to_string(*b);
+            }
+          },
+          key.field);
+      out.emplace_back(std::move(name), std::move(value));
+    }
+  }
+  return out;
+}
+
 }  // namespace furrow

@@ -95,4 +95,11 @@ std::string DescribeAllowed(const KeySpec& key);
 // SceneSchema() and the defaults of a default-built Scene.
 std::string SceneSchemaMarkdown();
 
+// Every setting of a scene as "table.key" (top-level keys bare) and its value in the scene
+// file's units (degrees, not radians): numbers as double, integers and booleans as
+// int64, strings as string, lists comma-joined, pairs "a,b". One list, from the schema,
+// for everything that records or keys a scene (run.h5's settings, the bed cache key).
+using SettingValue = std::variant<double, int64_t, std::string>;
+std::vector<std::pair<std::string, SettingValue>> SceneSettings(const Scene& scene);
+
 }  // namespace furrow

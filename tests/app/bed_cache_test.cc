@@ -81,7 +81,7 @@ TEST(BedCacheKey, IsSixteenHexDigitsAndStable) {
   EXPECT_EQ(BedCacheKey(Scene{}), key);
   // The canonical text prints every double with 17 significant digits.
   EXPECT_THAT(BedCacheCanonicalText(scene),
-              HasSubstr("grains.mean_radius = 0.0050000000000000001\n"));
+              HasSubstr("grains.radius = 0.0050000000000000001\n"));
   EXPECT_THAT(BedCacheCanonicalText(scene), HasSubstr("seed = 1\n"));
 }
 

@@ -462,10 +462,10 @@ TEST_F(RunFileTest, MakeRunMetaFlattensTheScene) {
   EXPECT_EQ(RunFile::ReadMetaAttribute(path, "seed"), AttributeValue(int64_t{42}));
   EXPECT_EQ(RunFile::ReadMetaAttribute(path, "grain_count"), AttributeValue(int64_t{3000}));
   // Degrees at the edge: pi/4 rad is 45 deg within a rounding or two.
-  auto angle = RunFile::ReadMetaAttribute(path, "plate.angle_deg", true);
+  auto angle = RunFile::ReadMetaAttribute(path, "plate.angle", true);
   ASSERT_TRUE(angle && std::holds_alternative<double>(*angle));
   EXPECT_NEAR(std::get<double>(*angle), 45.0, 1e-12);
-  EXPECT_EQ(RunFile::ReadMetaAttribute(path, "contact.normal_stiffness", true),
+  EXPECT_EQ(RunFile::ReadMetaAttribute(path, "contact.stiffness", true),
             AttributeValue(1e5));
   EXPECT_EQ(RunFile::ReadMetaAttribute(path, "analysis.fields", true),
             AttributeValue("density,inertial_number"));

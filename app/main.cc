@@ -61,6 +61,8 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--size", size, "picture size WxH, e.g. 1920x1080");
   render_cmd->add_flag("--video", video, "also encode video.mp4");
   render_cmd->add_flag("--no-video", no_video, "frames only");
+  render_cmd->add_option("--frame-json", render.frame_json,
+                         "also write the last frame's plain data (the renderer's input) as JSON");
 
   FitOptions fit;
   std::optional<double> fit_repose;

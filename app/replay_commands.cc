@@ -11,6 +11,7 @@
 #include "app/run_command.h"
 #include "app/run_file.h"
 #include "app/scene_file.h"
+#include "render/frame_json.h"
 #include "engine/analysis/friction_fit.h"
 #include "engine/analysis/wedge_model.h"
 
@@ -93,7 +94,13 @@ int RenderCommand(const RenderOptions& options) {
       o.pile = a->pile ? &*a->pile : nullptr;
       o.model_theta = analysis.ModelBandAngle(snap.plate_displacement);
     }
-    frames.Record(BuildFrame(*scene, spec, snap, history, o));
+    const Frame frame = BuildFrame(*scene, spec, snap, history, o);
+    frames.Record(frame);
+    if (k + 1 == count && !options.frame_json.empty()) {
+      if (std::string e = WriteFrameJson(frame, options.frame_json); !e.empty()) {
+        std::cerr << "furrow: " << options.frame_json << ": " << e << "\n";
+      }
+    }
   }
   std::cout << frames.Close() << "\n";
   return frames.ok() ? kExitOk : kExitStopped;

@@ -16,6 +16,7 @@ struct RenderOptions {
   std::optional<std::vector<std::string>> layers;
   std::optional<std::string> size;            // "WxH"
   std::optional<bool> video;
+  std::string frame_json;                     // also write the last frame's data here
 };
 int RenderCommand(const RenderOptions& options);
 

@@ -91,8 +91,13 @@ INSTANTIATE_TEST_SUITE_P(Scenes, GoldenScene,
                            return std::string(info.param);
                          });
 
-// One frame of a short fixed simulation, stored as JSON (tests/data/sim_frame.json; see
-// tests/render/make_sim_frame.py for where it comes from and how to replace it).
+// One frame of a short fixed simulation, stored as JSON (tests/data/sim_frame.json): the
+// demo scene over 2 cm of travel, made by
+//   furrow run scenes/demo.toml -o RUN --set plate.travel=0.02 --set render.enabled=false
+//     --set output.snapshot_interval=0.02 --set 'analysis.fields=[]' --set analysis.fit=false
+//     --set analysis.shear_band=false --set analysis.pile=false --set analysis.wedge_model=false
+//   furrow render RUN --size 800x450 --no-video --frame-json tests/data/sim_frame.json
+// then `make update-golden` (look at media/golden/sim_frame.png before committing).
 TEST(GoldenSimFrame, MatchesGolden) {
   Frame frame;
   ASSERT_EQ(ReadFrameJson(std::string(FURROW_TEST_DATA) + "/sim_frame.json", &frame), "");

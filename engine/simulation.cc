@@ -55,8 +55,13 @@ Simulation::Simulation(const Scene& scene, const Snapshot& bed)
   g.x_ref = g.x;
   g.y_ref = g.y;
   state_.friction = scene.contact.friction;
+  Rebuild();
+}
+
+// Lists, then the forces of the current positions (the next half kick uses them), then
+// the watchdog's energy reference: after construction and after grains are removed.
+void Simulation::Rebuild() {
   BuildNeighborLists(model_, state_);
-  // Forces at t = 0 so that the first half kick uses them.
   SyncKinematics(state_);
   ComputePairForces(model_, state_);
   GatherForces(model_, state_);
@@ -121,12 +126,7 @@ int Simulation::InsertPlate(double free_surface) {
   int removed = 0;
   for (bool u : under) removed += u;
   RemoveGrains(state_, under);
-  BuildNeighborLists(model_, state_);
-  SyncKinematics(state_);
-  ComputePairForces(model_, state_);
-  GatherForces(model_, state_);
-  AddBoundaryForces(model_, state_);
-  watchdog_.Arm(state_, Diagnose());
+  Rebuild();
   return removed;
 }
 

@@ -68,6 +68,8 @@ class Simulation {
   void ResetStageTimes() { times_ = StageTimes{}; }
 
  private:
+  void Rebuild();
+
   Scene scene_;
   Model model_;
   State state_;

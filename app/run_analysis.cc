@@ -74,9 +74,20 @@ RunAnalysis::RunAnalysis(const Scene& scene) : scene_(scene) {
 }
 
 SnapshotAnalysis RunAnalysis::Analyse(const Snapshot& s) {
+  return Measure(s, grainer_ ? std::optional(grainer_->Compute(s)) : std::nullopt);
+}
+
+SnapshotAnalysis RunAnalysis::Analyse(const std::vector<Snapshot>& window) {
+  std::vector<const Snapshot*> pointers;
+  for (const Snapshot& s : window) pointers.push_back(&s);
+  return Measure(window.front(),
+                 grainer_ ? std::optional(grainer_->ComputeAverage(pointers)) : std::nullopt);
+}
+
+SnapshotAnalysis RunAnalysis::Measure(const Snapshot& s, std::optional<CoarseFields> fields) {
   SnapshotAnalysis out;
   out.plate_displacement = s.plate_displacement;
-  if (grainer_) out.fields = grainer_->Compute(s);
+  out.fields = std::move(fields);
   const bool moving = s.plate_displacement > 0.0;
   if (moving && scene_.analysis.shear_band && out.fields) {
     out.band = FindShearBand(*out.fields, s.plate, s.free_surface);

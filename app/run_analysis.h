@@ -36,6 +36,9 @@ class RunAnalysis {
 
   // Fields, band and pile of one snapshot, as the scene asks.
   SnapshotAnalysis Analyse(const Snapshot& snapshot);
+  // The same with the fields averaged over a window of snapshots (analysis.time_window);
+  // the band and the pile are those of the window's first snapshot, the one saved.
+  SnapshotAnalysis Analyse(const std::vector<Snapshot>& window);
 
   // The measured table over the snapshots, the wedge model with alpha_r measured, the
   // fit of phi_d to the force curve: the "analysis" object of summary.json.
@@ -47,6 +50,8 @@ class RunAnalysis {
   std::optional<double> ModelBandAngle(double x) const;
 
  private:
+  SnapshotAnalysis Measure(const Snapshot& s, std::optional<CoarseFields> fields);
+
   Scene scene_;
   std::optional<CoarseGrainer> grainer_;
   struct Row {

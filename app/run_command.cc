@@ -185,14 +185,43 @@ int RunCommand(const RunOptions& options) {
     frames.emplace(scene.render, dir);
     if (!frames->ok()) std::cerr << "furrow: no frames: " << frames->error() << "\n";
   }
+  // Figures after the paper's need a rendered, analysed run: Fig. 8 from the first
+  // analysed snapshot at x >= 6 d (the snapshots every 1 cm give x = 6 d exactly).
+  const bool figures = frames && frames->ok() && analysis;
+  bool figure8_done = false;
   std::optional<SnapshotAnalysis> latest;  // what the frames draw of the analysis
-  auto take_snapshot = [&] {
-    const furrow::Snapshot snap = sim.TakeSnapshot(true);
-    const int index = sinks.Snapshot(snap);
-    if (analysis) {
-      latest = analysis->Analyse(snap);
-      if (latest->fields) sinks.Fields(index, *latest->fields);
+  // analysis.time_window > 0: the fields of a snapshot average kWindowSnapshots
+  // snapshots spread over the window that starts at it.
+  constexpr int kWindowSnapshots = 5;
+  const double window = scene.analysis.time_window;
+  std::vector<furrow::Snapshot> pending;  // the window being collected
+  int pending_index = -1;
+  double next_in_window = 0.0;
+  auto analyse = [&](int index) {
+    latest = pending.size() == 1 ? analysis->Analyse(pending.front()) : analysis->Analyse(pending);
+    if (latest->fields) sinks.Fields(index, *latest->fields);
+    if (figures && !figure8_done &&
+        pending.front().plate_displacement >= Figure8Displacement(scene) - 1e-9) {
+      figure8_done = true;
+      WriteFigure8(scene, *frames, pending.front(), *latest, dir);
     }
+    pending.clear();
+  };
+  auto take_snapshot = [&] {
+    furrow::Snapshot snap = sim.TakeSnapshot(true);
+    const int index = sinks.Snapshot(snap);
+    if (!analysis) return;
+    if (!pending.empty()) analyse(pending_index);  // a window cut short by the next one
+    pending = {std::move(snap)};
+    pending_index = index;
+    if (window <= 0.0) return analyse(index);
+    next_in_window = sim.state().time + window / (kWindowSnapshots - 1);
+  };
+  auto collect_window = [&] {
+    if (pending.empty() || sim.state().time + 1e-12 < next_in_window) return;
+    pending.push_back(sim.TakeSnapshot(true));
+    next_in_window += window / (kWindowSnapshots - 1);
+    if (int(pending.size()) == kWindowSnapshots) analyse(pending_index);
   };
   auto overlays = [&](double x) {
     FrameOverlays o;
@@ -203,16 +232,6 @@ int RunCommand(const RunOptions& options) {
     }
     if (analysis) o.model_theta = analysis->ModelBandAngle(x);
     return o;
-  };
-  // Figures after the paper's need a rendered, analysed run: Fig. 8 at x = 6 d.
-  const bool figures = frames && frames->ok() && analysis;
-  bool figure8_done = false;
-  auto figure8 = [&] {
-    if (!figures || figure8_done) return;
-    if (sim.state().plate.displacement < Figure8Displacement(scene)) return;
-    figure8_done = true;
-    const furrow::Snapshot snap = sim.TakeSnapshot(true);
-    WriteFigure8(scene, *frames, snap, analysis->Analyse(snap), dir);
   };
   auto record_frame = [&] {
     if (!frames || !frames->Due(sim.state().plate.displacement, sim.plate_time())) return;
@@ -273,9 +292,9 @@ int RunCommand(const RunOptions& options) {
       if ((k + 1) % log_every == 0 || k + 1 == plow_steps) {
         sinks.Append(MakeRow(sim, sim.plate_time()));
       }
+      collect_window();
       if (snapshot_due()) take_snapshot();
       record_frame();
-      figure8();
       progress.Update(k + 1, sim.plate_time());
     }
     progress.EndPhase(plow_steps_done, sim.plate_time());
@@ -291,6 +310,7 @@ int RunCommand(const RunOptions& options) {
       plow_wall > 0.0 ? double(plow_steps_done) * summary.grain_count / plow_wall : 0.0;
   summary.forces = ComputeTravelWindows(sinks.rows(), scene.plate.travel, scene.output.windows,
                                         scene.plate.angle);
+  if (analysis && !pending.empty()) analyse(pending_index);  // the run ended inside a window
   if (analysis) summary.extra["analysis"] = analysis->Summary(sinks.rows());
   if (figures && status == "complete") {
     const furrow::Snapshot snap = sim.TakeSnapshot(true);

@@ -134,6 +134,7 @@ class RunSinks {
 }  // namespace
 
 int RunCommand(const RunOptions& options) {
+  InterruptGuard interrupt_guard;  // first: a signal from now on stops the run cleanly
   std::optional<Scene> loaded =
       LoadSceneForCommand(options.scene_path, options.overrides, options.seed, options.threads);
   if (!loaded) return kExitBadInput;
@@ -146,7 +147,6 @@ int RunCommand(const RunOptions& options) {
     return kExitBadInput;
   }
   omp_set_num_threads(scene.threads);
-  InterruptGuard interrupt_guard;
   const auto wall_start = std::chrono::steady_clock::now();
 
   PreparedBed bed = ObtainBed(scene, !options.quiet);

@@ -133,7 +133,7 @@ double BulkPackingFraction(const Snapshot& s, double width, double mean_radius,
                            double free_surface) {
   const double margin = 10.0 * mean_radius;  // 5 diameters
   const double x0 = margin, x1 = width - margin, y0 = margin, y1 = free_surface - margin;
-  if (x1 <= x0 || y1 <= y0) return 0.0;
+  if (x1 <= x0 || y1 <= y0) return std::nan("");  // a bed too small to have a bulk
   double area = 0.0;
   for (size_t k = 0; k < s.x.size(); ++k) {
     if (s.x[k] >= x0 && s.x[k] < x1 && s.y[k] >= y0 && s.y[k] < y1) {

@@ -53,7 +53,7 @@ double FreeSurfaceHeight(const Snapshot& grains, double container_width, double 
 // Area fraction of the grains whose centres lie in the bulk window: 5 mean diameters
 // away from the walls, the floor and the free surface. Counting whole disks by their
 // centres is unbiased for a homogeneous packing (disks cut by the window's edge are
-// as often counted whole as left out).
+// as often counted whole as left out). NaN for a bed too small to have such a window.
 double BulkPackingFraction(const Snapshot& grains, double container_width, double mean_radius,
                            double free_surface);
 

@@ -19,3 +19,6 @@ furrow_test_program(engine_tests engine furrow_engine)
 furrow_test_program(analysis_tests analysis furrow_engine)
 furrow_test_program(render_tests render furrow_render)
 furrow_test_program(app_tests app furrow_app)
+
+# The command-line tests run the furrow program itself.
+add_dependencies(app_tests furrow)

@@ -48,7 +48,7 @@ TEST(Bed, MeasuresOfASquareLattice) {
   EXPECT_NEAR(surface, 0.2, 1e-12);
   EXPECT_NEAR(BulkPackingFraction(s, 0.6, r, surface), std::numbers::pi / 4.0, 1e-12);
   // A bed too shallow for the window has no bulk.
-  EXPECT_EQ(BulkPackingFraction(s, 0.6, r, 0.09), 0.0);
+  EXPECT_TRUE(std::isnan(BulkPackingFraction(s, 0.6, r, 0.09)));
 }
 
 TEST(Bed, PapersSceneSettlesToItsPackingAndDepth) {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "app/run_command.h"
+#include "engine/bed.h"
 #include "engine/simulation.h"
 
 namespace furrow {
@@ -25,9 +26,13 @@ struct BenchResult {
 // before the timed steps, so the lists and caches are in their steady state.
 BenchResult Measure(const Scene& scene, const PreparedBed& bed, int threads, int steps) {
   omp_set_num_threads(threads);
+  // The run's sequence (app/run_command.cc), so the plow starts from the same state.
   Simulation sim(scene, bed.grains);
+  ReseatBed(sim, scene);
   sim.InsertPlate(bed.free_surface);
+  sim.SetBackgroundDamping(kPourDamping);
   for (int k = 0; k < scene.plate.relax_steps; ++k) sim.Step();
+  sim.SetBackgroundDamping(0.0);
   sim.StartPlate();
   for (int k = 0; k < 1000; ++k) sim.Step();
   sim.ResetStageTimes();

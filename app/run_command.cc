@@ -160,6 +160,7 @@ int RunCommand(const RunOptions& options) {
   }
 
   Simulation sim(scene, bed.grains);
+  const double reseat_time = ReseatBed(sim, scene);
   const int removed = sim.InsertPlate(bed.free_surface);
   const double dt = sim.model().dt;
   RunSummary summary;
@@ -174,7 +175,7 @@ int RunCommand(const RunOptions& options) {
   summary.travel = scene.plate.travel;
   summary.grain_count = int64_t(sim.state().grains.size());
   summary.extra["bed"] = {{"note", bed.note}, {"grains_removed_by_plate", removed},
-                          {"free_surface_m", bed.free_surface}};
+                          {"free_surface_m", bed.free_surface}, {"reseat_time_s", reseat_time}};
 
   RunSinks sinks(scene, dir, dt, summary.grain_count);
   // Observers exist only when the scene asks for what they make.
@@ -259,7 +260,10 @@ int RunCommand(const RunOptions& options) {
     return status != "complete";
   };
 
-  // Relaxation: the plate at rest in the bed; rows carry negative times.
+  // Relaxation: the plate at rest in the bed, with the pour's drag so that the grains
+  // around it come to rest (the paper does not say how it relaxed); rows carry negative
+  // times. The drag is off from the first step of plowing.
+  sim.SetBackgroundDamping(kPourDamping);
   progress.BeginPhase("relaxing", relax_steps);
   for (int64_t k = 0; k < relax_steps && !check_stop(); ++k) {
     sim.Step();
@@ -268,6 +272,7 @@ int RunCommand(const RunOptions& options) {
   }
   progress.EndPhase(relax_steps, relax_steps * dt);
 
+  sim.SetBackgroundDamping(0.0);
   if (status == "complete") {
     sim.StartPlate();
     sinks.Append(MakeRow(sim, 0.0));

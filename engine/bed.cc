@@ -57,8 +57,6 @@ Snapshot LooseGrains(const Scene& scene) {
   return s;
 }
 
-constexpr double kPourDamping = 20.0;  // 1/s
-
 PreparedBed PrepareBed(const Scene& scene, const SettleProgress& progress) {
   PreparedBed bed;
   Scene settle_scene = scene;
@@ -108,6 +106,20 @@ PreparedBed PrepareBed(const Scene& scene, const SettleProgress& progress) {
     bed.note = buf;
   }
   return bed;
+}
+
+double ReseatBed(Simulation& sim, const Scene& scene) {
+  const double start = sim.state().time;
+  sim.SetFriction(scene.contact.friction);
+  sim.SetBackgroundDamping(kPourDamping);
+  const int64_t max_steps = int64_t(1.0 / sim.model().dt);
+  const double n = double(sim.state().grains.size());
+  for (int64_t step = 1; step <= max_steps && !sim.instability(); ++step) {
+    sim.Step();
+    if (step % 500 == 0 && sim.Diagnose().kinetic_energy / n < 1e-12) break;
+  }
+  sim.SetBackgroundDamping(0.0);
+  return sim.state().time - start;
 }
 
 double FreeSurfaceHeight(const Snapshot& s, double width, double mean_radius) {

@@ -46,6 +46,18 @@ using SettleProgress = std::function<bool(double fraction, double kinetic_per_gr
 
 PreparedBed PrepareBed(const Scene& scene, const SettleProgress& progress = {});
 
+class Simulation;
+
+// A bed restarted from stored positions (the cache, or PrepareBed's result) has no
+// contact history: every stuck contact starts unloaded, so the bed slips and creeps for
+// about a second (the inertial number stays ~1e-4 in the bulk). This re-seats it under
+// the run's friction, with the pour's air-like drag, until it is at rest (kinetic energy
+// below 1e-12 J a grain, or 1 s of simulated time). Returns the simulated time it took.
+double ReseatBed(Simulation& sim, const Scene& scene);
+
+// The drag of the pour and of the re-seating, 1/s (terminal speed g / gamma = 0.5 m/s).
+inline constexpr double kPourDamping = 20.0;
+
 // Mean over 2 cm wide columns (away from the walls by 3 mean diameters) of the top of
 // the highest grain in the column (max of y + r).
 double FreeSurfaceHeight(const Snapshot& grains, double container_width, double mean_radius);

@@ -38,7 +38,7 @@ BenchResult Measure(const Scene& scene, const PreparedBed& bed, int threads, int
   sim.ResetStageTimes();
   const std::clock_t cpu0 = std::clock();
   const auto t0 = std::chrono::steady_clock::now();
-  for (int k = 0; k < steps; ++k) sim.Step();
+  sim.Advance(steps);
   BenchResult r;
   r.threads = threads;
   r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -265,10 +265,14 @@ int RunCommand(const RunOptions& options) {
   // times. The drag is off from the first step of plowing.
   sim.SetBackgroundDamping(kPourDamping);
   progress.BeginPhase("relaxing", relax_steps);
-  for (int64_t k = 0; k < relax_steps && !check_stop(); ++k) {
-    sim.Step();
-    if ((k + 1) % log_every == 0) sinks.Append(MakeRow(sim, (k + 1 - relax_steps) * dt));
-    progress.Update(k + 1, (k + 1) * dt);
+  // The engine advances a log interval at a time (one parallel region for all of it);
+  // rows, snapshots and frames fall on those boundaries.
+  for (int64_t k = 0; k < relax_steps && !check_stop();) {
+    const int64_t chunk = std::min(log_every - k % log_every, relax_steps - k);
+    sim.Advance(chunk);
+    k += chunk;
+    if (k % log_every == 0) sinks.Append(MakeRow(sim, (k - relax_steps) * dt));
+    progress.Update(k, k * dt);
   }
   progress.EndPhase(relax_steps, relax_steps * dt);
 
@@ -290,17 +294,18 @@ int RunCommand(const RunOptions& options) {
     sim.ResetStageTimes();
     const auto plow_start = std::chrono::steady_clock::now();
     progress.BeginPhase("plowing", plow_steps);
-    for (int64_t k = 0; k < plow_steps; ++k) {
-      sim.Step();
+    const int64_t plow_first_step = sim.state().step;
+    for (int64_t k = 0; k < plow_steps;) {
+      const int64_t chunk = std::min(log_every - k % log_every, plow_steps - k);
+      sim.Advance(chunk);
+      k += chunk;
+      plow_steps_done = sim.state().step - plow_first_step;
       if (check_stop()) break;
-      ++plow_steps_done;
-      if ((k + 1) % log_every == 0 || k + 1 == plow_steps) {
-        sinks.Append(MakeRow(sim, sim.plate_time()));
-      }
+      if (k % log_every == 0 || k == plow_steps) sinks.Append(MakeRow(sim, sim.plate_time()));
       collect_window();
       if (snapshot_due()) take_snapshot();
       record_frame();
-      progress.Update(k + 1, sim.plate_time());
+      progress.Update(k, sim.plate_time());
     }
     progress.EndPhase(plow_steps_done, sim.plate_time());
     plow_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - plow_start).count();

@@ -74,13 +74,14 @@ PreparedBed PrepareBed(const Scene& scene, const SettleProgress& progress) {
   const int64_t min_steps = int64_t(0.2 / dt);  // at least 0.2 s: the grains must land first
   const int64_t report_every = 500;
   const double n = double(sim.state().grains.size());
-  for (int64_t step = 1; step <= max_steps; ++step) {
-    sim.Step();
+  for (int64_t step = 0; step < max_steps;) {
+    const int64_t chunk = std::min(report_every, max_steps - step);
+    sim.Advance(chunk);
+    step += chunk;
     if (sim.instability()) {
       bed.note = "settling stopped: " + sim.instability()->Message();
       break;
     }
-    if (step % report_every != 0) continue;
     const double kinetic = sim.Diagnose().kinetic_energy / n;
     if (progress && !progress(double(step) / max_steps, kinetic)) {
       bed.note = "settling interrupted";
@@ -114,9 +115,9 @@ double ReseatBed(Simulation& sim, const Scene& scene) {
   sim.SetBackgroundDamping(kPourDamping);
   const int64_t max_steps = int64_t(1.0 / sim.model().dt);
   const double n = double(sim.state().grains.size());
-  for (int64_t step = 1; step <= max_steps && !sim.instability(); ++step) {
-    sim.Step();
-    if (step % 500 == 0 && sim.Diagnose().kinetic_energy / n < 1e-12) break;
+  for (int64_t step = 0; step < max_steps && !sim.instability(); step += 500) {
+    sim.Advance(500);
+    if (sim.Diagnose().kinetic_energy / n < 1e-12) break;
   }
   sim.SetBackgroundDamping(0.0);
   return sim.state().time - start;

@@ -87,9 +87,12 @@ void SyncKinematics(State& state) {
 }
 
 void GatherForces(const Model& model, State& state) {
+  GatherForces(model, state, {0, int64_t(state.grains.size())});
+}
+
+void GatherForces(const Model& model, State& state, Range slice) {
   Grains& g = state.grains;
   const PairList& pairs = state.pairs;
-  const int64_t n = int64_t(g.size());
   const int32_t* start = pairs.gather_start.data();
   const int32_t* pair = pairs.gather_pair.data();
   const double* sign = pairs.gather_sign.data();
@@ -99,8 +102,7 @@ void GatherForces(const Model& model, State& state) {
   const double gravity = model.gravity;
   const double gamma = model.background_damping;
 
-#pragma omp for schedule(static)
-  for (int64_t k = 0; k < n; ++k) {
+  for (int64_t k = slice.begin; k < slice.end; ++k) {
     double fx = 0.0, fy = 0.0, fs = 0.0;
     for (int32_t e = start[k]; e < start[k + 1]; ++e) {
       const int32_t p = pair[e];
@@ -140,11 +142,26 @@ void BoundaryContact(const ContactLawParams& law, double stiffness_for_damping, 
 }  // namespace
 
 void AddBoundaryForces(const Model& model, State& state) {
+  AddBoundaryForces(model, state, {0, int64_t(state.grains.size())}, state.plate);
+  SumPlateReaction(state);
+}
+
+namespace {
+// The entries of a list (sorted by grain) whose grain lies in the slice.
+std::pair<size_t, size_t> EntriesOf(const BoundaryList& list, Range slice) {
+  const auto first = std::lower_bound(list.grain.begin(), list.grain.end(), slice.begin);
+  const auto last = std::lower_bound(first, list.grain.end(), slice.end);
+  return {size_t(first - list.grain.begin()), size_t(last - list.grain.begin())};
+}
+}  // namespace
+
+void AddBoundaryForces(const Model& model, State& state, Range slice, const Plate& plate) {
   Grains& g = state.grains;
   const ContactLawParams wall_law =
       MakeContactLaw(model.kn, model.ks, state.friction, model.tangential_damping);
   BoundaryList& walls = state.walls;
-  for (size_t c = 0; c < walls.grain.size(); ++c) {
+  const auto [wall_begin, wall_end] = EntriesOf(walls, slice);
+  for (size_t c = wall_begin; c < wall_end; ++c) {
     const int32_t k = walls.grain[c];
     double nx = 0.0, ny = 0.0, overlap = 0.0;
     switch (Wall(walls.wall[c])) {
@@ -158,14 +175,13 @@ void AddBoundaryForces(const Model& model, State& state) {
     walls.cy[c] = g.y[k] + g.radius[k] * ny;
   }
 
-  Plate& plate = state.plate;
-  plate.fx = plate.fy = 0.0;
   if (!plate.present) return;
   const ContactLawParams plate_law =
       MakeContactLaw(model.plate_kn, model.plate_ks, model.plate_friction,
                      model.tangential_damping);
   BoundaryList& list = state.plate_contacts;
-  for (size_t c = 0; c < list.grain.size(); ++c) {
+  const auto [plate_begin, plate_end] = EntriesOf(list, slice);
+  for (size_t c = plate_begin; c < plate_end; ++c) {
     const int32_t k = list.grain[c];
     double cx, cy;
     const double dist = DistanceToPlate(plate, g.x[k], g.y[k], cx, cy);
@@ -184,6 +200,15 @@ void AddBoundaryForces(const Model& model, State& state) {
     const double nx = -side * face_nx, ny = -side * face_ny;
     BoundaryContact(plate_law, model.plate_kn, model.beta, model.dt, g, k, nx, ny, overlap,
                     plate.vx, 0.0, list.xi[c], list.fx[c], list.fy[c]);
+  }
+}
+
+// The plate's reaction: minus the sum of its contacts' forces on the grains, in list order.
+void SumPlateReaction(State& state) {
+  Plate& plate = state.plate;
+  plate.fx = plate.fy = 0.0;
+  const BoundaryList& list = state.plate_contacts;
+  for (size_t c = 0; c < list.grain.size(); ++c) {
     plate.fx -= list.fx[c];
     plate.fy -= list.fy[c];
   }

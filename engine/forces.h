@@ -7,6 +7,7 @@
 #pragma once
 
 #include "engine/model.h"
+#include "engine/parallel.h"
 #include "engine/state.h"
 
 namespace furrow {
@@ -17,11 +18,17 @@ void SyncKinematics(State& state);
 // Grain-grain contacts over the half list; writes PairList::fx, fy, fs and updates xi.
 void ComputePairForces(const Model& model, State& state);
 
-// Sets each grain's force and torque: gravity plus its pairs' forces.
+// Sets each grain's force and torque: gravity plus its pairs' forces (the grains of
+// `slice`, or all of them).
+void GatherForces(const Model& model, State& state, Range slice);
 void GatherForces(const Model& model, State& state);
 
-// Adds the container walls' and the plate's contact forces to the grains, and sets the
-// plate's reaction (Plate::fx, fy).
+// Adds the container walls' and the plate's contact forces to the grains of `slice`,
+// with the plate where `plate` says (a thread's own copy inside the step's region).
+void AddBoundaryForces(const Model& model, State& state, Range slice, const Plate& plate);
+// The plate's reaction (Plate::fx, fy) from its contacts' forces, summed in list order.
+void SumPlateReaction(State& state);
+// Both, for all grains.
 void AddBoundaryForces(const Model& model, State& state);
 
 }  // namespace furrow

@@ -17,8 +17,11 @@ bool NeedsRebuild(const Model& model, const State& state) {
     const double dy = g.y[k] - state.y_build[k];
     max_d2 = std::max(max_d2, dx * dx + dy * dy);
   }
-  const double max_d = std::sqrt(max_d2);
-  const double plate_d = std::abs(state.plate.x0 - state.plate.x_at_build);
+  return NeedsRebuild(model, state.plate, std::sqrt(max_d2));
+}
+
+bool NeedsRebuild(const Model& model, const Plate& plate, double max_d) {
+  const double plate_d = std::abs(plate.x0 - plate.x_at_build);
   return 2.0 * max_d > model.skin || max_d + plate_d > model.skin;
 }
 

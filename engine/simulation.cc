@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <utility>
@@ -9,6 +10,7 @@
 #include "engine/forces.h"
 #include "engine/integrator.h"
 #include "engine/neighbor_list.h"
+#include "engine/parallel.h"
 #include "engine/plate.h"
 
 namespace furrow {
@@ -69,45 +71,85 @@ void Simulation::Rebuild() {
   watchdog_.Arm(state_, Diagnose());
 }
 
-void Simulation::Step() {
+void Simulation::Step() { Advance(1); }
+
+void Simulation::Advance(int64_t steps) {
   using Clock = std::chrono::steady_clock;
   auto mark = Clock::now();
-  // Called by the master thread right after a work-sharing loop's barrier.
+  // The stage clock is kept by the master thread alone.
   auto lap = [&](Stage stage) {
     const auto now = Clock::now();
     times_.seconds[int(stage)] += std::chrono::duration<double>(now - mark).count();
     mark = now;
   };
 
-  // One parallel region per step: each stage's loop is shared among the threads, and
-  // each thread always takes the same slice, so results do not depend on the count.
-#pragma omp parallel if (omp_get_max_threads() > 1)
+  // One parallel region for all the steps, two barriers a step (a rebuild adds one, a
+  // watchdog check two): each thread keeps one slice of the grains for drift, gather,
+  // boundaries and kick, so those need no barrier between them; the pair loop is shared
+  // by pairs. The serial end of a step (the plate's reaction, the clock) waits for the
+  // next step's first barrier, where every thread has finished the step. The same slices
+  // and sums whatever the thread count, so the same numbers.
+  const int threads = omp_get_max_threads();
+  thread_max_.assign(size_t(threads), 0.0);
+  const int64_t first_step = state_.step;
+  bool unfinished = false;  // a step whose serial end is still to do (master only)
+#pragma omp parallel if (threads > 1)
   {
-    // Serial parts run on the master thread (it also keeps the stage clock).
-    KickDrift(model_, state_);
-#pragma omp master
-    {
-      AdvancePlate(model_, state_);
-      lap(Stage::kIntegrate);
-      if (NeedsRebuild(model_, state_)) BuildNeighborLists(model_, state_);
-      lap(Stage::kNeighbors);
-    }
+    const bool master = omp_get_thread_num() == 0;
+    const Range slice = ThreadSlice(int64_t(state_.grains.size()));
+    // Each thread moves its own copy of the plate (the same arithmetic, the same
+    // numbers), so that no thread reads the plate while the master updates the shared one.
+    Plate plate = state_.plate;
 #pragma omp barrier
-    ComputePairForces(model_, state_);
-#pragma omp master
-    lap(Stage::kPairForces);
-    GatherForces(model_, state_);
-#pragma omp master
-    {
-      lap(Stage::kGather);
-      AddBoundaryForces(model_, state_);
-      lap(Stage::kBoundaries);
-    }
+    for (int64_t s = 0; s < steps; ++s) {
+      const bool check = (first_step + s + 1) % kCheckInterval == 0;
+      AdvancePlate(model_, plate);
+      thread_max_[omp_get_thread_num()] = KickDrift(model_, state_, slice);
 #pragma omp barrier
-    Kick(model_, state_);
+      const double max_d2 = *std::max_element(thread_max_.begin(), thread_max_.end());
+      const bool rebuild = NeedsRebuild(model_, plate, std::sqrt(max_d2));  // same everywhere
+      if (master) {
+        if (unfinished) FinishStep();  // the step before, now that every thread is done
+        unfinished = false;
+        state_.plate.x0 = plate.x0;
+        state_.plate.displacement = plate.displacement;
+        lap(Stage::kIntegrate);
+        if (rebuild) BuildNeighborLists(model_, state_);
+      }
+      if (rebuild) {
+        plate.x_at_build = plate.x0;
+#pragma omp barrier
+      }
+      if (master) lap(Stage::kNeighbors);
+      ComputePairForces(model_, state_);  // shared by pairs; ends with a barrier
+      if (master) lap(Stage::kPairForces);
+      GatherForces(model_, state_, slice);
+      if (master) lap(Stage::kGather);
+      AddBoundaryForces(model_, state_, slice, plate);
+      if (master) lap(Stage::kBoundaries);
+      Kick(model_, state_, slice);
+      if (master) unfinished = true;
+      if (!check) continue;
+      // The watchdog reads the whole state: every thread waits for it, then for its
+      // verdict, and all stop or all go on.
+#pragma omp barrier
+      if (master) {
+        lap(Stage::kIntegrate);
+        FinishStep();
+        unfinished = false;
+        lap(Stage::kCheck);
+      }
+#pragma omp barrier
+      if (instability_) break;
+    }
   }
+  if (unfinished) FinishStep();
   lap(Stage::kIntegrate);
+}
 
+// The serial end of a step: the plate's reaction, the clock, the watchdog.
+void Simulation::FinishStep() {
+  SumPlateReaction(state_);
   // Work done on the grains by the plate this step: their force from it times its speed.
   state_.work_in += -state_.plate.fx * state_.plate.vx * model_.dt;
   state_.time += model_.dt;
@@ -115,7 +157,6 @@ void Simulation::Step() {
   ++times_.steps;
   if (state_.step % kCheckInterval == 0 && !instability_) {
     instability_ = watchdog_.Check(state_, Diagnose());
-    lap(Stage::kCheck);
   }
 }
 

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <optional>
+#include <vector>
 
 #include "engine/diagnostics.h"
 #include "engine/model.h"
@@ -33,6 +34,9 @@ class Simulation {
   Simulation(const Scene& scene, const Snapshot& grains);
 
   void Step();
+  // `steps` steps in one parallel region (cheaper than as many Step() calls on several
+  // threads, the same numbers); stops early when the watchdog finds the run unstable.
+  void Advance(int64_t steps);
 
   // Places the plate below the free surface and removes the grains it overlaps.
   // Returns how many grains were removed.
@@ -69,6 +73,7 @@ class Simulation {
 
  private:
   void Rebuild();
+  void FinishStep();
 
   Scene scene_;
   Model model_;
@@ -77,6 +82,7 @@ class Simulation {
   std::optional<Instability> instability_;
   StageTimes times_;
   double free_surface_ = 0.0;  // m, the undisturbed surface the plate was placed from
+  std::vector<double> thread_max_;  // m^2, each thread's largest displacement this step
 };
 
 }  // namespace furrow

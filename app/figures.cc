@@ -9,14 +9,6 @@ namespace furrow {
 
 namespace {
 
-FrameOverlays OverlaysOf(const SnapshotAnalysis& a) {
-  FrameOverlays o;
-  o.fields = a.fields ? &*a.fields : nullptr;
-  o.band = a.band ? &*a.band : nullptr;
-  o.pile = a.pile ? &*a.pile : nullptr;
-  return o;
-}
-
 std::string Save(FrameRecorder& recorder, const Frame& frame, const std::string& path) {
   if (std::string e = recorder.RenderPng(frame, path); !e.empty()) {
     std::cerr << "furrow: " << path << ": " << e << "\n";

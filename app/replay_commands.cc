@@ -89,9 +89,7 @@ int RenderCommand(const RenderOptions& options) {
     if (analyse) a = analysis.Analyse(snap);
     FrameOverlays o;
     if (a) {
-      o.fields = a->fields ? &*a->fields : nullptr;
-      o.band = a->band ? &*a->band : nullptr;
-      o.pile = a->pile ? &*a->pile : nullptr;
+      o = OverlaysOf(*a);
       o.model_theta = analysis.ModelBandAngle(snap.plate_displacement);
     }
     const Frame frame = BuildFrame(*scene, spec, snap, history, o);
@@ -116,35 +114,21 @@ int FitCommand(const FitOptions& options) {
   RunAnalysis analysis(*scene);
   double repose = options.repose_deg ? *options.repose_deg * kDegree : NAN;
   if (!options.repose_deg) {
-    // alpha_r measured on the run's snapshots (second half of the travel).
-    std::vector<double> measured;
+    // alpha_r measured on the run's snapshots, as the run's own summary does.
     for (int k = 0, n = RunFile::SnapshotCount(h5); k < n; ++k) {
-      const Snapshot snap = RunFile::ReadSnapshot(h5, k);
-      const SnapshotAnalysis a = analysis.Analyse(snap);
-      if (a.pile && a.pile->has_repose && snap.plate_displacement >= 0.5 * scene->plate.travel) {
-        measured.push_back(a.pile->repose);
-      }
+      analysis.Analyse(RunFile::ReadSnapshot(h5, k));
     }
-    if (measured.empty()) {
+    const std::optional<double> measured = analysis.MeasuredRepose();
+    if (!measured) {
       std::cerr << "furrow: no angle of repose could be measured from the snapshots; give "
                    "--repose DEG\n";
       return kExitBadInput;
     }
-    std::sort(measured.begin(), measured.end());
-    repose = measured[measured.size() / 2];
+    repose = *measured;
   }
-  WedgeModelParams model;
-  model.angle = scene->plate.angle;
-  model.depth = scene->plate.depth;
-  model.repose = repose;
-  model.bulk_density = scene->bed.packing_fraction * scene->grains.density;
-  model.form = options.printed ? WedgeForm::kPrinted : WedgeForm::kDerived;
+  const WedgeModelParams model = WedgeModelFor(*scene, repose);
   std::vector<double> x, force;
-  for (const ForceLogRow& r : RunFile::ReadSeries(h5)) {
-    if (r.time < 0.0) continue;
-    x.push_back(r.plate_x);
-    force.push_back(std::hypot(r.drag, r.lift));
-  }
+  TotalForceCurve(RunFile::ReadSeries(h5), &x, &force);
   const FrictionFit fit = FitDynamicFrictionAngle(model, x, force, {});
   if (!fit.ok) {
     std::cerr << "furrow: " << fit.message << "\n";

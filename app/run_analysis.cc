@@ -3,9 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "app/frame_builder.h"
 #include "engine/analysis/friction_fit.h"
-#include "engine/analysis/wedge_model.h"
 #include "engine/model.h"
 
 namespace furrow {
@@ -28,7 +26,9 @@ double Median(std::vector<double> v) {
 
 nlohmann::json NumberOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; }
 
-WedgeModelParams ModelFor(const Scene& scene, double repose) {
+}  // namespace
+
+WedgeModelParams WedgeModelFor(const Scene& scene, double repose) {
   WedgeModelParams p;
   p.angle = scene.plate.angle;
   p.depth = scene.plate.depth;
@@ -39,7 +39,22 @@ WedgeModelParams ModelFor(const Scene& scene, double repose) {
   return p;
 }
 
-}  // namespace
+FrameOverlays OverlaysOf(const SnapshotAnalysis& a) {
+  FrameOverlays o;
+  o.fields = a.fields ? &*a.fields : nullptr;
+  o.band = a.band ? &*a.band : nullptr;
+  o.pile = a.pile ? &*a.pile : nullptr;
+  return o;
+}
+
+void TotalForceCurve(const std::vector<ForceLogRow>& rows, std::vector<double>* x,
+                     std::vector<double>* force) {
+  for (const ForceLogRow& r : rows) {
+    if (r.time < 0.0) continue;
+    x->push_back(r.plate_x);
+    force->push_back(std::hypot(r.drag, r.lift));
+  }
+}
 
 FieldMask FieldsNeeded(const Scene& scene) {
   FieldMask mask = 0;
@@ -120,13 +135,24 @@ std::optional<double> RunAnalysis::ModelBandAngle(double x) const {
   }
   const double alpha = Median(repose);
   if (!std::isfinite(alpha) || x <= 0.0) return std::nullopt;
-  return BandAngle(ModelFor(scene_, alpha), x);  // Eq. (5): theta needs no phi_d
+  return BandAngle(WedgeModelFor(scene_, alpha), x);  // Eq. (5): theta needs no phi_d
+}
+
+std::optional<double> RunAnalysis::MeasuredRepose() const {
+  // The pile's repose angle settles once the pile has grown.
+  std::vector<double> late, all;
+  for (const Row& r : table_) {
+    if (!r.has_repose) continue;
+    all.push_back(r.repose);
+    if (r.x >= 0.5 * scene_.plate.travel) late.push_back(r.repose);
+  }
+  const double alpha = Median(late.empty() ? all : late);
+  return std::isfinite(alpha) ? std::optional(alpha) : std::nullopt;
 }
 
 nlohmann::json RunAnalysis::Summary(const std::vector<ForceLogRow>& rows) const {
   nlohmann::json out = nlohmann::json::object();
   nlohmann::json table = nlohmann::json::array();
-  std::vector<double> repose_late, repose_all;
   for (const Row& r : table_) {
     table.push_back({{"x_m", r.x},
                      {"theta_deg", NumberOrNull(r.theta / kDegree)},
@@ -135,10 +161,6 @@ nlohmann::json RunAnalysis::Summary(const std::vector<ForceLogRow>& rows) const 
                      {"repose_deg", NumberOrNull(r.repose / kDegree)},
                      {"wedge_mass_kg_per_m", NumberOrNull(r.wedge_mass)},
                      {"log_force_over_Mg", NumberOrNull(r.log_force_ratio)}});
-    if (r.has_repose) {
-      repose_all.push_back(r.repose);
-      if (r.x >= 0.5 * scene_.plate.travel) repose_late.push_back(r.repose);
-    }
   }
   out["snapshots"] = std::move(table);
   if (!table_.empty()) {
@@ -151,21 +173,16 @@ nlohmann::json RunAnalysis::Summary(const std::vector<ForceLogRow>& rows) const 
   }
   if (!scene_.analysis.wedge_model && !scene_.analysis.fit) return out;
 
-  // The pile's repose angle settles once the pile has grown: use the second half of the
-  // travel when it has measurements, else all of them.
-  const double alpha = Median(repose_late.empty() ? repose_all : repose_late);
-  if (!std::isfinite(alpha)) {
+  const std::optional<double> repose = MeasuredRepose();
+  if (!repose) {
     out["wedge_model"] = {{"error", "no angle of repose was measured (no pile found), so the "
                                     "wedge model cannot be evaluated"}};
     return out;
   }
-  WedgeModelParams model = ModelFor(scene_, alpha);
+  const double alpha = *repose;
+  WedgeModelParams model = WedgeModelFor(scene_, alpha);
   std::vector<double> x, force;
-  for (const ForceLogRow& r : rows) {
-    if (r.time < 0.0) continue;
-    x.push_back(r.plate_x);
-    force.push_back(std::hypot(r.drag, r.lift));
-  }
+  TotalForceCurve(rows, &x, &force);
   nlohmann::json wedge = {{"repose_deg_measured", alpha / kDegree},
                           {"form", scene_.analysis.printed_form ? "printed" : "derived"},
                           {"bulk_density_kg_per_m3", model.bulk_density}};

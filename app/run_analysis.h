@@ -9,9 +9,11 @@
 #include <vector>
 
 #include "app/force_log_row.h"
+#include "app/frame_builder.h"
 #include "engine/analysis/coarse_grain.h"
 #include "engine/analysis/pile.h"
 #include "engine/analysis/shear_band.h"
+#include "engine/analysis/wedge_model.h"
 #include "engine/scene.h"
 #include "engine/snapshot.h"
 
@@ -29,6 +31,17 @@ struct SnapshotAnalysis {
   std::optional<ShearBand> band;
   std::optional<PileAnalysis> pile;
 };
+
+// What a frame draws of one snapshot's analysis (the wedge model's band is added apart).
+FrameOverlays OverlaysOf(const SnapshotAnalysis& analysis);
+
+// The wedge model of a scene's plate and bed, with the angle of repose given (rad); the
+// form of Eq. (6) as the scene asks.
+WedgeModelParams WedgeModelFor(const Scene& scene, double repose);
+
+// The total force |(drag, lift)| against plate displacement, from the moving rows.
+void TotalForceCurve(const std::vector<ForceLogRow>& rows, std::vector<double>* x,
+                     std::vector<double>* force);
 
 class RunAnalysis {
  public:
@@ -48,6 +61,10 @@ class RunAnalysis {
   // once a repose angle and phi_d are known (after the run); the paper's Table 1 value
   // is not assumed.
   std::optional<double> ModelBandAngle(double x) const;
+
+  // alpha_r measured so far: the median over the second half of the travel when it has
+  // measurements, else over all of them; nothing when no pile had a repose angle.
+  std::optional<double> MeasuredRepose() const;
 
  private:
   SnapshotAnalysis Measure(const Snapshot& s, std::optional<CoarseFields> fields);

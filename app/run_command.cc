@@ -225,12 +225,7 @@ int RunCommand(const RunOptions& options) {
     if (int(pending.size()) == kWindowSnapshots) analyse(pending_index);
   };
   auto overlays = [&](double x) {
-    FrameOverlays o;
-    if (latest) {
-      o.fields = latest->fields ? &*latest->fields : nullptr;
-      o.band = latest->band ? &*latest->band : nullptr;
-      o.pile = latest->pile ? &*latest->pile : nullptr;
-    }
+    FrameOverlays o = latest ? OverlaysOf(*latest) : FrameOverlays{};
     if (analysis) o.model_theta = analysis->ModelBandAngle(x);
     return o;
   };

@@ -246,7 +246,6 @@ void SaveCheckpoint(const std::string& path, const Simulation& sim) {
   w.Put(s.friction);
   w.PutVector(s.x_build);
   w.PutVector(s.y_build);
-  w.Put(s.grid_y_max);
   w.Put(s.rebuilds);
 
   const std::string& payload = w.bytes();
@@ -357,7 +356,6 @@ Simulation LoadCheckpoint(const std::string& path, const Scene& scene) {
   s.friction = r.Get<double>("friction");
   s.x_build = r.GetVector<double>("x_build");
   s.y_build = r.GetVector<double>("y_build");
-  s.grid_y_max = r.Get<double>("grid_y_max");
   s.rebuilds = r.Get<int64_t>("rebuilds");
   if (!r.AtEnd()) fail("unexpected bytes after the last field");
   Validate(r, s);

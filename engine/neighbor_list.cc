@@ -8,18 +8,6 @@
 
 namespace furrow {
 
-bool NeedsRebuild(const Model& model, const State& state) {
-  const Grains& g = state.grains;
-  const size_t n = g.size();
-  double max_d2 = 0.0;
-  for (size_t k = 0; k < n; ++k) {
-    const double dx = g.x[k] - state.x_build[k];
-    const double dy = g.y[k] - state.y_build[k];
-    max_d2 = std::max(max_d2, dx * dx + dy * dy);
-  }
-  return NeedsRebuild(model, state.plate, std::sqrt(max_d2));
-}
-
 bool NeedsRebuild(const Model& model, const Plate& plate, double max_d) {
   const double plate_d = std::abs(plate.x0 - plate.x_at_build);
   return 2.0 * max_d > model.skin || max_d + plate_d > model.skin;

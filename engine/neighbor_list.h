@@ -20,8 +20,7 @@ inline uint32_t BoundaryId(int32_t wall) { return 0xFFFFFFF0u + uint32_t(-wall);
 
 // True when the lists may have missed a contact: a grain moved more than half the skin,
 // or a grain and the plate together closed more than the skin, since the last build.
-bool NeedsRebuild(const Model& model, const State& state);
-// The same, given the largest grain displacement since the build (from KickDrift).
+// max_displacement is the largest grain displacement since the build (from KickDrift).
 bool NeedsRebuild(const Model& model, const Plate& plate, double max_displacement);
 
 void BuildNeighborLists(const Model& model, State& state);

@@ -86,7 +86,6 @@ struct State {
   double work_in = 0.0;        // J, work done on the grains by the moving plate
   double friction = 0.0;       // grain-grain and grain-wall mu now (settling may lower it)
   std::vector<double> x_build, y_build;  // positions when the lists were built
-  double grid_y_max = 0.0;     // m, top of the neighbour grid at the last build
   int64_t rebuilds = 0;
 };
 

@@ -1,7 +1,5 @@
 #include "app/bed_cache.h"
 
-#include "app/scene_schema.h"
-
 #include <unistd.h>
 
 #include <atomic>
@@ -13,6 +11,8 @@
 #include <system_error>
 
 #include "app/run_file.h"
+#include "app/scene_schema.h"
+#include "engine/fnv1a.h"
 
 namespace furrow {
 namespace {
@@ -61,15 +61,6 @@ std::string CheckBed(const Snapshot& bed) {
 
 }  // namespace
 
-uint64_t Fnv1a64(const std::string& bytes) {
-  uint64_t hash = 14695981039346656037ull;
-  for (unsigned char c : bytes) {
-    hash ^= c;
-    hash *= 1099511628211ull;
-  }
-  return hash;
-}
-
 // Every setting that shapes the prepared bed: the seed and the grain, contact, container,
 // bed and time tables (from the scene schema, so a new setting cannot be forgotten),
 // without the cache's own location and switch.
@@ -94,8 +85,8 @@ std::string BedCacheKey(const Scene& scene) {
   return text;
 }
 
-std::string BedCacheDir(const Scene& scene) {
-  if (!scene.bed.cache_dir.empty()) return scene.bed.cache_dir;
+std::string BedCacheDir(const Model& model) {
+  if (!model.bed.cache_dir.empty()) return model.bed.cache_dir;
   // XDG base directory spec: a relative XDG_CACHE_HOME is invalid and ignored.
   const char* xdg = std::getenv("XDG_CACHE_HOME");
   if (xdg && xdg[0] == '/') return std::string(xdg) + "/furrow";
@@ -168,6 +159,32 @@ bool SaveCachedBed(const std::string& dir, const std::string& key, const Snapsho
     warnings << "furrow: warning: the prepared bed is not cached: " << e.what() << "\n";
     return false;
   }
+}
+
+PreparedBed ObtainBed(const Scene& scene, const Model& model, const SettleProgress& progress) {
+  const std::string dir = model.bed.cache ? BedCacheDir(model) : "";
+  const std::string key = BedCacheKey(scene);
+  if (!dir.empty()) {
+    if (std::optional<Snapshot> cached = LoadCachedBed(dir, key)) {
+      PreparedBed bed;
+      bed.grains = std::move(*cached);
+      bed.free_surface = bed.grains.free_surface;
+      bed.packing_fraction =
+          BulkPackingFraction(bed.grains, model.width, model.grains.mean_radius, bed.free_surface);
+      bed.settled = true;
+      bed.note = "prepared bed from the cache " + BedCachePath(dir, key);
+      return bed;
+    }
+  }
+  PreparedBed bed = PrepareBed(model, progress);
+  if (!dir.empty() && bed.settled) SaveCachedBed(dir, key, bed.grains);
+  return bed;
+}
+
+BedSource CachedBedSource(const Scene& scene) {
+  return [scene](const Model& model, const SettleProgress& progress) {
+    return ObtainBed(scene, model, progress);
+  };
 }
 
 }  // namespace furrow

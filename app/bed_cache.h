@@ -12,6 +12,9 @@
 #include <optional>
 #include <string>
 
+#include "engine/bed.h"
+#include "engine/model.h"
+#include "engine/pipeline.h"
 #include "engine/scene.h"
 #include "engine/snapshot.h"
 
@@ -19,14 +22,12 @@ namespace furrow {
 
 // The text the key hashes, one "name = value" per line (for logs and debugging).
 std::string BedCacheCanonicalText(const Scene& scene);
-// 16 lower-case hex digits.
+// 16 lower-case hex digits (FNV-1a 64, engine/fnv1a.h, of the canonical text).
 std::string BedCacheKey(const Scene& scene);
-// 64-bit FNV-1a of the bytes.
-uint64_t Fnv1a64(const std::string& bytes);
 
 // bed.cache_dir if set, else $XDG_CACHE_HOME/furrow (when absolute), else $HOME/.cache/furrow;
 // "" when none can be found (then nothing is cached).
-std::string BedCacheDir(const Scene& scene);
+std::string BedCacheDir(const Model& model);
 // dir/bed-<key>.h5
 std::string BedCachePath(const std::string& dir, const std::string& key);
 
@@ -40,5 +41,12 @@ std::optional<Snapshot> LoadCachedBed(const std::string& dir, const std::string&
 // cache); returns whether the bed was saved.
 bool SaveCachedBed(const std::string& dir, const std::string& key, const Snapshot& bed,
                    std::ostream& warnings = std::cerr);
+
+// The prepared bed of a scene: from the cache when one with the same parameters and
+// seed exists (and bed.cache is on), else settled now (and cached when it settled).
+PreparedBed ObtainBed(const Scene& scene, const Model& model, const SettleProgress& progress = {});
+
+// ObtainBed as the pipeline's bed phase (engine/pipeline.h).
+BedSource CachedBedSource(const Scene& scene);
 
 }  // namespace furrow

@@ -3,31 +3,33 @@
 // at the end of a run whose scene renders and analyses.
 #pragma once
 
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
-#include "app/force_log_row.h"
+#include "app/force_log.h"
 #include "app/frame_recorder.h"
+#include "app/render_model.h"
 #include "app/run_analysis.h"
-#include "engine/scene.h"
+#include "engine/model.h"
 #include "engine/snapshot.h"
 
 namespace furrow {
 
 // Plate displacement of the paper's Fig. 8: six mean grain diameters.
-double Figure8Displacement(const Scene& scene);
+double Figure8Displacement(const Model& model);
 
 // Writes fig8_inertial_number.png from a snapshot near x = 6 d and its analysis.
 // Returns the path, or "" with a line on stderr saying why not.
-std::string WriteFigure8(const Scene& scene, FrameRecorder& recorder, const Snapshot& snapshot,
-                         const SnapshotAnalysis& analysis, const std::string& dir);
+std::string WriteFigure8(const Model& model, const RenderModel& render, FrameRecorder& recorder,
+                         const Snapshot& snapshot, const SnapshotAnalysis& analysis,
+                         const std::string& dir);
 
 // Writes fig10a_pile_height.png and fig10b_total_force.png from the final snapshot, its
-// analysis and the run's summary of the wedge model ("analysis" of summary.json).
-std::vector<std::string> WriteFigure10(const Scene& scene, FrameRecorder& recorder,
-                                       const Snapshot& snapshot, const SnapshotAnalysis& analysis,
+// analysis and the run's analysis summary (the wedge model with its fitted phi_d).
+std::vector<std::string> WriteFigure10(const Model& model, const RenderModel& render,
+                                       FrameRecorder& recorder, const Snapshot& snapshot,
+                                       const SnapshotAnalysis& analysis,
                                        const std::vector<ForceLogRow>& rows,
-                                       const nlohmann::json& summary, const std::string& dir);
+                                       const AnalysisSummary& summary, const std::string& dir);
 
 }  // namespace furrow

@@ -7,7 +7,7 @@
 #include <fstream>
 #include <utility>
 
-#include "app/run_file.h"  // IoError
+#include "engine/errors.h"
 
 namespace furrow {
 namespace {
@@ -41,21 +41,14 @@ bool ParseField(const char*& begin, const char* end, T& value) {
 std::string FormatForceCsvRow(const ForceLogRow& row) {
   std::string line;
   line.reserve(160);
-  AppendDouble(line, row.time);
-  line += ',';
-  AppendDouble(line, row.plate_x);
-  line += ',';
-  AppendDouble(line, row.drag);
-  line += ',';
-  AppendDouble(line, row.lift);
-  line += ',';
-  AppendDouble(line, row.kinetic_energy);
-  line += ',';
-  AppendDouble(line, row.max_overlap_ratio);
-  line += ',';
-  AppendInt(line, row.contacts);
-  line += ',';
-  AppendInt(line, row.step);
+  for (const ForceLogColumn& c : ForceLogColumns()) {
+    if (!line.empty()) line += ',';
+    if (c.integer()) {
+      AppendInt(line, c.Count(row));
+    } else {
+      AppendDouble(line, c.Real(row));
+    }
+  }
   return line;
 }
 
@@ -69,17 +62,12 @@ ForceCsv ForceCsv::Create(const std::string& path, const ForceCsvHeader& header)
   text += "# scene: " + header.scene_name + "\n";
   text += "# seed: " + std::to_string(header.seed) + "\n";
   text += "# version: " + header.version + "\n";
-  text +=
-      "# time_s: s since the plate started moving (negative during the relaxation before)\n"
-      "# plate_x_m: m, plate displacement along +x since it started moving\n"
-      "# drag_N_per_m: N per m of cylinder length, horizontal force on the plate opposing its "
-      "motion (positive = resisting)\n"
-      "# lift_N_per_m: N per m of cylinder length, vertical force on the plate (positive = up)\n"
-      "# kinetic_energy_J_per_m: J per m, kinetic energy of all grains\n"
-      "# max_overlap_ratio: largest contact overlap / grain radius\n"
-      "# contacts: number of active contacts; step: integration step index\n";
+  text += std::string("# ") + kSignConvention + "\n";
+  for (const ForceLogColumn& c : ForceLogColumns()) {
+    text += std::string("# ") + c.csv + " [" + c.unit + "]: " + c.meaning + "\n";
+  }
   for (const std::string& line : header.extra_lines) text += "# " + line + "\n";
-  text += kForceCsvHeaderRow;
+  text += ForceCsvHeaderRow();
   text += '\n';
   csv.Write(text);
   return csv;
@@ -138,12 +126,13 @@ std::vector<ForceLogRow> ForceCsv::Read(const std::string& path) {
   std::string line;
   int line_number = 0;
   bool header_seen = false;
+  const std::string header_row = ForceCsvHeaderRow();
   while (std::getline(in, line)) {
     ++line_number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty() || line[0] == '#') continue;
     if (!header_seen) {
-      if (line != kForceCsvHeaderRow) {
+      if (line != header_row) {
         throw IoError(path + ":" + std::to_string(line_number) + ": unexpected header row");
       }
       header_seen = true;
@@ -152,14 +141,15 @@ std::vector<ForceLogRow> ForceCsv::Read(const std::string& path) {
     ForceLogRow row;
     const char* p = line.data();
     const char* end = p + line.size();
-    bool ok = std::count(line.begin(), line.end(), ',') == 7 && ParseField(p, end, row.time) &&
-              ParseField(p, end, row.plate_x) && ParseField(p, end, row.drag) &&
-              ParseField(p, end, row.lift) && ParseField(p, end, row.kinetic_energy) &&
-              ParseField(p, end, row.max_overlap_ratio) && ParseField(p, end, row.contacts) &&
-              ParseField(p, end, row.step) && p == end;
+    bool ok = true;
+    for (const ForceLogColumn& c : ForceLogColumns()) {
+      ok = ok && (c.integer() ? ParseField(p, end, row.*c.count) : ParseField(p, end, row.*c.real));
+    }
+    ok = ok && p == end && line.back() != ',';
     if (!ok) {
       throw IoError(path + ":" + std::to_string(line_number) + ": malformed row '" + line +
-                    "' (expected 8 comma-separated numbers)");
+                    "' (expected " + std::to_string(ForceLogColumns().size()) +
+                    " comma-separated numbers)");
     }
     rows.push_back(row);
   }

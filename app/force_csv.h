@@ -1,6 +1,7 @@
-// forces.csv: the force log as text for a spreadsheet. '#' comment lines first (units, sign
-// conventions, scene name, seed, version), then a header row, then one row per log entry with
-// doubles printed shortest round-trip (they parse back to the same bits).
+// forces.csv: the force log as text for a spreadsheet. '#' comment lines first (scene name,
+// seed, version, the sign convention, each column's unit and meaning: app/force_log.h), then
+// a header row, then one row per log entry with doubles printed shortest round-trip (they
+// parse back to the same bits).
 #pragma once
 
 #include <cstdint>
@@ -8,13 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "app/force_log_row.h"
+#include "app/force_log.h"
 
 namespace furrow {
-
-inline constexpr const char* kForceCsvHeaderRow =
-    "time_s,plate_x_m,drag_N_per_m,lift_N_per_m,kinetic_energy_J_per_m,max_overlap_ratio,"
-    "contacts,step";
 
 struct ForceCsvHeader {
   std::string scene_name;

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <string>
 
+#include "engine/units.h"
+
 namespace furrow {
 
 namespace {
@@ -15,33 +17,24 @@ std::string Printf(const char* fmt, auto... args) {
   return buf;
 }
 
-constexpr double kDegree = M_PI / 180.0;
-
-Colormap MapByName(const std::string& name) {
-  Colormap map = Colormap::kViridis;
-  ParseColormap(name, &map);  // the scene parser already refused unknown names
-  return map;
-}
-
-void AddGrains(const Scene& scene, const RenderSpec& spec, const Snapshot& s, Frame& frame) {
-  frame.circle_scale.map = MapByName(spec.colormap);
-  const std::string& by = spec.grain_color;
-  if (by == "speed") {
+void AddGrains(const Model& model, const RenderModel& render, const Snapshot& s, Frame& frame) {
+  frame.circle_scale.map = render.colormap;
+  const GrainColoring by = render.grain_color;
+  if (by == GrainColoring::kSpeed) {
     frame.circle_scale.label = "grain speed";
     frame.circle_scale.unit = "m/s";
     frame.circle_scale.min = 0.0;
-    frame.circle_scale.max = 2.0 * scene.plate.speed;
-  } else if (by == "displacement") {
+    frame.circle_scale.max = 2.0 * model.plate.speed;
+  } else if (by == GrainColoring::kDisplacement) {
     frame.circle_scale.label = "displacement since the plate started";
     frame.circle_scale.unit = "mm";
     frame.circle_scale.min = 0.0;
-    frame.circle_scale.max = 1e3 * std::max(0.25 * scene.plate.travel, 1e-3);
-  } else if (by == "size") {
+    frame.circle_scale.max = 1e3 * std::max(0.25 * model.plate.travel, 1e-3);
+  } else if (by == GrainColoring::kSize) {
     frame.circle_scale.label = "grain radius";
     frame.circle_scale.unit = "mm";
-    const double r = scene.grains.mean_radius, p = scene.grains.polydispersity;
-    frame.circle_scale.min = 1e3 * r * (1.0 - p);
-    frame.circle_scale.max = 1e3 * r * (1.0 + p);
+    frame.circle_scale.min = 1e3 * model.grains.min_radius;
+    frame.circle_scale.max = 1e3 * model.grains.max_radius;
   }
   frame.circles.reserve(s.x.size());
   for (size_t k = 0; k < s.x.size(); ++k) {
@@ -49,9 +42,11 @@ void AddGrains(const Scene& scene, const RenderSpec& spec, const Snapshot& s, Fr
     c.x = s.x[k];
     c.y = s.y[k];
     c.r = s.radius[k];
-    if (by == "speed") c.value = std::hypot(s.vx[k], s.vy[k]);
-    if (by == "displacement" && k < s.dx.size()) c.value = 1e3 * std::hypot(s.dx[k], s.dy[k]);
-    if (by == "size") c.value = 1e3 * s.radius[k];
+    if (by == GrainColoring::kSpeed) c.value = std::hypot(s.vx[k], s.vy[k]);
+    if (by == GrainColoring::kDisplacement && k < s.dx.size()) {
+      c.value = 1e3 * std::hypot(s.dx[k], s.dy[k]);
+    }
+    if (by == GrainColoring::kSize) c.value = 1e3 * s.radius[k];
     frame.circles.push_back(c);
   }
 }
@@ -62,8 +57,8 @@ void AddWallsAndPlate(const Snapshot& s, Frame& frame) {
   frame.segments.push_back({w + 0.5 * t, 0.0, w + 0.5 * t, h, t});
   frame.segments.push_back({-t, -0.5 * t, w + t, -0.5 * t, t});
   const PlatePose& p = s.plate;
-  if (p.thickness > 0.0) {
-    Segment plate{p.x0, p.y0, p.x1, p.y1, p.thickness};
+  if (s.has_plate) {
+    Segment plate{p.lower_x, p.lower_y, p.upper_x, p.upper_y, p.thickness()};
     plate.color = {0.80f, 0.20f, 0.15f, 1.0f};
     frame.segments.push_back(plate);
   }
@@ -94,22 +89,22 @@ double AutoArrowScale(const Snapshot& s) {
   return big > 0.0 ? NiceFloor(5.0 * mean_r / big) : 1.0;
 }
 
-void AddArrows(const RenderSpec& spec, const Snapshot& s, Frame& frame) {
-  frame.arrows.scale = spec.arrow_scale > 0.0 ? spec.arrow_scale : AutoArrowScale(s);
+void AddArrows(const Model& model, const RenderModel& render, const Snapshot& s, Frame& frame) {
+  frame.arrows.scale = render.arrow_scale > 0.0 ? render.arrow_scale : AutoArrowScale(s);
   // A legend arrow drawn about two grain diameters long, of a round length.
   frame.arrows.legend_length = NiceFloor(0.02 / frame.arrows.scale);
   frame.arrows.legend_unit = "mm";
   frame.arrows.legend_unit_factor = 1e3;
   frame.arrows.legend_label = "displacement";
   // Arrows shorter than a tenth of a grain radius would be dots: leave them out.
-  const double shortest = 0.1 * 0.005;
+  const double shortest = 0.1 * model.grains.mean_radius;
   for (size_t k = 0; k < s.dx.size(); ++k) {
     if (std::hypot(s.dx[k], s.dy[k]) < shortest) continue;
     frame.arrows.items.push_back({s.x[k], s.y[k], s.dx[k], s.dy[k]});
   }
 }
 
-void AddInertialNumber(const RenderSpec& spec, const CoarseFields& f, Frame& frame) {
+void AddInertialNumber(const RenderModel& render, const CoarseFields& f, Frame& frame) {
   if (!f.Has(kFieldInertialNumber)) return;
   ScalarGrid grid;
   grid.x0 = f.grid.x0;
@@ -118,7 +113,8 @@ void AddInertialNumber(const RenderSpec& spec, const CoarseFields& f, Frame& fra
   grid.nx = f.grid.nx;
   grid.ny = f.grid.ny;
   grid.values = f.inertial_number;
-  grid.scale.map = spec.colormap == "viridis" ? Colormap::kMagma : MapByName(spec.colormap);
+  // Magma for the map when the grains use the default viridis, so that the two differ.
+  grid.scale.map = render.colormap == Colormap::kViridis ? Colormap::kMagma : render.colormap;
   grid.scale.log = true;
   grid.scale.min = 1e-6;
   grid.scale.max = 1e-1;
@@ -142,25 +138,23 @@ void AddShearBands(const Snapshot& s, const FrameOverlays& o, Frame& frame) {
     line.points = {{o.band->origin_x, o.band->origin_y}, {o.band->surface_x, o.band->surface_y}};
     line.color = {0.90f, 0.10f, 0.10f, 1.0f};
     line.width_px = 3.0;
-    line.label = Printf("shear band (measured), θ = %.1f°", o.band->angle_degrees());
+    line.label = Printf("shear band (measured), θ = %.1f°", Degrees(o.band->angle));
     frame.polylines.push_back(line);
   }
-  if (o.model_theta && s.plate.thickness > 0.0) {
-    const double y_low = std::min(s.plate.y0, s.plate.y1);
-    const double x_low = s.plate.y0 <= s.plate.y1 ? s.plate.x0 : s.plate.x1;
+  if (o.model_theta && s.has_plate) {
     Polyline line;
-    line.points = band_line(x_low, y_low, *o.model_theta);
+    line.points = band_line(s.plate.lower_x, s.plate.lower_y, *o.model_theta);
     line.color = {0.10f, 0.30f, 0.85f, 1.0f};
     line.width_px = 2.5;
     line.dashed = true;
-    line.label = Printf("wedge model, θ = %.1f°", *o.model_theta / kDegree);
+    line.label = Printf("wedge model, θ = %.1f°", Degrees(*o.model_theta));
     frame.polylines.push_back(line);
   }
 }
 
 void AddPile(const Snapshot& s, const PileAnalysis& pile, Frame& frame) {
-  // The profile ahead of the plate's lowest point, clear of the far wall.
-  const double x_low = s.plate.y0 <= s.plate.y1 ? s.plate.x0 : s.plate.x1;
+  // The profile ahead of the plate's lower edge, clear of the far wall.
+  const double x_low = s.plate.lower_x;
   const double x_far = s.container_width - pile.profile.dx;
   Polyline line;
   for (size_t k = 0; k < pile.profile.height.size(); ++k) {
@@ -171,10 +165,9 @@ void AddPile(const Snapshot& s, const PileAnalysis& pile, Frame& frame) {
   if (line.points.size() < 2) return;
   line.color = {0.05f, 0.55f, 0.25f, 1.0f};
   line.width_px = 2.0;
-  line.label = pile.has_repose
-                   ? Printf("pile surface, h = %.1f mm, α_r = %.1f°", 1e3 * pile.height,
-                            pile.repose_degrees())
-                   : Printf("pile surface, h = %.1f mm", 1e3 * pile.height);
+  line.label = pile.has_repose ? Printf("pile surface, h = %.1f mm, α_r = %.1f°", 1e3 * pile.height,
+                                        Degrees(pile.repose))
+                               : Printf("pile surface, h = %.1f mm", 1e3 * pile.height);
   frame.polylines.push_back(line);
 }
 
@@ -202,39 +195,36 @@ void AddChart(const std::vector<ForceLogRow>& history, Frame& frame) {
 
 }  // namespace
 
-bool HasLayer(const RenderSpec& spec, const char* layer) {
-  return std::find(spec.layers.begin(), spec.layers.end(), layer) != spec.layers.end();
-}
-
-Frame BuildFrame(const Scene& scene, const RenderSpec& spec, const Snapshot& s,
+Frame BuildFrame(const Model& model, const RenderModel& render, const Snapshot& s,
                  const std::vector<ForceLogRow>& history, const FrameOverlays& overlays) {
   Frame frame;
   // The box plus a margin for the walls drawn outside it.
   frame.world = {-0.01, -0.01, s.container_width + 0.01, s.container_height + 0.01};
-  frame.title = Printf("%s — A = %.0f°, V = %.2f m/s, Z = %.0f mm", scene.name.c_str(),
-                       scene.plate.angle / kDegree, scene.plate.speed, 1e3 * scene.plate.depth);
-  if (HasLayer(spec, "grains")) AddGrains(scene, spec, s, frame);
-  if (HasLayer(spec, "walls")) AddWallsAndPlate(s, frame);
-  if (HasLayer(spec, "arrows")) AddArrows(spec, s, frame);
-  if (HasLayer(spec, "inertial_number") && overlays.fields) {
-    AddInertialNumber(spec, *overlays.fields, frame);
+  frame.title =
+      Printf("%s — A = %.0f°, V = %.2f m/s, Z = %.0f mm", model.name.c_str(),
+             Degrees(model.plate.shape.angle), model.plate.speed, 1e3 * model.plate.shape.depth);
+  if (render.Has(kLayerGrains)) AddGrains(model, render, s, frame);
+  if (render.Has(kLayerWalls)) AddWallsAndPlate(s, frame);
+  if (render.Has(kLayerArrows)) AddArrows(model, render, s, frame);
+  if (render.Has(kLayerInertialNumber) && overlays.fields) {
+    AddInertialNumber(render, *overlays.fields, frame);
   }
-  if (HasLayer(spec, "shear_band")) AddShearBands(s, overlays, frame);
-  if (HasLayer(spec, "pile") && overlays.pile) AddPile(s, *overlays.pile, frame);
-  if (HasLayer(spec, "text")) {
+  if (render.Has(kLayerShearBand)) AddShearBands(s, overlays, frame);
+  if (render.Has(kLayerPile) && overlays.pile) AddPile(s, *overlays.pile, frame);
+  if (render.Has(kLayerText)) {
     for (std::string text :
          {Printf("t = %.3f s", std::max(s.time, 0.0)),
-          Printf("x = %.1f mm", 1e3 * s.plate_displacement),
-          Printf("drag = %.1f N/m", s.drag), Printf("lift = %.1f N/m", s.lift)}) {
+          Printf("x = %.1f mm", 1e3 * s.plate_displacement), Printf("drag = %.1f N/m", s.drag),
+          Printf("lift = %.1f N/m", s.lift)}) {
       frame.texts.push_back({text});
     }
   }
-  if (HasLayer(spec, "chart")) {
+  if (render.Has(kLayerChart)) {
     AddChart(history, frame);
     // Head room for the inset chart above the pile.
     if (frame.chart) frame.world.y1 += 0.04;
   }
-  frame.scale_bar = HasLayer(spec, "scalebar");
+  frame.scale_bar = render.Has(kLayerScaleBar);
   return frame;
 }
 

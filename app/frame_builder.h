@@ -1,15 +1,16 @@
-// Engine state -> the renderer's plain Frame (MuJoCo's mjv_updateScene step): which
-// layers a scene asks for, what each grain's colour means, the text, the force chart.
+// A snapshot -> the renderer's plain Frame (MuJoCo's mjv_updateScene step): the layers
+// the RenderModel asks for, what each grain's colour means, the text, the force chart.
 #pragma once
 
 #include <optional>
 #include <vector>
 
-#include "app/force_log_row.h"
+#include "app/force_log.h"
+#include "app/render_model.h"
 #include "engine/analysis/coarse_grain.h"
 #include "engine/analysis/pile.h"
 #include "engine/analysis/shear_band.h"
-#include "engine/scene.h"
+#include "engine/model.h"
 #include "engine/snapshot.h"
 #include "render/frame.h"
 
@@ -23,9 +24,8 @@ struct FrameOverlays {
   std::optional<double> model_theta;     // rad; with "shear_band": the wedge model's band
 };
 
-bool HasLayer(const RenderSpec& spec, const char* layer);
-
-Frame BuildFrame(const Scene& scene, const RenderSpec& spec, const Snapshot& snapshot,
+// `history`: the force log up to the snapshot, for the chart.
+Frame BuildFrame(const Model& model, const RenderModel& render, const Snapshot& snapshot,
                  const std::vector<ForceLogRow>& history, const FrameOverlays& overlays = {});
 
 }  // namespace furrow

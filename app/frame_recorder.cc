@@ -6,15 +6,15 @@
 
 namespace furrow {
 
-FrameRecorder::FrameRecorder(const RenderSpec& spec, const std::string& out_dir)
-    : spec_(spec), out_dir_(out_dir) {
-  renderer_ = Renderer::Create(spec.width, spec.height, DefaultFontPath(), &error_);
+FrameRecorder::FrameRecorder(const RenderModel& render, const std::string& out_dir)
+    : render_(render), out_dir_(out_dir) {
+  renderer_ = Renderer::Create(render.width, render.height, DefaultFontPath(), &error_);
   if (!renderer_) return;
   FrameSinkOptions options;
   options.frames_dir = out_dir + "/frames";
-  if (spec.video) options.video_path = out_dir + "/video.mp4";
-  options.video.fps = int(std::lround(spec.video_fps));
-  error_ = sink_.Open(options, spec.width, spec.height);
+  if (render.video) options.video_path = out_dir + "/video.mp4";
+  options.video.fps = int(std::lround(render.video_fps));
+  error_ = sink_.Open(options, render.width, render.height);
 }
 
 FrameRecorder::~FrameRecorder() { Close(); }
@@ -22,8 +22,9 @@ FrameRecorder::~FrameRecorder() { Close(); }
 bool FrameRecorder::Due(double plate_displacement, double time) {
   if (!ok()) return false;
   // Frames per mm of travel, or per second of simulated time.
-  const double clock = spec_.frames_per_mm > 0.0 ? 1e3 * plate_displacement * spec_.frames_per_mm
-                                                 : time * spec_.frames_per_second;
+  const double clock = render_.frames_per_mm > 0.0
+                           ? 1e3 * plate_displacement * render_.frames_per_mm
+                           : time * render_.frames_per_second;
   if (clock + 1e-9 < next_due_) return false;
   next_due_ = std::floor(clock + 1e-9) + 1.0;
   return true;
@@ -54,7 +55,8 @@ std::string FrameRecorder::Close() {
   const std::string e = sink_.Close();
   if (!e.empty()) return "frames: " + e;
   std::string line = std::to_string(frames_) + " frames in " + out_dir_ + "/frames/";
-  if (spec_.video) line += notice().empty() ? ", video " + out_dir_ + "/video.mp4" : "; " + notice();
+  if (render_.video)
+    line += notice().empty() ? ", video " + out_dir_ + "/video.mp4" : "; " + notice();
   return line;
 }
 

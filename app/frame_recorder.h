@@ -7,6 +7,7 @@
 #include <string>
 
 #include "app/frame_builder.h"
+#include "app/render_model.h"
 #include "render/frame_sink.h"
 #include "render/renderer.h"
 
@@ -14,9 +15,9 @@ namespace furrow {
 
 class FrameRecorder {
  public:
-  // Opens the renderer and the sink for `spec` in out_dir. On failure error() says why
+  // Opens the renderer and the sink for `render` in out_dir. On failure error() says why
   // (the run goes on without frames and says so).
-  FrameRecorder(const RenderSpec& spec, const std::string& out_dir);
+  FrameRecorder(const RenderModel& render, const std::string& out_dir);
   ~FrameRecorder();
 
   bool ok() const { return error_.empty(); }
@@ -35,7 +36,7 @@ class FrameRecorder {
   std::string Close();
 
  private:
-  RenderSpec spec_;
+  RenderModel render_;
   std::string out_dir_, error_;
   std::unique_ptr<Renderer> renderer_;
   FrameSink sink_;

@@ -6,8 +6,10 @@
 #include <iostream>
 
 #include "app/bench_command.h"
+#include "app/exit_codes.h"
 #include "app/replay_commands.h"
 #include "app/run_command.h"
+#include "engine/errors.h"
 
 namespace furrow {
 const char* Version();
@@ -54,9 +56,10 @@ int main(int argc, char** argv) {
       app.add_subcommand("render", "frames and video again from a run's snapshots (run.h5)");
   render_cmd->add_option("run_dir", render.run_dir, "folder a run wrote")->required();
   render_cmd->add_option("-o,--out", render.out_dir, "output folder (default RUN_DIR/render)");
-  render_cmd->add_option("--layers", layers,
-                         "layers: grains walls arrows inertial_number shear_band pile text "
-                         "chart scalebar")
+  render_cmd
+      ->add_option("--layers", layers,
+                   "layers: grains walls arrows inertial_number shear_band pile text "
+                   "chart scalebar")
       ->delimiter(',');
   render_cmd->add_option("--size", size, "picture size WxH, e.g. 1920x1080");
   render_cmd->add_flag("--video", video, "also encode video.mp4");
@@ -75,16 +78,21 @@ int main(int argc, char** argv) {
   ModelOptions model;
   CLI::App* model_cmd = app.add_subcommand("model", "the wedge model's curve (Eqs. 3-8) as CSV");
   model_cmd->add_option("--angle", model.angle_deg, "plate angle A, degrees")
-      ->required()->check(CLI::Range(0.1, 179.9));
+      ->required()
+      ->check(CLI::Range(0.1, 179.9));
   model_cmd->add_option("--depth", model.depth, "immersion depth Z, m")
-      ->required()->check(CLI::PositiveNumber);
+      ->required()
+      ->check(CLI::PositiveNumber);
   model_cmd->add_option("--phi-d", model.phi_d_deg, "dynamic friction angle, degrees")
-      ->required()->check(CLI::Range(0.0, 89.9));
+      ->required()
+      ->check(CLI::Range(0.0, 89.9));
   model_cmd->add_option("--repose", model.repose_deg, "angle of repose alpha_r, degrees")
-      ->required()->check(CLI::Range(0.1, 89.9));
+      ->required()
+      ->check(CLI::Range(0.1, 89.9));
   model_cmd->add_option("--travel", model.travel, "largest plate displacement, m (default 0.1)")
       ->check(CLI::PositiveNumber);
-  model_cmd->add_option("--points", model.points, "rows (default 101)")->check(CLI::Range(2, 100000));
+  model_cmd->add_option("--points", model.points, "rows (default 101)")
+      ->check(CLI::Range(2, 100000));
   model_cmd->add_option("--bulk-density", model.bulk_density, "rho*, kg/m^3 (default 0.84*2550)")
       ->check(CLI::PositiveNumber);
   model_cmd->add_flag("--printed", model.printed, "Eq. 6 as printed instead of the derived form");
@@ -96,13 +104,15 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : kExitBadInput;
   }
 
+  // One error model (engine/errors.h, app/exit_codes.h): bad input is exit 2 in every
+  // subcommand, anything that stops a run or a replay part-way is exit 3.
   try {
     if (*run_cmd) {
       if (seed) run.seed = uint64_t(*seed);
       return RunCommand(run);
     }
     if (*check_cmd) {
-      if (!LoadSceneForCommand(check_path, check_overrides, {}, {})) return kExitBadInput;
+      LoadSceneForCommand(check_path, check_overrides);
       std::printf("%s: ok\n", check_path.c_str());
       return kExitOk;
     }
@@ -119,6 +129,9 @@ int main(int argc, char** argv) {
       return FitCommand(fit);
     }
     if (*model_cmd) return ModelCommand(model);
+  } catch (const InputError& e) {
+    std::cerr << "furrow: " << e.what() << "\n";
+    return kExitBadInput;
   } catch (const std::exception& e) {
     std::cerr << "furrow: " << e.what() << "\n";
     return kExitStopped;

@@ -4,81 +4,88 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <stdexcept>
 
+#include "app/exit_codes.h"
 #include "app/frame_recorder.h"
+#include "app/render_model.h"
 #include "app/run_analysis.h"
-#include "app/run_command.h"
 #include "app/run_file.h"
 #include "app/scene_file.h"
-#include "render/frame_json.h"
 #include "engine/analysis/friction_fit.h"
 #include "engine/analysis/wedge_model.h"
+#include "engine/errors.h"
+#include "engine/model.h"
+#include "engine/units.h"
+#include "render/frame_json.h"
 
 namespace furrow {
 
 namespace {
 
-constexpr double kDegree = M_PI / 180.0;
-
-// The scene a run was made with, from the text saved in its run.h5.
-std::optional<Scene> SceneOfRun(const std::string& h5) {
-  const auto text = RunFile::ReadMetaAttribute(h5, "scene_text");
-  if (!text || !std::holds_alternative<std::string>(*text)) {
-    std::cerr << "furrow: " << h5 << ": no scene text in /meta (not a furrow run file?)\n";
-    return std::nullopt;
-  }
-  SceneLoad load = ParseSceneText(std::get<std::string>(*text), h5 + ":/meta/scene_text");
-  for (const SceneIssue& e : load.errors) std::cerr << "error: " << e.Format() << "\n";
-  return load.scene;
-}
-
+// The run.h5 of a run folder, or InputError.
 std::string RunFilePath(const std::string& dir) {
   const std::string h5 = dir + "/run.h5";
   if (!std::filesystem::exists(h5)) {
-    std::cerr << "furrow: " << h5 << ": no such file (give the folder a run wrote)\n";
-    return "";
+    throw InputError(h5 + ": no such file (give the folder a run wrote)");
   }
   return h5;
+}
+
+// The scene a run was made with, from the text saved in its run.h5.
+Scene SceneOfRun(const std::string& h5) {
+  const auto text = RunFile::ReadMetaAttribute(h5, "scene_text");
+  if (!text || !std::holds_alternative<std::string>(*text)) {
+    throw InputError(h5 + ": no scene text in /meta (not a furrow run file?)");
+  }
+  SceneLoad load = ParseSceneText(std::get<std::string>(*text), h5 + ":/meta/scene_text");
+  for (const SceneIssue& e : load.errors) std::cerr << "error: " << e.Format() << "\n";
+  if (!load.scene) throw InputError(h5 + ": the scene saved in the run no longer loads");
+  return *load.scene;
+}
+
+// "1920x1080" -> width, height.
+void ParseSize(const std::string& text, RenderModel& render) {
+  int w = 0, h = 0;
+  char rest = 0;
+  if (std::sscanf(text.c_str(), "%dx%d%c", &w, &h, &rest) != 2) {
+    throw InputError("--size " + text + ": expected WxH, e.g. 1920x1080");
+  }
+  render.width = w;
+  render.height = h;
 }
 
 }  // namespace
 
 int RenderCommand(const RenderOptions& options) {
   const std::string h5 = RunFilePath(options.run_dir);
-  if (h5.empty()) return kExitBadInput;
-  std::optional<Scene> scene = SceneOfRun(h5);
-  if (!scene) return kExitBadInput;
-  RenderSpec spec = scene->render;
-  if (options.layers) spec.layers = *options.layers;
-  if (options.video) spec.video = *options.video;
-  if (options.size) {
-    int w = 0, h = 0;
-    if (std::sscanf(options.size->c_str(), "%dx%d", &w, &h) != 2) {
-      std::cerr << "furrow: --size " << *options.size << ": expected WxH, e.g. 1920x1080\n";
-      return kExitBadInput;
-    }
-    spec.width = w;
-    spec.height = h;
+  Scene scene = SceneOfRun(h5);
+  RenderModel render = CompileRender(scene);
+  if (options.layers) {
+    std::string error;
+    const std::optional<LayerMask> layers = ParseLayers(*options.layers, &error);
+    if (!layers) throw InputError("--layers: " + error);
+    render.layers = *layers;
+    // The analysis below computes what the new layers draw.
+    scene.render.layers = *options.layers;
   }
+  if (options.video) render.video = *options.video;
+  if (options.size) ParseSize(*options.size, render);
   const int count = RunFile::SnapshotCount(h5);
   if (count == 0) {
-    std::cerr << "furrow: " << h5 << " holds no snapshots (output.snapshot_interval was 0)\n";
-    return kExitBadInput;
+    throw InputError(h5 + " holds no snapshots (output.snapshot_interval was 0)");
   }
   const std::string out = options.out_dir.empty() ? options.run_dir + "/render" : options.out_dir;
-  std::filesystem::create_directories(out);
-  FrameRecorder frames(spec, out);
-  if (!frames.ok()) {
-    std::cerr << "furrow: " << frames.error() << "\n";
-    return kExitBadInput;
-  }
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec) throw InputError("cannot create the output folder " + out + ": " + ec.message());
+  FrameRecorder frames(render, out);
+  if (!frames.ok()) throw InputError(frames.error());
   const std::vector<ForceLogRow> rows = RunFile::ReadSeries(h5);
-  // Overlays are recomputed from the snapshot, as during the run.
-  Scene analysed = *scene;
-  analysed.render = spec;
-  RunAnalysis analysis(analysed);
-  const bool analyse = AnalysisWanted(analysed);
+  // Overlays are recomputed from the snapshots, as during the run.
+  scene.render.enabled = true;
+  const Model model = CompileModel(scene);
+  RunAnalysis analysis(model);
+  const bool analyse = model.analysis.wanted();
   for (int k = 0; k < count; ++k) {
     const Snapshot snap = RunFile::ReadSnapshot(h5, k);
     std::vector<ForceLogRow> history;
@@ -92,7 +99,7 @@ int RenderCommand(const RenderOptions& options) {
       o = OverlaysOf(*a);
       o.model_theta = analysis.ModelBandAngle(snap.plate_displacement);
     }
-    const Frame frame = BuildFrame(*scene, spec, snap, history, o);
+    const Frame frame = BuildFrame(model, render, snap, history, o);
     frames.Record(frame);
     if (k + 1 == count && !options.frame_json.empty()) {
       if (std::string e = WriteFrameJson(frame, options.frame_json); !e.empty()) {
@@ -106,13 +113,12 @@ int RenderCommand(const RenderOptions& options) {
 
 int FitCommand(const FitOptions& options) {
   const std::string h5 = RunFilePath(options.run_dir);
-  if (h5.empty()) return kExitBadInput;
-  std::optional<Scene> scene = SceneOfRun(h5);
-  if (!scene) return kExitBadInput;
-  scene->analysis.printed_form = options.printed;
-  scene->analysis.pile = scene->analysis.fit = true;
-  RunAnalysis analysis(*scene);
-  double repose = options.repose_deg ? *options.repose_deg * kDegree : NAN;
+  Scene scene = SceneOfRun(h5);
+  scene.analysis.printed_form = options.printed;
+  scene.analysis.pile = scene.analysis.fit = true;
+  const Model model = CompileModel(scene);
+  RunAnalysis analysis(model);
+  double repose = options.repose_deg ? Radians(*options.repose_deg) : NAN;
   if (!options.repose_deg) {
     // alpha_r measured on the run's snapshots, as the run's own summary does.
     for (int k = 0, n = RunFile::SnapshotCount(h5); k < n; ++k) {
@@ -120,41 +126,36 @@ int FitCommand(const FitOptions& options) {
     }
     const std::optional<double> measured = analysis.MeasuredRepose();
     if (!measured) {
-      std::cerr << "furrow: no angle of repose could be measured from the snapshots; give "
-                   "--repose DEG\n";
-      return kExitBadInput;
+      throw InputError(
+          "no angle of repose could be measured from the snapshots; give --repose DEG");
     }
     repose = *measured;
   }
-  const WedgeModelParams model = WedgeModelFor(*scene, repose);
+  const WedgeModelParams params = WedgeModelFor(model, repose);
   std::vector<double> x, force;
   TotalForceCurve(RunFile::ReadSeries(h5), &x, &force);
-  const FrictionFit fit = FitDynamicFrictionAngle(model, x, force, {});
+  const FrictionFit fit = FitDynamicFrictionAngle(params, x, force, {});
   if (!fit.ok) {
     std::cerr << "furrow: " << fit.message << "\n";
     return kExitStopped;
   }
-  std::printf("phi_d = %.2f +- %.2f deg (alpha_r = %.1f deg, %s form of Eq. 6, %d points, "
-              "rms residual %.1f N/m)\n",
-              fit.phi_d / kDegree, fit.sigma_phi_d / kDegree, repose / kDegree,
-              options.printed ? "printed" : "derived", fit.points, fit.rms_residual);
+  std::printf(
+      "phi_d = %.2f +- %.2f deg (alpha_r = %.1f deg, %s form of Eq. 6, %d points, "
+      "rms residual %.1f N/m)\n",
+      Degrees(fit.phi_d), Degrees(fit.sigma_phi_d), Degrees(repose),
+      options.printed ? "printed" : "derived", fit.points, fit.rms_residual);
   return kExitOk;
 }
 
 int ModelCommand(const ModelOptions& o) {
   WedgeModelParams p;
-  p.angle = o.angle_deg * kDegree;
+  p.angle = Radians(o.angle_deg);
   p.depth = o.depth;
-  p.friction_angle = o.phi_d_deg * kDegree;
-  p.repose = o.repose_deg * kDegree;
+  p.friction_angle = Radians(o.phi_d_deg);
+  p.repose = Radians(o.repose_deg);
   p.bulk_density = o.bulk_density;
   p.form = o.printed ? WedgeForm::kPrinted : WedgeForm::kDerived;
-  try {
-    ValidateWedgeModel(p);
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "furrow model: " << e.what() << "\n";
-    return kExitBadInput;
-  }
+  ValidateWedgeModel(p);  // InputError names the parameter
   std::cout << FormatWedgeCurveCsv(WedgeModelCurve(p, o.travel, o.points));
   return kExitOk;
 }

@@ -3,19 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
-#include "engine/analysis/friction_fit.h"
-#include "engine/model.h"
+#include "engine/units.h"
 
 namespace furrow {
 
 namespace {
-
-constexpr double kDegree = M_PI / 180.0;
-
-bool Wants(const Scene& scene, const char* field) {
-  const auto& f = scene.analysis.fields;
-  return std::find(f.begin(), f.end(), field) != f.end();
-}
 
 double Median(std::vector<double> v) {
   if (v.empty()) return NAN;
@@ -28,14 +20,14 @@ nlohmann::json NumberOrNull(double v) { return std::isfinite(v) ? nlohmann::json
 
 }  // namespace
 
-WedgeModelParams WedgeModelFor(const Scene& scene, double repose) {
+WedgeModelParams WedgeModelFor(const Model& model, double repose) {
   WedgeModelParams p;
-  p.angle = scene.plate.angle;
-  p.depth = scene.plate.depth;
+  p.angle = model.plate.shape.angle;
+  p.depth = model.plate.shape.depth;
   p.repose = repose;
-  p.bulk_density = scene.bed.packing_fraction * scene.grains.density;
-  p.gravity = kGravity;
-  p.form = scene.analysis.printed_form ? WedgeForm::kPrinted : WedgeForm::kDerived;
+  p.bulk_density = model.bed.packing_fraction * model.grains.density;
+  p.gravity = model.gravity;
+  p.form = model.analysis.form;
   return p;
 }
 
@@ -56,34 +48,16 @@ void TotalForceCurve(const std::vector<ForceLogRow>& rows, std::vector<double>* 
   }
 }
 
-FieldMask FieldsNeeded(const Scene& scene) {
-  FieldMask mask = 0;
-  if (Wants(scene, "density")) mask |= kFieldDensity | kFieldPackingFraction;
-  if (Wants(scene, "velocity")) mask |= kFieldVelocity;
-  if (Wants(scene, "strain_rate")) mask |= kFieldStrainRate | kFieldShearRate | kFieldVorticity;
-  if (Wants(scene, "stress")) mask |= kFieldStress | kFieldPressure;
-  if (Wants(scene, "inertial_number")) mask |= kFieldInertialNumber;
-  if (scene.analysis.shear_band) mask |= kFieldShearRate;
-  if (scene.render.enabled && HasLayer(scene.render, "inertial_number")) {
-    mask |= kFieldInertialNumber;
-  }
-  return mask ? WithDependencies(mask) : 0;
-}
-
-bool AnalysisWanted(const Scene& scene) {
-  const AnalysisSpec& a = scene.analysis;
-  return FieldsNeeded(scene) != 0 || a.pile || a.wedge_model || a.fit;
-}
-
-RunAnalysis::RunAnalysis(const Scene& scene) : scene_(scene) {
-  if (const FieldMask mask = FieldsNeeded(scene)) {
+RunAnalysis::RunAnalysis(const Model& model) : model_(model) {
+  const AnalysisModel& a = model.analysis;
+  if (a.fields) {
     CoarseGrainOptions options;
-    options.kernel = scene.analysis.kernel == "lucy" ? KernelShape::kLucy : KernelShape::kGaussian;
-    options.width = scene.analysis.kernel_width;
-    options.cutoff = scene.analysis.kernel_cutoff;
-    options.nx = scene.analysis.grid_nx;
-    options.ny = scene.analysis.grid_ny;
-    options.fields = mask;
+    options.kernel = a.kernel;
+    options.width = a.kernel_width;
+    options.cutoff = a.kernel_cutoff;
+    options.nx = a.grid_nx;
+    options.ny = a.grid_ny;
+    options.fields = a.fields;
     grainer_.emplace(options);
   }
 }
@@ -104,16 +78,16 @@ SnapshotAnalysis RunAnalysis::Measure(const Snapshot& s, std::optional<CoarseFie
   out.plate_displacement = s.plate_displacement;
   out.fields = std::move(fields);
   const bool moving = s.plate_displacement > 0.0;
-  if (moving && scene_.analysis.shear_band && out.fields) {
+  const AnalysisModel& a = model_.analysis;
+  if (moving && a.shear_band && out.fields) {
     out.band = FindShearBand(*out.fields, s.plate, s.free_surface);
   }
-  const bool need_pile = scene_.analysis.pile || scene_.analysis.wedge_model || scene_.analysis.fit;
-  if (moving && need_pile) {
+  if (moving && (a.pile || a.wedge_model || a.fit)) {
     const double theta = out.band && out.band->found ? out.band->angle : NAN;
-    out.pile = AnalysePile(s, theta, kGravity);
+    out.pile = AnalysePile(s, theta, model_.gravity);
   }
   if (moving && (out.band || out.pile)) {
-    Row row{};
+    AnalysisRow row;
     row.x = s.plate_displacement;
     row.band_found = out.band && out.band->found;
     row.theta = row.band_found ? out.band->angle : NAN;
@@ -130,99 +104,116 @@ SnapshotAnalysis RunAnalysis::Measure(const Snapshot& s, std::optional<CoarseFie
 
 std::optional<double> RunAnalysis::ModelBandAngle(double x) const {
   std::vector<double> repose;
-  for (const Row& r : table_) {
+  for (const AnalysisRow& r : table_) {
     if (r.has_repose) repose.push_back(r.repose);
   }
   const double alpha = Median(repose);
   if (!std::isfinite(alpha) || x <= 0.0) return std::nullopt;
-  return BandAngle(WedgeModelFor(scene_, alpha), x);  // Eq. (5): theta needs no phi_d
+  return BandAngle(WedgeModelFor(model_, alpha), x);  // Eq. (5): theta needs no phi_d
 }
 
 std::optional<double> RunAnalysis::MeasuredRepose() const {
   // The pile's repose angle settles once the pile has grown.
   std::vector<double> late, all;
-  for (const Row& r : table_) {
+  for (const AnalysisRow& r : table_) {
     if (!r.has_repose) continue;
     all.push_back(r.repose);
-    if (r.x >= 0.5 * scene_.plate.travel) late.push_back(r.repose);
+    if (r.x >= 0.5 * model_.plate.travel) late.push_back(r.repose);
   }
   const double alpha = Median(late.empty() ? all : late);
   return std::isfinite(alpha) ? std::optional(alpha) : std::nullopt;
 }
 
-nlohmann::json RunAnalysis::Summary(const std::vector<ForceLogRow>& rows) const {
+AnalysisSummary RunAnalysis::Summarise(const std::vector<ForceLogRow>& rows) const {
+  AnalysisSummary out;
+  out.snapshots = table_;
+  if (!model_.analysis.wedge_model && !model_.analysis.fit) return out;
+  WedgeSummary& wedge = out.wedge.emplace();
+  const std::optional<double> repose = MeasuredRepose();
+  if (!repose) {
+    wedge.error =
+        "no angle of repose was measured (no pile found), so the wedge model cannot be evaluated";
+    return out;
+  }
+  wedge.repose = *repose;
+  wedge.params = WedgeModelFor(model_, wedge.repose);
+  std::vector<double> x, force;
+  TotalForceCurve(rows, &x, &force);
+  wedge.fit = FitDynamicFrictionAngle(wedge.params, x, force, {});
+  // Both forms of Eq. (6) with the fitted phi_d, next to the measured total force.
+  if (wedge.fit.ok) {
+    wedge.params.friction_angle = wedge.fit.phi_d;
+    WedgeModelParams p = wedge.params;
+    p.form = WedgeForm::kDerived;
+    wedge.derived = WedgeModelCurve(p, model_.plate.travel, 21);
+    p.form = WedgeForm::kPrinted;
+    wedge.printed = WedgeModelCurve(p, model_.plate.travel, 21);
+  }
+  // The measured total force on the same 21 points (nearest logged row).
+  for (int k = 0; k <= 20 && !x.empty(); ++k) {
+    const double xk = model_.plate.travel * k / 20.0;
+    const auto it = std::lower_bound(x.begin(), x.end(), xk);
+    const size_t i = std::min<size_t>(size_t(it - x.begin()), x.size() - 1);
+    wedge.measured_x.push_back(x[i]);
+    wedge.measured_force.push_back(force[i]);
+  }
+  return out;
+}
+
+nlohmann::json ToJson(const AnalysisSummary& s) {
   nlohmann::json out = nlohmann::json::object();
   nlohmann::json table = nlohmann::json::array();
-  for (const Row& r : table_) {
+  for (const AnalysisRow& r : s.snapshots) {
     table.push_back({{"x_m", r.x},
-                     {"theta_deg", NumberOrNull(r.theta / kDegree)},
+                     {"theta_deg", NumberOrNull(Degrees(r.theta))},
                      {"band_contrast", NumberOrNull(r.band_contrast)},
                      {"pile_height_m", NumberOrNull(r.h)},
-                     {"repose_deg", NumberOrNull(r.repose / kDegree)},
+                     {"repose_deg", NumberOrNull(Degrees(r.repose))},
                      {"wedge_mass_kg_per_m", NumberOrNull(r.wedge_mass)},
                      {"log_force_over_Mg", NumberOrNull(r.log_force_ratio)}});
   }
   out["snapshots"] = std::move(table);
-  if (!table_.empty()) {
-    const Row& last = table_.back();
+  if (!s.snapshots.empty()) {
+    const AnalysisRow& last = s.snapshots.back();
     out["final"] = {{"x_m", last.x},
-                    {"theta_deg", NumberOrNull(last.theta / kDegree)},
+                    {"theta_deg", NumberOrNull(Degrees(last.theta))},
                     {"pile_height_m", NumberOrNull(last.h)},
-                    {"repose_deg", NumberOrNull(last.repose / kDegree)},
+                    {"repose_deg", NumberOrNull(Degrees(last.repose))},
                     {"wedge_mass_kg_per_m", NumberOrNull(last.wedge_mass)}};
   }
-  if (!scene_.analysis.wedge_model && !scene_.analysis.fit) return out;
-
-  const std::optional<double> repose = MeasuredRepose();
-  if (!repose) {
-    out["wedge_model"] = {{"error", "no angle of repose was measured (no pile found), so the "
-                                    "wedge model cannot be evaluated"}};
+  if (!s.wedge) return out;
+  const WedgeSummary& w = *s.wedge;
+  if (!w.error.empty()) {
+    out["wedge_model"] = {{"error", w.error}};
     return out;
   }
-  const double alpha = *repose;
-  WedgeModelParams model = WedgeModelFor(scene_, alpha);
-  std::vector<double> x, force;
-  TotalForceCurve(rows, &x, &force);
-  nlohmann::json wedge = {{"repose_deg_measured", alpha / kDegree},
-                          {"form", scene_.analysis.printed_form ? "printed" : "derived"},
-                          {"bulk_density_kg_per_m3", model.bulk_density}};
-  const FrictionFit fit = FitDynamicFrictionAngle(model, x, force, {});
-  wedge["fit"] = {{"ok", fit.ok},
-                  {"message", fit.message},
-                  {"phi_d_deg", NumberOrNull(fit.phi_d / kDegree)},
-                  {"sigma_phi_d_deg", NumberOrNull(fit.sigma_phi_d / kDegree)},
-                  {"rms_residual_N_per_m", NumberOrNull(fit.rms_residual)},
-                  {"points", fit.points}};
-  // Both forms of Eq. (6) with the fitted phi_d, next to the measured total force.
-  if (fit.ok) {
-    model.friction_angle = fit.phi_d;
+  nlohmann::json wedge = {{"repose_deg_measured", Degrees(w.repose)},
+                          {"form", w.params.form == WedgeForm::kPrinted ? "printed" : "derived"},
+                          {"bulk_density_kg_per_m3", w.params.bulk_density}};
+  wedge["fit"] = {{"ok", w.fit.ok},
+                  {"message", w.fit.message},
+                  {"phi_d_deg", NumberOrNull(Degrees(w.fit.phi_d))},
+                  {"sigma_phi_d_deg", NumberOrNull(Degrees(w.fit.sigma_phi_d))},
+                  {"rms_residual_N_per_m", NumberOrNull(w.fit.rms_residual)},
+                  {"points", w.fit.points}};
+  if (w.fit.ok) {
     nlohmann::json curves = nlohmann::json::object();
-    for (WedgeForm form : {WedgeForm::kDerived, WedgeForm::kPrinted}) {
-      model.form = form;
-      nlohmann::json c = {{"x_m", {}}, {"h_m", {}}, {"theta_deg", {}}, {"F_N_per_m", {}},
-                          {"drag_N_per_m", {}}, {"lift_N_per_m", {}}};
-      for (const WedgePoint& p : WedgeModelCurve(model, scene_.plate.travel, 21)) {
+    for (const auto& [name, curve] : {std::pair{"derived", &w.derived}, {"printed", &w.printed}}) {
+      nlohmann::json c = {{"x_m", {}},       {"h_m", {}},          {"theta_deg", {}},
+                          {"F_N_per_m", {}}, {"drag_N_per_m", {}}, {"lift_N_per_m", {}}};
+      for (const WedgePoint& p : *curve) {
         c["x_m"].push_back(p.x);
         c["h_m"].push_back(NumberOrNull(p.h));
-        c["theta_deg"].push_back(NumberOrNull(p.theta / kDegree));
+        c["theta_deg"].push_back(NumberOrNull(Degrees(p.theta)));
         c["F_N_per_m"].push_back(NumberOrNull(p.force));
         c["drag_N_per_m"].push_back(NumberOrNull(p.drag));
         c["lift_N_per_m"].push_back(NumberOrNull(p.lift));
       }
-      curves[form == WedgeForm::kDerived ? "derived" : "printed"] = std::move(c);
+      curves[name] = std::move(c);
     }
     wedge["model_curves"] = std::move(curves);
   }
-  // The measured total force on the same 21 points (nearest logged row).
-  nlohmann::json measured = {{"x_m", {}}, {"F_N_per_m", {}}};
-  for (int k = 0; k <= 20 && !x.empty(); ++k) {
-    const double xk = scene_.plate.travel * k / 20.0;
-    const auto it = std::lower_bound(x.begin(), x.end(), xk);
-    const size_t i = std::min<size_t>(size_t(it - x.begin()), x.size() - 1);
-    measured["x_m"].push_back(x[i]);
-    measured["F_N_per_m"].push_back(force[i]);
-  }
-  wedge["measured"] = std::move(measured);
+  wedge["measured"] = {{"x_m", w.measured_x}, {"F_N_per_m", w.measured_force}};
   out["wedge_model"] = std::move(wedge);
   return out;
 }

@@ -1,7 +1,5 @@
 #include "app/run_file.h"
 
-#include "app/scene_schema.h"
-
 #include <H5Cpp.h>
 #include <fcntl.h>
 #include <unistd.h>
@@ -13,36 +11,11 @@
 #include <cstring>
 #include <type_traits>
 
+#include "app/scene_schema.h"
+
 namespace furrow {
 namespace {
 
-constexpr const char* kSignConvention =
-    "drag: horizontal force on the plate opposing its motion (+x), positive when it resists; "
-    "lift: vertical force on the plate, positive up; forces per m of cylinder length (N/m); "
-    "time: s since the plate started moving, negative during relaxation";
-
-// The series columns, in ForceLogRow order.
-struct SeriesColumn {
-  const char* name;
-  const char* units;
-  const char* description;
-  bool integer;
-};
-constexpr SeriesColumn kSeriesColumns[] = {
-    {"time", "s", "time since the plate started moving; negative during the relaxation before",
-     false},
-    {"plate_x", "m", "plate displacement along +x since it started moving", false},
-    {"drag", "N/m",
-     "horizontal force on the plate per m of cylinder length, opposing its motion: positive "
-     "when the grains resist the plate",
-     false},
-    {"lift", "N/m", "vertical force on the plate per m of cylinder length, positive up", false},
-    {"kinetic_energy", "J/m", "kinetic energy of all grains (translation + rotation) per m", false},
-    {"max_overlap_ratio", "1", "largest contact overlap divided by the grain radius", false},
-    {"contacts", "1", "number of active contacts", true},
-    {"step", "1", "integration step index", true},
-};
-constexpr int kSeriesColumnCount = sizeof(kSeriesColumns) / sizeof(kSeriesColumns[0]);
 constexpr hsize_t kSeriesChunk = 1024;
 constexpr hsize_t kSnapshotChunk = 16384;
 
@@ -282,11 +255,27 @@ void ValidateSnapshot(const Snapshot& s) {
       {"mass", s.mass.size()}, {"dx", s.dx.size()},       {"dy", s.dy.size()}};
   for (const auto& [name, size] : sizes) {
     if (size != n) {
-      throw std::invalid_argument(std::string("snapshot array '") + name + "' has " +
-                                  std::to_string(size) + " values, x has " + std::to_string(n));
+      throw InputError(std::string("snapshot array '") + name + "' has " + std::to_string(size) +
+                       " values, x has " + std::to_string(n));
     }
   }
 }
+
+struct PoseField {
+  const char* name;
+  double PlatePose::*member;
+};
+constexpr PoseField kPoseFields[] = {
+    {"plate_angle", &PlatePose::angle},
+    {"plate_lower_x", &PlatePose::lower_x},
+    {"plate_lower_y", &PlatePose::lower_y},
+    {"plate_upper_x", &PlatePose::upper_x},
+    {"plate_upper_y", &PlatePose::upper_y},
+    {"plate_ux", &PlatePose::ux},
+    {"plate_uy", &PlatePose::uy},
+    {"plate_length", &PlatePose::length},
+    {"plate_half_thickness", &PlatePose::half_thickness},
+};
 
 void WriteSnapshotGroup(H5::Group& group, const Snapshot& s) {
   ValidateSnapshot(s);
@@ -295,11 +284,10 @@ void WriteSnapshotGroup(H5::Group& group, const Snapshot& s) {
   WriteDoubleAttribute(group, "plate_displacement", s.plate_displacement);
   WriteDoubleAttribute(group, "drag", s.drag);
   WriteDoubleAttribute(group, "lift", s.lift);
-  WriteDoubleAttribute(group, "plate_x0", s.plate.x0);
-  WriteDoubleAttribute(group, "plate_y0", s.plate.y0);
-  WriteDoubleAttribute(group, "plate_x1", s.plate.x1);
-  WriteDoubleAttribute(group, "plate_y1", s.plate.y1);
-  WriteDoubleAttribute(group, "plate_thickness", s.plate.thickness);
+  // The plate's pose, whole (engine/plate_pose.h), so that a read snapshot is the one
+  // written bit for bit.
+  WriteInt64Attribute(group, "has_plate", s.has_plate ? 1 : 0);
+  for (const PoseField& f : kPoseFields) WriteDoubleAttribute(group, f.name, s.plate.*f.member);
   WriteDoubleAttribute(group, "container_width", s.container_width);
   WriteDoubleAttribute(group, "container_height", s.container_height);
   WriteDoubleAttribute(group, "free_surface", s.free_surface);
@@ -322,7 +310,8 @@ void WriteSnapshotGroup(H5::Group& group, const Snapshot& s) {
     H5::DataSet dataset =
         CreateArray(group, "contacts", type, s.contacts.size(), "i, j: 1; fx, fy: N; cx, cy: m",
                     "contact forces on grain i (array index); j >= 0 another grain's index, "
-                    "j < 0 a wall or the plate: -1 left wall, -2 right wall, -3 bottom, -4 plate");
+                    "j < 0 a wall or the plate: -1 left wall, -2 right wall, -3 bottom, -4 plate "
+                    "(engine/boundary.h)");
     dataset.write(s.contacts.data(), type);
   }
 }
@@ -333,11 +322,8 @@ Snapshot ReadSnapshotGroup(const H5::Group& group) {
   s.plate_displacement = ReadDoubleAttribute(group, "plate_displacement");
   s.drag = ReadDoubleAttribute(group, "drag");
   s.lift = ReadDoubleAttribute(group, "lift");
-  s.plate.x0 = ReadDoubleAttribute(group, "plate_x0");
-  s.plate.y0 = ReadDoubleAttribute(group, "plate_y0");
-  s.plate.x1 = ReadDoubleAttribute(group, "plate_x1");
-  s.plate.y1 = ReadDoubleAttribute(group, "plate_y1");
-  s.plate.thickness = ReadDoubleAttribute(group, "plate_thickness");
+  s.has_plate = ReadInt64Attribute(group, "has_plate") != 0;
+  for (const PoseField& f : kPoseFields) s.plate.*f.member = ReadDoubleAttribute(group, f.name);
   s.container_width = ReadDoubleAttribute(group, "container_width");
   s.container_height = ReadDoubleAttribute(group, "container_height");
   s.free_surface = ReadDoubleAttribute(group, "free_surface");
@@ -396,7 +382,7 @@ struct RunFile::Impl {
   std::string path;
   RunFileOptions options;
   H5::H5File file;
-  H5::DataSet series[kSeriesColumnCount];
+  std::vector<H5::DataSet> series;  // one per ForceLogColumns() entry
   std::vector<ForceLogRow> buffer;
   hsize_t rows_on_disk = 0;
   int64_t rows_appended = 0;
@@ -438,12 +424,11 @@ RunFile RunFile::Create(const std::string& path, const RunMeta& meta,
   if (impl->options.buffer_rows == 0) impl->options.buffer_rows = 1;
   impl->buffer.reserve(impl->options.buffer_rows);
   impl->lock_fd = TakeWriterLock(path);
-  Guarded(path, "cannot create the HDF5 file",
-          [&] { impl->file = OpenFile(path, H5F_ACC_TRUNC); });
+  Guarded(path, "cannot create the HDF5 file", [&] { impl->file = OpenFile(path, H5F_ACC_TRUNC); });
   impl->open = true;
   Guarded(path, "cannot write /meta", [&] {
     H5::Group group = impl->file.createGroup("/meta");
-    WriteStringAttribute(group, "format", "furrow run v1");
+    WriteStringAttribute(group, "format", kRunFileFormat);
     WriteStringAttribute(group, "scene_name", meta.scene_name);
     WriteStringAttribute(group, "scene_path", meta.scene_path);
     WriteStringAttribute(group, "scene_text", meta.scene_text);
@@ -466,13 +451,13 @@ RunFile RunFile::Create(const std::string& path, const RunMeta& meta,
     // Shuffle first: deflate alone barely compresses doubles (PLATFORM.md section 6).
     plist.setShuffle();
     plist.setDeflate(4);
-    for (int c = 0; c < kSeriesColumnCount; ++c) {
-      const SeriesColumn& column = kSeriesColumns[c];
+    for (const ForceLogColumn& column : ForceLogColumns()) {
       const H5::PredType& type =
-          column.integer ? H5::PredType::NATIVE_INT64 : H5::PredType::NATIVE_DOUBLE;
-      impl->series[c] = series.createDataSet(column.name, type, space, plist);
-      WriteStringAttribute(impl->series[c], "units", column.units);
-      WriteStringAttribute(impl->series[c], "description", column.description);
+          column.integer() ? H5::PredType::NATIVE_INT64 : H5::PredType::NATIVE_DOUBLE;
+      H5::DataSet& dataset =
+          impl->series.emplace_back(series.createDataSet(column.name, type, space, plist));
+      WriteStringAttribute(dataset, "units", column.unit);
+      WriteStringAttribute(dataset, "description", column.meaning);
     }
     impl->file.createGroup("/snapshots");
     impl->file.createGroup("/fields");
@@ -520,40 +505,20 @@ void RunFile::WriteBuffer() {
     hsize_t offset[1] = {m.rows_on_disk};
     hsize_t count[1] = {n};
     H5::DataSpace memory(1, count);
-    for (int c = 0; c < kSeriesColumnCount; ++c) {
+    const std::span<const ForceLogColumn> columns = ForceLogColumns();
+    for (size_t c = 0; c < columns.size(); ++c) {
+      const ForceLogColumn& column = columns[c];
       for (hsize_t k = 0; k < n; ++k) {
-        const ForceLogRow& r = m.buffer[k];
-        switch (c) {
-          case 0:
-            doubles[k] = r.time;
-            break;
-          case 1:
-            doubles[k] = r.plate_x;
-            break;
-          case 2:
-            doubles[k] = r.drag;
-            break;
-          case 3:
-            doubles[k] = r.lift;
-            break;
-          case 4:
-            doubles[k] = r.kinetic_energy;
-            break;
-          case 5:
-            doubles[k] = r.max_overlap_ratio;
-            break;
-          case 6:
-            integers[k] = r.contacts;
-            break;
-          default:
-            integers[k] = r.step;
-            break;
+        if (column.integer()) {
+          integers[k] = column.Count(m.buffer[k]);
+        } else {
+          doubles[k] = column.Real(m.buffer[k]);
         }
       }
       m.series[c].extend(new_size);
       H5::DataSpace file_space = m.series[c].getSpace();
       file_space.selectHyperslab(H5S_SELECT_SET, count, offset);
-      if (kSeriesColumns[c].integer) {
+      if (column.integer()) {
         m.series[c].write(integers.data(), H5::PredType::NATIVE_INT64, memory, file_space);
       } else {
         m.series[c].write(doubles.data(), H5::PredType::NATIVE_DOUBLE, memory, file_space);
@@ -590,16 +555,15 @@ void RunFile::WriteField(int snapshot_index, const std::string& name, const Fiel
                          const std::vector<double>& values, const std::string& units) {
   RequireOpen();
   if (grid.nx <= 0 || grid.ny <= 0 || !(grid.cell > 0.0) || !std::isfinite(grid.cell)) {
-    throw std::invalid_argument("field '" + name + "': grid must have nx, ny > 0 and cell > 0");
+    throw InputError("field '" + name + "': grid must have nx, ny > 0 and cell > 0");
   }
   const size_t expected = static_cast<size_t>(grid.nx) * static_cast<size_t>(grid.ny);
   if (values.size() != expected) {
-    throw std::invalid_argument("field '" + name + "': " + std::to_string(values.size()) +
-                                " values for a " + std::to_string(grid.nx) + " x " +
-                                std::to_string(grid.ny) + " grid");
+    throw InputError("field '" + name + "': " + std::to_string(values.size()) + " values for a " +
+                     std::to_string(grid.nx) + " x " + std::to_string(grid.ny) + " grid");
   }
   if (name.empty() || name.find('/') != std::string::npos) {
-    throw std::invalid_argument("field name '" + name + "' must be non-empty without '/'");
+    throw InputError("field name '" + name + "' must be non-empty without '/'");
   }
   const std::string group_name = "/fields/" + SnapshotGroupName(snapshot_index);
   Guarded(impl_->path, "cannot write field " + group_name + "/" + name, [&] {
@@ -660,24 +624,29 @@ std::vector<ForceLogRow> RunFile::ReadSeries(const std::string& path) {
   return Guarded(path, "cannot read /series", [&] {
     H5::H5File file = OpenFile(path, H5F_ACC_RDONLY);
     H5::Group series = file.openGroup("/series");
-    std::vector<double> columns[6];
-    std::vector<int64_t> integer_columns[2];
-    for (int c = 0; c < kSeriesColumnCount; ++c) {
-      if (kSeriesColumns[c].integer) {
-        integer_columns[c - 6] = ReadArray<int64_t>(series, kSeriesColumns[c].name);
+    const std::span<const ForceLogColumn> columns = ForceLogColumns();
+    std::vector<std::vector<double>> reals(columns.size());
+    std::vector<std::vector<int64_t>> counts(columns.size());
+    // Columns are extended one after another: a run killed mid-write may leave one longer.
+    size_t n = SIZE_MAX;
+    for (size_t c = 0; c < columns.size(); ++c) {
+      if (columns[c].integer()) {
+        counts[c] = ReadArray<int64_t>(series, columns[c].name);
+        n = std::min(n, counts[c].size());
       } else {
-        columns[c] = ReadArray<double>(series, kSeriesColumns[c].name);
+        reals[c] = ReadArray<double>(series, columns[c].name);
+        n = std::min(n, reals[c].size());
       }
     }
-    // Columns are extended one after another: a run killed mid-write may leave one longer.
-    size_t n = columns[0].size();
-    for (const auto& column : columns) n = std::min(n, column.size());
-    for (const auto& column : integer_columns) n = std::min(n, column.size());
     std::vector<ForceLogRow> rows(n);
-    for (size_t k = 0; k < n; ++k) {
-      rows[k] =
-          ForceLogRow{columns[0][k], columns[1][k], columns[2][k],         columns[3][k],
-                      columns[4][k], columns[5][k], integer_columns[0][k], integer_columns[1][k]};
+    for (size_t c = 0; c < columns.size(); ++c) {
+      for (size_t k = 0; k < n; ++k) {
+        if (columns[c].integer()) {
+          rows[k].*columns[c].count = counts[c][k];
+        } else {
+          rows[k].*columns[c].real = reals[c][k];
+        }
+      }
     }
     return rows;
   });

@@ -4,10 +4,10 @@
 //   /meta                 attributes: scene_name, scene_text, scene_path, version, seed, threads,
 //                         dt, grain_count, plus whatever SetAttribute adds (e.g. status)
 //   /meta/settings        attributes: the run's settings as key/values
-//   /series/<column>      1-D extendible datasets, one per ForceLogRow field
+//   /series/<column>      1-D extendible datasets, one per force-log column (app/force_log.h)
 //   /snapshots/NNNNN      datasets id, x, y, vx, vy, omega, radius, mass, dx, dy, [contacts];
-//                         attributes time, plate_displacement, drag, lift, plate_*, container_*,
-//                         free_surface, grain_density
+//                         attributes time, plate_displacement, drag, lift, has_plate, plate_*
+//                         (the PlatePose), container_*, free_surface, grain_density
 //   /fields/NNNNN/<name>  2-D datasets (ny x nx), attributes x0, y0, cell, nx, ny, units
 //
 // Nothing already written is lost when a run dies: every Flush() leaves the file consistent on
@@ -27,18 +27,16 @@
 #include <variant>
 #include <vector>
 
-#include "app/force_log_row.h"
+#include "app/force_log.h"
+#include "engine/analysis/field_grid.h"
+#include "engine/errors.h"
 #include "engine/scene.h"
-#include "engine/analysis/coarse_grain.h"  // FieldGrid
 #include "engine/snapshot.h"
 
 namespace furrow {
 
-// Every failure to create, write or read an output file: the message names the path.
-class IoError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+// /meta's "format": bumped whenever the layout changes.
+inline constexpr const char* kRunFileFormat = "furrow run v2";
 
 // An HDF5 attribute value: text, a floating-point number or an integer.
 using AttributeValue = std::variant<std::string, double, int64_t>;
@@ -52,12 +50,14 @@ struct RunMeta {
   int threads = 1;
   double dt = 0.0;  // s
   int64_t grain_count = 0;
-  // Settings as key/values (e.g. {"plate.angle_deg", 45.0}), written under /meta/settings.
+  // Settings as key/values in the scene file's units (e.g. {"plate.angle", 45.0}, in
+  // degrees), written under /meta/settings.
   std::vector<std::pair<std::string, AttributeValue>> settings;
 };
 
 // RunMeta for a scene: name, path, text, seed, threads, and every setting of the scene flattened
-// to "section.key" (plate.angle_deg in degrees; lists comma-joined; booleans 0/1).
+// to "table.key" (app/scene_schema.h, SceneSettings: angles in degrees; lists comma-joined;
+// booleans 0/1).
 RunMeta MakeRunMeta(const Scene& scene, const std::string& version, double dt, int64_t grain_count);
 
 struct RunFileOptions {
@@ -65,7 +65,7 @@ struct RunFileOptions {
   double flush_seconds = 2.0;  // wall time after which buffered rows are flushed anyway
 };
 
-// A stored field on a FieldGrid (engine/analysis/coarse_grain.h): cell (ix, iy) has its
+// A stored field on a FieldGrid (engine/analysis/field_grid.h): cell (ix, iy) has its
 // centre at (x0 + (ix + 0.5) cell, y0 + (iy + 0.5) cell).
 // Values are stored row by row: values[iy * nx + ix].
 

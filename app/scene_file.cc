@@ -19,9 +19,13 @@
 #include <utility>
 
 #include "app/did_you_mean.h"
-#include "app/plate_geometry.h"
 #include "app/scene_schema.h"
+#include "engine/analysis/wedge_model.h"
+#include "engine/bed.h"
+#include "engine/model.h"
+#include "engine/plate.h"
 #include "engine/time_step.h"
+#include "engine/units.h"
 
 namespace furrow {
 
@@ -37,7 +41,9 @@ constexpr double kWarnTimeStepFraction = 0.3;
 constexpr double kFewestGrains = 100;
 constexpr double kMostGrains = 1e6;
 
-constexpr double kRadiansToDegrees = 180.0 / std::numbers::pi;
+// The gap the paper keeps between the plate and the end walls (from the start position to
+// the left wall, from the end position to the right wall): 10 mean grain diameters, m.
+double WallClearance(const Scene& scene) { return 10.0 * 2.0 * scene.grains.mean_radius; }
 
 // Sums of decimal inputs round up (0.2 + 0.1 > 0.3 in binary), so geometric limits
 // allow a nanometre, far below any grain, before a plate "leaves" the box.
@@ -458,6 +464,8 @@ class SceneValidator {
     }
   }
 
+  // The plate validated is the plate simulated: the engine's PlacePlate, over the target
+  // surface bed.depth (the settled bed's measured surface lies within a grain of it).
   void CheckPlateInBox(const Scene& s) {
     if (!Usable({"plate.depth", "plate.height_above_surface", "bed.depth", "container.height"})) {
       return;
@@ -471,42 +479,46 @@ class SceneValidator {
                   Amount(s.container.height, "m") +
                   "; lower plate.height_above_surface or raise container.height");
     }
-    if (!Usable({"plate.angle", "plate.rear_gap", "plate.travel", "container.width"})) return;
-
-    const PlatePlacement start = PlateAtStart(s);
-    const std::string angle = FormatNumber(s.plate.angle * kRadiansToDegrees, 3);
-    const std::string span = Amount(s.plate.depth + s.plate.height_above_surface, "m");
-    const double right = s.container.width;
-    if (Beyond(start.FrontX(), right)) {
-      ErrorAt({"plate.rear_gap", "plate.angle", "plate.height_above_surface", "container.width"},
-              "plate outside the box: at the start it spans x = " + FormatNumber(start.RearX(), 3) +
-                  " .. " + Amount(start.FrontX(), "m") + " (angle " + angle +
-                  " degrees, vertical span plate.depth + "
-                  "plate.height_above_surface = " +
-                  span + "), past the right wall at x = " + Amount(right, "m") +
-                  "; reduce plate.rear_gap or plate.height_above_surface, bring plate.angle "
-                  "closer to 90 degrees, or widen container.width");
+    if (!Usable({"plate.angle", "plate.rear_gap", "plate.travel", "plate.thickness",
+                 "container.width"})) {
       return;
     }
-    if (Usable({"grains.radius"}) && start.RearX() < WallClearance(s) - kLengthTolerance) {
+    const PlatePose start = PlacePlate(PlateShapeOf(s.plate), s.bed.depth);
+    const std::string angle = FormatNumber(Degrees(s.plate.angle), 3);
+    const std::string span = Amount(s.plate.depth + s.plate.height_above_surface, "m");
+    const double right = s.container.width;
+    if (Beyond(start.front_x(), right)) {
+      ErrorAt(
+          {"plate.rear_gap", "plate.angle", "plate.height_above_surface", "container.width"},
+          "plate outside the box: at the start it spans x = " + FormatNumber(start.rear_x(), 3) +
+              " .. " + Amount(start.front_x(), "m") + " (angle " + angle +
+              " degrees, vertical span plate.depth + "
+              "plate.height_above_surface = " +
+              span + "), past the right wall at x = " + Amount(right, "m") +
+              "; reduce plate.rear_gap or plate.height_above_surface, bring plate.angle "
+              "closer to 90 degrees, or widen container.width");
+      return;
+    }
+    if (Usable({"grains.radius"}) && start.rear_x() < WallClearance(s) - kLengthTolerance) {
       auto [key, at] = Where({"plate.rear_gap", "plate.angle"});
       Warn(at, key,
-           "the plate starts " + Amount(start.RearX(), "m") +
+           "the plate starts " + Amount(start.rear_x(), "m") +
                " from the left wall, closer than 10 grain diameters (" +
                Amount(WallClearance(s), "m") +
                "); the paper keeps more than 10 d from both walls to avoid boundary effects");
     }
-    const PlatePlacement end = PlateAtEnd(s);
-    if (Beyond(end.FrontX(), right)) {
+    const PlatePose end = start.Shifted(s.plate.travel);
+    if (Beyond(end.front_x(), right)) {
       ErrorAt({"plate.travel", "plate.rear_gap", "container.width"},
               "travel into the far wall: at the end of travel the plate reaches x = " +
-                  Amount(end.FrontX(), "m") + ", past the right wall at x = " + Amount(right, "m") +
-                  "; shorten plate.travel to less than " + Amount(right - start.FrontX(), "m") +
+                  Amount(end.front_x(), "m") +
+                  ", past the right wall at x = " + Amount(right, "m") +
+                  "; shorten plate.travel to less than " + Amount(right - start.front_x(), "m") +
                   ", reduce plate.rear_gap or widen container.width");
     }
     if (!Usable({"contact.friction", "grains.radius"})) return;
     const double reach = PassiveWedgeReach(s.plate.depth, s.contact.friction);
-    const double wedge_x = WedgeFrontAtEnd(s);
+    const double wedge_x = end.lower_x + reach;
     const double clearance = WallClearance(s);
     const double limit = right - clearance;
     if (Beyond(wedge_x, limit)) {
@@ -520,7 +532,7 @@ class SceneValidator {
               "travel into the far wall: at the end of travel the plate's lower edge is at x = " +
                   Amount(end.lower_x, "m") + " and its passive wedge reaches the surface " +
                   Amount(reach, "m") + " ahead (Z / tan(theta0), theta0 = 45 - phi/2 = " +
-                  FormatNumber(PassiveWedgeAngle(s.contact.friction) * kRadiansToDegrees, 3) +
+                  FormatNumber(Degrees(PassiveWedgeAngle(s.contact.friction)), 3) +
                   " degrees, phi = atan(contact.friction)), at x = " + Amount(wedge_x, "m") +
                   ", closer than 10 grain diameters (" + Amount(clearance, "m") +
                   ") to the far wall at x = " + Amount(right, "m") + "; " + fix);

@@ -7,6 +7,8 @@
 #include <sstream>
 #include <type_traits>
 
+#include "app/render_model.h"
+
 namespace furrow {
 
 namespace {
@@ -58,10 +60,7 @@ std::vector<TableSpec> BuildSchema() {
        .range = Above(0), .origin = paper, .meaning = "grain material density rho_d"},
   }});
 
-  schema.push_back(TableSpec{"contact", "the contact law between grains and with the walls", {
-      {.name = "law", .field = FURROW_FIELD(std::string, contact.law), .choices = {"linear"},
-       .origin = paper,
-       .meaning = "linear spring-dashpot with a Cundall-Strack tangential spring (Eq. 2)"},
+  schema.push_back(TableSpec{"contact", "the contact law between grains and with the walls: the paper's Eq. 2, a linear spring-dashpot and a Cundall-Strack tangential spring capped by Coulomb friction", {
       {.name = "stiffness", .field = FURROW_FIELD(double, contact.normal_stiffness),
        .unit = "N/m", .range = Above(0), .origin = paper, .meaning = "normal stiffness K_n"},
       {.name = "tangential_stiffness_ratio",
@@ -214,8 +213,7 @@ std::vector<TableSpec> BuildSchema() {
       {.name = "enabled", .field = FURROW_FIELD(bool, render.enabled),
        .meaning = "render frames"},
       {.name = "layers", .field = FURROW_FIELD(std::vector<std::string>, render.layers),
-       .choices = {"grains", "walls", "arrows", "inertial_number", "shear_band", "pile", "text",
-                   "chart", "colorbar", "scalebar"},
+       .choices = {kLayerNames.begin(), kLayerNames.end()},
        .meaning = "layers drawn, bottom to top"},
       {.name = "size",
        .field = static_cast<IntPairField>([](Scene& s) {
@@ -233,7 +231,7 @@ std::vector<TableSpec> BuildSchema() {
        .choices = {"viridis", "magma", "cividis", "diverging"},
        .meaning = "colour map of scalar layers"},
       {.name = "grain_color", .field = FURROW_FIELD(std::string, render.grain_color),
-       .choices = {"flat", "speed", "displacement", "size"},
+       .choices = {kGrainColoringNames.begin(), kGrainColoringNames.end()},
        .meaning = "what the grains' colour shows"},
       {.name = "arrow_scale", .field = FURROW_FIELD(double, render.arrow_scale),
        .range = AtLeast(0), .origin = ours,

@@ -10,7 +10,8 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "app/run_file.h"  // IoError
+#include "engine/errors.h"
+#include "engine/units.h"
 
 namespace furrow {
 namespace {
@@ -92,21 +93,19 @@ nlohmann::json ToJson(const TravelWindow& w) {
 nlohmann::json ToJson(const RunSummary& s) {
   nlohmann::json windows = nlohmann::json::array();
   for (const TravelWindow& w : s.forces.windows) windows.push_back(ToJson(w));
-  nlohmann::json status = {{"state", s.status}};
+  nlohmann::json status = {{"state", RunStatusName(s.status)}};
   if (!s.status_message.empty()) status["message"] = s.status_message;
   return nlohmann::json{
       {"scene", s.scene_name},
       {"seed", s.seed},
       {"version", s.version},
       {"status", status},
-      {"sign_convention",
-       "drag: horizontal force on the plate opposing its motion, positive; lift: vertical, "
-       "positive up; forces per m of cylinder length"},
+      {"sign_convention", kSignConvention},
       {"grain_count", s.grain_count},
       {"packing_fraction", Number(s.packing_fraction)},
       {"dt_s", Number(s.dt)},
       {"dt_over_tc", Number(s.dt_over_tc)},
-      {"plate_angle_deg", Number(s.plate_angle * 180.0 / std::numbers::pi)},
+      {"plate_angle_deg", Number(Degrees(s.plate_angle))},
       {"plate_speed_m_per_s", Number(s.plate_speed)},
       {"travel_m", Number(s.travel)},
       {"steps", s.steps},

@@ -8,7 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "app/force_log_row.h"
+#include "app/force_log.h"
+#include "engine/pipeline.h"
 
 namespace furrow {
 
@@ -40,8 +41,8 @@ struct RunSummary {
   std::string scene_name;
   uint64_t seed = 0;
   std::string version;
-  std::string status = "complete";  // "complete", "interrupted" or "unstable"
-  std::string status_message;       // why it stopped, when not complete
+  RunStatus status = RunStatus::kComplete;
+  std::string status_message;  // why it stopped, when not complete
   int64_t grain_count = 0;
   double packing_fraction = 0.0;  // of the prepared bed
   double dt = 0.0;                // s

@@ -1,9 +1,15 @@
-# The DEM core and its analysis. Depends on Eigen and the standard library only.
-file(GLOB engine_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc
-     ${CMAKE_CURRENT_SOURCE_DIR}/analysis/*.cc)
+# The DEM core (furrow_engine) and the analysis of its snapshots (furrow_analysis), two
+# libraries: the analysis reads the plain Snapshot (engine/snapshot.h) and nothing else of
+# the engine, so it links no engine code. Both depend on Eigen and the standard library only.
+file(GLOB engine_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_library(furrow_engine STATIC ${engine_sources})
 target_include_directories(furrow_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(furrow_engine PUBLIC Eigen3::Eigen)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(furrow_engine PUBLIC OpenMP::OpenMP_CXX)
 endif()
+
+file(GLOB analysis_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/analysis/*.cc)
+add_library(furrow_analysis STATIC ${analysis_sources})
+target_include_directories(furrow_analysis PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(furrow_analysis PUBLIC Eigen3::Eigen)

@@ -16,27 +16,26 @@ uint64_t Random::Next() {
   return z ^ (z >> 31);
 }
 
-int BedGrainCount(const Scene& scene) {
+double EstimatedGrainCount(const Scene& scene) {
   const double r = scene.grains.mean_radius, p = scene.grains.polydispersity;
   const double mean_area = M_PI * r * r * (1.0 + p * p / 3.0);
-  return int(std::lround(scene.bed.packing_fraction * scene.container.width * scene.bed.depth /
-                         mean_area));
+  return scene.bed.packing_fraction * scene.container.width * scene.bed.depth / mean_area;
 }
 
-Snapshot LooseGrains(const Scene& scene) {
-  const double r = scene.grains.mean_radius, p = scene.grains.polydispersity;
-  const double r_max = r * (1.0 + p);
-  const double width = scene.container.width;
-  const int n = BedGrainCount(scene);
+Snapshot LooseGrains(const Model& model) {
+  const double r = model.grains.mean_radius, p = model.grains.polydispersity;
+  const double r_max = model.grains.max_radius;
+  const double width = model.width;
+  const int n = int(model.bed.grain_count);
   // Lattice pitch 10 % above the largest diameter; jitter within the spare room.
   const double pitch = 2.2 * r_max;
   const int columns = std::max(1, int(width / pitch));
   const double sx = width / columns;
-  Random random(scene.seed);
+  Random random(model.seed);
   Snapshot s;
   s.container_width = width;
-  s.container_height = scene.container.height;
-  s.grain_density = scene.grains.density;
+  s.container_height = model.height;
+  s.grain_density = model.grains.density;
   for (int k = 0; k < n; ++k) {
     const int row = k / columns, col = k % columns;
     const double radius = r * random.Uniform(1.0 - p, 1.0 + p);
@@ -47,7 +46,7 @@ Snapshot LooseGrains(const Scene& scene) {
     s.x.push_back(x);
     s.y.push_back(y);
     s.radius.push_back(radius);
-    s.mass.push_back(scene.grains.density * M_PI * radius * radius);
+    s.mass.push_back(model.grains.density * M_PI * radius * radius);
     s.vx.push_back(random.Uniform(-0.05, 0.05));
     s.vy.push_back(random.Uniform(-0.05, 0.05));
     s.omega.push_back(0.0);
@@ -57,21 +56,21 @@ Snapshot LooseGrains(const Scene& scene) {
   return s;
 }
 
-PreparedBed PrepareBed(const Scene& scene, const SettleProgress& progress) {
+PreparedBed PrepareBed(const Model& model, const SettleProgress& progress) {
   PreparedBed bed;
-  Scene settle_scene = scene;
-  settle_scene.plate = PlateSpec{};
-  Simulation sim(settle_scene, LooseGrains(scene));
+  Model pour = model;
+  pour.dt = model.bed.dt;
+  pour.critical_dt = model.bed.critical_dt;
+  Simulation sim(pour, LooseGrains(model));
   // Frictionless grains slide into a dense random packing (~0.84 for 20 % polydisperse
   // disks); with the paper's mu_p they jam looser, near 0.80.
-  sim.SetFriction(scene.bed.settle_friction);
+  sim.SetFriction(model.bed.settle_friction);
   // Air-like drag while pouring: terminal speed g / gamma = 0.5 m/s keeps impacts far
   // from the overlap bound, and it damps the tangential spring modes that the paper's
   // law (no tangential dashpot) would leave ringing. Runs never use it.
   sim.SetBackgroundDamping(kPourDamping);
-  const double dt = sim.model().dt;
-  const int64_t max_steps = int64_t(scene.bed.settle_time_max / dt);
-  const int64_t min_steps = int64_t(0.2 / dt);  // at least 0.2 s: the grains must land first
+  const int64_t max_steps = model.plan.settle_steps_max;
+  const int64_t min_steps = model.plan.settle_steps_min;
   const int64_t report_every = 500;
   const double n = double(sim.state().grains.size());
   for (int64_t step = 0; step < max_steps;) {
@@ -79,7 +78,8 @@ PreparedBed PrepareBed(const Scene& scene, const SettleProgress& progress) {
     sim.Advance(chunk);
     step += chunk;
     if (sim.instability()) {
-      bed.note = "settling stopped: " + sim.instability()->Message();
+      bed.unstable = sim.instability()->Message();
+      bed.note = "settling stopped: " + bed.unstable;
       break;
     }
     const double kinetic = sim.Diagnose().kinetic_energy / n;
@@ -87,31 +87,31 @@ PreparedBed PrepareBed(const Scene& scene, const SettleProgress& progress) {
       bed.note = "settling interrupted";
       break;
     }
-    if (step >= min_steps && kinetic < scene.bed.settle_kinetic_energy) {
+    if (step >= min_steps && kinetic < model.bed.settle_kinetic_energy) {
       bed.settled = true;
       break;
     }
   }
   bed.settle_time = sim.state().time;
   bed.grains = sim.TakeSnapshot(false);
-  bed.free_surface = FreeSurfaceHeight(bed.grains, scene.container.width, scene.grains.mean_radius);
+  bed.free_surface = FreeSurfaceHeight(bed.grains, model.width, model.grains.mean_radius);
   bed.grains.free_surface = bed.free_surface;
-  bed.packing_fraction = BulkPackingFraction(bed.grains, scene.container.width,
-                                             scene.grains.mean_radius, bed.free_surface);
+  bed.packing_fraction =
+      BulkPackingFraction(bed.grains, model.width, model.grains.mean_radius, bed.free_surface);
   if (bed.note.empty()) {
     char buf[256];
     std::snprintf(buf, sizeof buf,
                   "settled with mu_p = %g for %.3g s (then mu_p = %g for the run)%s",
-                  scene.bed.settle_friction, bed.settle_time, scene.contact.friction,
+                  model.bed.settle_friction, bed.settle_time, model.contact.friction,
                   bed.settled ? "" : "; kinetic energy still above bed.settle_kinetic_energy");
     bed.note = buf;
   }
   return bed;
 }
 
-double ReseatBed(Simulation& sim, const Scene& scene) {
+double ReseatBed(Simulation& sim) {
   const double start = sim.state().time;
-  sim.SetFriction(scene.contact.friction);
+  sim.SetFriction(sim.model().contact.friction);
   sim.SetBackgroundDamping(kPourDamping);
   const int64_t max_steps = int64_t(1.0 / sim.model().dt);
   const double n = double(sim.state().grains.size());

@@ -5,6 +5,7 @@
 #include <functional>
 #include <string>
 
+#include "engine/model.h"
 #include "engine/scene.h"
 #include "engine/snapshot.h"
 
@@ -24,27 +25,29 @@ class Random {
 };
 
 // Number of grains that fill width x depth at the packing fraction, for radii uniform
-// in [r(1-p), r(1+p)] (mean area pi r^2 (1 + p^2/3)).
-int BedGrainCount(const Scene& scene);
+// in [r(1-p), r(1+p)] (mean area pi r^2 (1 + p^2/3)). A double: validation must see a
+// count too large for any integer before it is rounded.
+double EstimatedGrainCount(const Scene& scene);
 
 // Grains on a loose jittered lattice above the floor, not touching, at small random
 // velocities; the first step of PrepareBed.
-Snapshot LooseGrains(const Scene& scene);
+Snapshot LooseGrains(const Model& model);
 
 struct PreparedBed {
-  Snapshot grains;             // settled grains (velocities of the last step)
+  Snapshot grains;                // settled grains (velocities of the last step)
   double packing_fraction = 0.0;  // in the bulk, see BulkPackingFraction
-  double free_surface = 0.0;   // m
-  double settle_time = 0.0;    // s of simulated time it took
-  bool settled = false;        // false: settle_time_max ran out first
-  std::string note;            // how it was settled (for logs and summary.json)
+  double free_surface = 0.0;      // m
+  double settle_time = 0.0;       // s of simulated time it took
+  bool settled = false;           // false: settle_time_max ran out first, or it went unstable
+  std::string unstable;           // the watchdog's message when settling went unstable
+  std::string note;               // how it was settled (for logs and summary.json)
 };
 
 // Called every few hundred steps with the fraction of the settling budget used and the
 // kinetic energy per grain; returning false stops early (an interrupt).
 using SettleProgress = std::function<bool(double fraction, double kinetic_per_grain)>;
 
-PreparedBed PrepareBed(const Scene& scene, const SettleProgress& progress = {});
+PreparedBed PrepareBed(const Model& model, const SettleProgress& progress = {});
 
 class Simulation;
 
@@ -53,7 +56,7 @@ class Simulation;
 // about a second (the inertial number stays ~1e-4 in the bulk). This re-seats it under
 // the run's friction, with the pour's air-like drag, until it is at rest (kinetic energy
 // below 1e-12 J a grain, or 1 s of simulated time). Returns the simulated time it took.
-double ReseatBed(Simulation& sim, const Scene& scene);
+double ReseatBed(Simulation& sim);
 
 // The drag of the pour and of the re-seating, 1/s (terminal speed g / gamma = 0.5 m/s).
 inline constexpr double kPourDamping = 20.0;

@@ -12,6 +12,8 @@
 #include <type_traits>
 #include <vector>
 
+#include "engine/errors.h"
+#include "engine/fnv1a.h"
 #include "engine/model.h"
 #include "engine/state.h"
 
@@ -22,15 +24,6 @@ namespace {
 constexpr char kMagic[8] = {'F', 'U', 'R', 'R', 'O', 'W', 'C', 'K'};
 constexpr uint32_t kByteOrderMark = 0x01020304u;
 constexpr size_t kHeaderBytes = sizeof kMagic + 4 + 4 + 8;
-
-uint64_t Fnv1a64(std::string_view bytes) {
-  uint64_t hash = 14695981039346656037ull;
-  for (unsigned char c : bytes) {
-    hash ^= c;
-    hash *= 1099511628211ull;
-  }
-  return hash;
-}
 
 class Writer {
  public:
@@ -79,7 +72,7 @@ class Reader {
   }
   bool AtEnd() const { return at_ == bytes_.size(); }
   [[noreturn]] void Fail(const std::string& what) const {
-    throw std::runtime_error("checkpoint " + path_ + ": " + what);
+    throw InputError("checkpoint " + path_ + ": " + what);
   }
 
  private:
@@ -91,25 +84,28 @@ class Reader {
   size_t at_ = 0;
 };
 
-// The Model constants a scene fixes; a checkpoint is only valid for the same values.
+// The Model constants the steps read; a checkpoint is only valid for the same values.
 struct ModelField {
   const char* name;
-  double Model::*member;
+  double (*value)(const Model&);
 };
 constexpr ModelField kModelFields[] = {
-    {"dt", &Model::dt},
-    {"beta (contact.restitution)", &Model::beta},
-    {"kn (contact.normal_stiffness)", &Model::kn},
-    {"ks (contact.tangential_stiffness_ratio)", &Model::ks},
-    {"plate_kn (plate.stiffness_factor)", &Model::plate_kn},
-    {"plate_ks", &Model::plate_ks},
-    {"plate_friction (plate.friction)", &Model::plate_friction},
-    {"width (container.width)", &Model::width},
-    {"height (container.height)", &Model::height},
-    {"mean_radius (grains.mean_radius)", &Model::mean_radius},
-    {"max_radius (grains.polydispersity)", &Model::max_radius},
-    {"skin", &Model::skin},
-    {"grain_density (grains.density)", &Model::grain_density},
+    {"dt", [](const Model& m) { return m.dt; }},
+    {"gravity", [](const Model& m) { return m.gravity; }},
+    {"beta (contact.restitution)", [](const Model& m) { return m.contact.beta; }},
+    {"kn (contact.stiffness)", [](const Model& m) { return m.contact.kn; }},
+    {"ks (contact.tangential_stiffness_ratio)", [](const Model& m) { return m.contact.ks; }},
+    {"c_t / c_n (contact.tangential_damping)",
+     [](const Model& m) { return m.contact.tangential_damping; }},
+    {"plate kn (plate.stiffness_factor)", [](const Model& m) { return m.plate.kn; }},
+    {"plate ks", [](const Model& m) { return m.plate.ks; }},
+    {"plate friction (plate.friction)", [](const Model& m) { return m.plate.friction; }},
+    {"plate speed (plate.speed)", [](const Model& m) { return m.plate.speed; }},
+    {"width (container.width)", [](const Model& m) { return m.width; }},
+    {"height (container.height)", [](const Model& m) { return m.height; }},
+    {"max_radius (grains.polydispersity)", [](const Model& m) { return m.grains.max_radius; }},
+    {"skin (grains.radius)", [](const Model& m) { return m.skin; }},
+    {"grain density (grains.density)", [](const Model& m) { return m.grains.density; }},
 };
 
 void PutBoundary(Writer& w, const BoundaryList& list) {
@@ -185,7 +181,9 @@ void Validate(const Reader& r, const State& s) {
     }
     same(list.wall.size(), c, what);
     for (size_t k = 0; k < c; ++k) {
-      const bool wall_ok = plate ? list.wall[k] == -4 : list.wall[k] <= -1 && list.wall[k] >= -3;
+      const int32_t w = list.wall[k];
+      const bool wall_ok =
+          plate ? w == kPlate : w == kWallLeft || w == kWallRight || w == kWallBottom;
       if (list.grain[k] < 0 || size_t(list.grain[k]) >= n || !wall_ok) {
         r.Fail(std::string(what) + " entry " + std::to_string(k) + " is out of range");
       }
@@ -197,9 +195,9 @@ void Validate(const Reader& r, const State& s) {
 
 std::string ReadFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("checkpoint " + path + ": cannot open for reading");
+  if (!in) throw InputError("checkpoint " + path + ": cannot open for reading");
   std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw std::runtime_error("checkpoint " + path + ": read error");
+  if (in.bad()) throw IoError("checkpoint " + path + ": read error");
   return bytes;
 }
 
@@ -209,9 +207,7 @@ void SaveCheckpoint(const std::string& path, const Simulation& sim) {
   const State& s = sim.state();
   const Model& model = sim.model();
   Writer w;
-  for (const ModelField& f : kModelFields) w.Put(model.*f.member);
-  w.Put(model.gravity);
-  w.Put(model.background_damping);
+  for (const ModelField& f : kModelFields) w.Put(f.value(model));
 
   const Grains& g = s.grains;
   w.PutVector(g.id);
@@ -234,9 +230,11 @@ void SaveCheckpoint(const std::string& path, const Simulation& sim) {
   PutBoundary(w, s.plate_contacts);
 
   const Plate& pl = s.plate;
+  const PlatePose& pose = pl.pose;
   w.Put(uint32_t(pl.present ? 1 : 0));
-  for (double v : {pl.x0, pl.y0, pl.ux, pl.uy, pl.length, pl.half_thickness, pl.vx, pl.displacement,
-                   pl.fx, pl.fy, pl.x_at_build}) {
+  for (double v :
+       {pose.angle, pose.lower_x, pose.lower_y, pose.upper_x, pose.upper_y, pose.ux, pose.uy,
+        pose.length, pose.half_thickness, pl.vx, pl.displacement, pl.fx, pl.fy, pl.x_at_build}) {
     w.Put(v);
   }
   w.Put(s.time);
@@ -244,6 +242,7 @@ void SaveCheckpoint(const std::string& path, const Simulation& sim) {
   w.Put(s.step);
   w.Put(s.work_in);
   w.Put(s.friction);
+  w.Put(s.background_damping);
   w.PutVector(s.x_build);
   w.PutVector(s.y_build);
   w.Put(s.rebuilds);
@@ -260,24 +259,23 @@ void SaveCheckpoint(const std::string& path, const Simulation& sim) {
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("checkpoint " + path + ": cannot open " + tmp);
+    if (!out) throw IoError("checkpoint " + path + ": cannot open " + tmp);
     out.write(file.bytes().data(), std::streamsize(file.bytes().size()));
     out.flush();
-    if (!out) throw std::runtime_error("checkpoint " + path + ": write to " + tmp + " failed");
+    if (!out) throw IoError("checkpoint " + path + ": write to " + tmp + " failed");
   }
   std::error_code error;
   std::filesystem::rename(tmp, path, error);
   if (error) {
     std::filesystem::remove(tmp, error);
-    throw std::runtime_error("checkpoint " + path + ": cannot rename " + tmp + ": " +
-                             error.message());
+    throw IoError("checkpoint " + path + ": cannot rename " + tmp + ": " + error.message());
   }
 }
 
-Simulation LoadCheckpoint(const std::string& path, const Scene& scene) {
+Simulation LoadCheckpoint(const std::string& path, const Model& model) {
   const std::string bytes = ReadFile(path);
   auto fail = [&](const std::string& what) {
-    throw std::runtime_error("checkpoint " + path + ": " + what);
+    throw InputError("checkpoint " + path + ": " + what);
   };
   if (bytes.size() < sizeof kMagic || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) {
     fail("not a furrow checkpoint (the file does not start with \"FURROWCK\")");
@@ -304,20 +302,17 @@ Simulation LoadCheckpoint(const std::string& path, const Scene& scene) {
   if (Fnv1a64(payload) != stored_hash) fail("corrupt (checksum mismatch)");
 
   Reader r(payload, path);
-  Simulation sim(scene, Snapshot{});
-  const Model& model = sim.model();
+  Simulation sim(model, Snapshot{});
   for (const ModelField& f : kModelFields) {
     const double saved = r.Get<double>(f.name);
-    if (!(saved == model.*f.member)) {
+    if (!(saved == f.value(model))) {
       char buf[256];
       std::snprintf(buf, sizeof buf,
                     "written for another scene: model %s is %.17g in the file, %.17g here", f.name,
-                    saved, model.*f.member);
+                    saved, f.value(model));
       fail(buf);
     }
   }
-  const double gravity = r.Get<double>("gravity");
-  const double background_damping = r.Get<double>("background damping");
 
   State s;
   Grains& g = s.grains;
@@ -344,8 +339,10 @@ Simulation LoadCheckpoint(const std::string& path, const Scene& scene) {
   s.plate_contacts = GetBoundary(r);
 
   Plate& pl = s.plate;
+  PlatePose& pose = pl.pose;
   pl.present = r.Get<uint32_t>("plate.present") != 0;
-  for (double* v : {&pl.x0, &pl.y0, &pl.ux, &pl.uy, &pl.length, &pl.half_thickness, &pl.vx,
+  for (double* v : {&pose.angle, &pose.lower_x, &pose.lower_y, &pose.upper_x, &pose.upper_y,
+                    &pose.ux, &pose.uy, &pose.length, &pose.half_thickness, &pl.vx,
                     &pl.displacement, &pl.fx, &pl.fy, &pl.x_at_build}) {
     *v = r.Get<double>("plate");
   }
@@ -354,14 +351,13 @@ Simulation LoadCheckpoint(const std::string& path, const Scene& scene) {
   s.step = r.Get<int64_t>("step");
   s.work_in = r.Get<double>("work_in");
   s.friction = r.Get<double>("friction");
+  s.background_damping = r.Get<double>("background_damping");
   s.x_build = r.GetVector<double>("x_build");
   s.y_build = r.GetVector<double>("y_build");
   s.rebuilds = r.Get<int64_t>("rebuilds");
   if (!r.AtEnd()) fail("unexpected bytes after the last field");
   Validate(r, s);
 
-  sim.SetGravity(gravity);
-  sim.SetBackgroundDamping(background_damping);
   sim.RestoreState(std::move(s));
   return sim;
 }

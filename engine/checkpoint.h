@@ -4,9 +4,8 @@
 // Layout (native byte order, checked on load by a byte-order mark):
 //   "FURROWCK" (8 bytes), uint32 version, uint32 0x01020304, uint64 payload bytes,
 //   payload, uint64 FNV-1a 64 hash of the payload.
-// The payload holds the Model constants the scene must reproduce (dt, stiffnesses, box),
-// the two Model settings a run may change (gravity, background damping), then every
-// array and scalar of State, each array as a uint64 length and its elements.
+// The payload holds the Model constants the steps read (dt, gravity, stiffnesses, box),
+// then every array and scalar of State, each array as a uint64 length and its elements.
 //
 // The watchdog is re-armed on the loaded state: its energy reference is the energy at
 // the load, with the plate's work counted from there.
@@ -14,21 +13,21 @@
 
 #include <string>
 
-#include "engine/scene.h"
+#include "engine/model.h"
 #include "engine/simulation.h"
 
 namespace furrow {
 
-inline constexpr uint32_t kCheckpointVersion = 1;
+inline constexpr uint32_t kCheckpointVersion = 2;
 
-// Writes atomically (to path + ".tmp", then renamed). Throws std::runtime_error naming
-// the path when the file cannot be written.
+// Writes atomically (to path + ".tmp", then renamed). Throws IoError naming the path
+// when the file cannot be written.
 void SaveCheckpoint(const std::string& path, const Simulation& sim);
 
-// Rebuilds the simulation saved in path. `scene` must be the scene the run was started
+// Rebuilds the simulation saved in path. `model` must be the model the run was started
 // with: a checkpoint whose time step, stiffnesses or box differ is refused. A missing,
-// truncated, corrupt or foreign file throws std::runtime_error with the path and what is
+// truncated, corrupt or foreign file throws InputError with the path and what is
 // wrong; nothing is read out of bounds.
-Simulation LoadCheckpoint(const std::string& path, const Scene& scene);
+Simulation LoadCheckpoint(const std::string& path, const Model& model);
 
 }  // namespace furrow

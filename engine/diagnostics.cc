@@ -16,8 +16,8 @@ Diagnostics Diagnose(const Model& model, const State& state) {
     const double inertia = 1.0 / g.inv_inertia[k];
     d.kinetic_energy += 0.5 * m * v2 + 0.5 * inertia * g.omega[k] * g.omega[k];
     d.potential_energy += m * model.gravity * g.y[k];
-    if (d.finite && !(std::isfinite(g.x[k]) && std::isfinite(g.y[k]) &&
-                      std::isfinite(v2) && std::isfinite(g.omega[k]))) {
+    if (d.finite && !(std::isfinite(g.x[k]) && std::isfinite(g.y[k]) && std::isfinite(v2) &&
+                      std::isfinite(g.omega[k]))) {
       d.finite = false;
       d.first_bad_grain = int32_t(k);
     }
@@ -33,27 +33,34 @@ Diagnostics Diagnose(const Model& model, const State& state) {
     const int32_t a = pairs.i[p], b = pairs.j[p];
     const double dx = g.x[b] - g.x[a], dy = g.y[b] - g.y[a];
     const double dist = std::sqrt(dx * dx + dy * dy);  // not hypot: 10x slower, no gain here
-    spring(model.kn, model.ks, pairs.radius_sum[p] - dist, pairs.xi[p],
+    spring(model.contact.kn, model.contact.ks, pairs.radius_sum[p] - dist, pairs.xi[p],
            std::min(g.radius[a], g.radius[b]));
   }
   const BoundaryList& walls = state.walls;
   for (size_t c = 0; c < walls.grain.size(); ++c) {
     const int32_t k = walls.grain[c];
     double gap = 0.0;
-    switch (Wall(walls.wall[c])) {
-      case Wall::kLeft: gap = g.x[k]; break;
-      case Wall::kRight: gap = model.width - g.x[k]; break;
-      case Wall::kBottom: gap = g.y[k]; break;
+    switch (walls.wall[c]) {
+      case kWallLeft:
+        gap = g.x[k];
+        break;
+      case kWallRight:
+        gap = model.width - g.x[k];
+        break;
+      case kWallBottom:
+        gap = g.y[k];
+        break;
     }
-    spring(model.kn, model.ks, g.radius[k] - gap, walls.xi[c], g.radius[k]);
+    spring(model.contact.kn, model.contact.ks, g.radius[k] - gap, walls.xi[c], g.radius[k]);
   }
   const BoundaryList& plate = state.plate_contacts;
   for (size_t c = 0; c < plate.grain.size(); ++c) {
     const int32_t k = plate.grain[c];
     double cx, cy;
-    const double dist = DistanceToPlate(state.plate, g.x[k], g.y[k], cx, cy);
-    spring(model.plate_kn, model.plate_ks, g.radius[k] + state.plate.half_thickness - dist,
-           plate.xi[c], g.radius[k]);
+    const PlatePose& pose = state.plate.pose;
+    const double dist = pose.DistanceToCentreLine(g.x[k], g.y[k], cx, cy);
+    spring(model.plate.kn, model.plate.ks, g.radius[k] + pose.half_thickness - dist, plate.xi[c],
+           g.radius[k]);
   }
   return d;
 }

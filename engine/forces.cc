@@ -63,16 +63,16 @@ void PairBlock(const ContactLawParams& law, double dt, int64_t begin, int64_t en
 
 void ComputePairForces(const Model& model, State& state) {
   PairList& pairs = state.pairs;
-  const ContactLawParams law =
-      MakeContactLaw(model.kn, model.ks, state.friction, model.tangential_damping);
+  const ContactLawParams law = MakeContactLaw(model.contact.kn, model.contact.ks, state.friction,
+                                              model.contact.tangential_damping);
   const int64_t m = int64_t(pairs.size());
   const int64_t blocks = (m + kPairBlock - 1) / kPairBlock;
 #pragma omp for schedule(static)
   for (int64_t block = 0; block < blocks; ++block) {
     const int64_t begin = block * kPairBlock, end = std::min(m, begin + kPairBlock);
-    PairBlock(law, model.dt, begin, end, pairs.i.data(), pairs.j.data(),
-              state.kinematics.data(), pairs.radius_sum.data(), pairs.damping.data(),
-              pairs.xi.data(), pairs.fx.data(), pairs.fy.data(), pairs.fs.data());
+    PairBlock(law, model.dt, begin, end, pairs.i.data(), pairs.j.data(), state.kinematics.data(),
+              pairs.radius_sum.data(), pairs.damping.data(), pairs.xi.data(), pairs.fx.data(),
+              pairs.fy.data(), pairs.fs.data());
   }
 }
 
@@ -100,7 +100,7 @@ void GatherForces(const Model& model, State& state, Range slice) {
   const double* pfy = pairs.fy.data();
   const double* pfs = pairs.fs.data();
   const double gravity = model.gravity;
-  const double gamma = model.background_damping;
+  const double gamma = state.background_damping;
 
   for (int64_t k = slice.begin; k < slice.end; ++k) {
     double fx = 0.0, fy = 0.0, fs = 0.0;
@@ -157,35 +157,45 @@ std::pair<size_t, size_t> EntriesOf(const BoundaryList& list, Range slice) {
 
 void AddBoundaryForces(const Model& model, State& state, Range slice, const Plate& plate) {
   Grains& g = state.grains;
+  const ContactModel& contact = model.contact;
   const ContactLawParams wall_law =
-      MakeContactLaw(model.kn, model.ks, state.friction, model.tangential_damping);
+      MakeContactLaw(contact.kn, contact.ks, state.friction, contact.tangential_damping);
   BoundaryList& walls = state.walls;
   const auto [wall_begin, wall_end] = EntriesOf(walls, slice);
   for (size_t c = wall_begin; c < wall_end; ++c) {
     const int32_t k = walls.grain[c];
     double nx = 0.0, ny = 0.0, overlap = 0.0;
-    switch (Wall(walls.wall[c])) {
-      case Wall::kLeft: nx = -1.0; overlap = g.radius[k] - g.x[k]; break;
-      case Wall::kRight: nx = 1.0; overlap = g.radius[k] - (model.width - g.x[k]); break;
-      case Wall::kBottom: ny = -1.0; overlap = g.radius[k] - g.y[k]; break;
+    switch (walls.wall[c]) {
+      case kWallLeft:
+        nx = -1.0;
+        overlap = g.radius[k] - g.x[k];
+        break;
+      case kWallRight:
+        nx = 1.0;
+        overlap = g.radius[k] - (model.width - g.x[k]);
+        break;
+      case kWallBottom:
+        ny = -1.0;
+        overlap = g.radius[k] - g.y[k];
+        break;
     }
-    BoundaryContact(wall_law, model.kn, model.beta, model.dt, g, k, nx, ny, overlap, 0.0, 0.0,
+    BoundaryContact(wall_law, contact.kn, contact.beta, model.dt, g, k, nx, ny, overlap, 0.0, 0.0,
                     walls.xi[c], walls.fx[c], walls.fy[c]);
     walls.cx[c] = g.x[k] + g.radius[k] * nx;
     walls.cy[c] = g.y[k] + g.radius[k] * ny;
   }
 
   if (!plate.present) return;
-  const ContactLawParams plate_law =
-      MakeContactLaw(model.plate_kn, model.plate_ks, model.plate_friction,
-                     model.tangential_damping);
+  const ContactLawParams plate_law = MakeContactLaw(
+      model.plate.kn, model.plate.ks, model.plate.friction, contact.tangential_damping);
+  const PlatePose& pose = plate.pose;
   BoundaryList& list = state.plate_contacts;
   const auto [plate_begin, plate_end] = EntriesOf(list, slice);
   for (size_t c = plate_begin; c < plate_end; ++c) {
     const int32_t k = list.grain[c];
     double cx, cy;
-    const double dist = DistanceToPlate(plate, g.x[k], g.y[k], cx, cy);
-    const double overlap = g.radius[k] + plate.half_thickness - dist;
+    const double dist = pose.DistanceToCentreLine(g.x[k], g.y[k], cx, cy);
+    const double overlap = g.radius[k] + pose.half_thickness - dist;
     list.cx[c] = cx;
     list.cy[c] = cy;
     if (overlap <= 0.0) {
@@ -195,10 +205,10 @@ void AddBoundaryForces(const Model& model, State& state, Range slice, const Plat
     // A thin frictionless plate pushes along its face normal only, at its rounded edges
     // too (the edge has no area to push along): the overlap is measured to the capsule
     // so the force stays continuous around the edge, its direction is the face normal.
-    const double face_nx = plate.uy, face_ny = -plate.ux;
+    const double face_nx = pose.normal_x(), face_ny = pose.normal_y();
     const double side = (g.x[k] - cx) * face_nx + (g.y[k] - cy) * face_ny >= 0.0 ? 1.0 : -1.0;
     const double nx = -side * face_nx, ny = -side * face_ny;
-    BoundaryContact(plate_law, model.plate_kn, model.beta, model.dt, g, k, nx, ny, overlap,
+    BoundaryContact(plate_law, model.plate.kn, contact.beta, model.dt, g, k, nx, ny, overlap,
                     plate.vx, 0.0, list.xi[c], list.fx[c], list.fy[c]);
   }
 }

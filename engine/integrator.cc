@@ -6,7 +6,6 @@
 
 namespace furrow {
 
-
 double KickDrift(const Model& model, State& state, Range slice) {
   Grains& g = state.grains;
   const double half = 0.5 * model.dt, dt = model.dt;
@@ -68,12 +67,14 @@ void Kick(const Model& model, State& state, Range slice) {
   }
 }
 
-void Kick(const Model& model, State& state) { Kick(model, state, {0, int64_t(state.grains.size())}); }
+void Kick(const Model& model, State& state) {
+  Kick(model, state, {0, int64_t(state.grains.size())});
+}
 
 void AdvancePlate(const Model& model, Plate& plate) {
   if (!plate.present || plate.vx == 0.0) return;
   const double step = plate.vx * model.dt;
-  plate.x0 += step;
+  plate.pose = plate.pose.Shifted(step);
   plate.displacement += step;
 }
 

@@ -1,29 +1,117 @@
 #include "engine/model.h"
 
+#include <algorithm>
+#include <cmath>
+
+#include "engine/bed.h"
+#include "engine/contact_law.h"
 #include "engine/time_step.h"
 
 namespace furrow {
+
+namespace {
 
 // A skin of ~0.35 r (1.75 mm for the paper's grains) keeps the half list short while
 // rebuilds stay rare (every ~100 steps in the plow phase).
 constexpr double kSkinPerRadius = 0.35;
 
-Model MakeModel(const Scene& scene) {
+// At least this long a pour settles: the grains must have landed first.
+constexpr double kSettleTimeMin = 0.2;  // s
+
+bool Lists(const std::vector<std::string>& list, const char* item) {
+  return std::find(list.begin(), list.end(), item) != list.end();
+}
+
+// The fields a scene needs: those it lists, the shear rate for a shear band, the inertial
+// number for the inertial-number layer of its frames.
+FieldMask FieldsNeeded(const Scene& scene) {
+  const std::vector<std::string>& f = scene.analysis.fields;
+  FieldMask mask = 0;
+  if (Lists(f, "density")) mask |= kFieldDensity | kFieldPackingFraction;
+  if (Lists(f, "velocity")) mask |= kFieldVelocity;
+  if (Lists(f, "strain_rate")) mask |= kFieldStrainRate | kFieldShearRate | kFieldVorticity;
+  if (Lists(f, "stress")) mask |= kFieldStress | kFieldPressure;
+  if (Lists(f, "inertial_number")) mask |= kFieldInertialNumber;
+  if (scene.analysis.shear_band) mask |= kFieldShearRate;
+  if (scene.render.enabled && Lists(scene.render.layers, "inertial_number")) {
+    mask |= kFieldInertialNumber;
+  }
+  return mask ? WithDependencies(mask) : 0;
+}
+
+}  // namespace
+
+PlateShape PlateShapeOf(const PlateSpec& p) {
+  return {p.angle, p.depth, p.height_above_surface, p.rear_gap, p.thickness};
+}
+
+Model CompileModel(const Scene& scene) {
   Model m;
+  m.name = scene.name;
+  m.seed = scene.seed;
+  m.threads = scene.threads;
   m.dt = SceneTimeStep(scene);
-  m.beta = DampingRatio(scene.contact.restitution);
-  m.kn = scene.contact.normal_stiffness;
-  m.ks = m.kn * scene.contact.tangential_stiffness_ratio;
-  m.tangential_damping = scene.contact.tangential_damping;
-  m.plate_kn = m.kn * scene.plate.stiffness_factor;
-  m.plate_ks = m.ks * scene.plate.stiffness_factor;
-  m.plate_friction = scene.plate.friction;
+  m.critical_dt = SceneCriticalTimeStep(scene);
   m.width = scene.container.width;
   m.height = scene.container.height;
-  m.mean_radius = scene.grains.mean_radius;
-  m.max_radius = scene.grains.mean_radius * (1.0 + scene.grains.polydispersity);
   m.skin = kSkinPerRadius * scene.grains.mean_radius;
-  m.grain_density = scene.grains.density;
+
+  const GrainSpec& g = scene.grains;
+  m.grains = {g.mean_radius, g.polydispersity, g.mean_radius * (1.0 - g.polydispersity),
+              g.mean_radius * (1.0 + g.polydispersity), g.density};
+
+  const ContactSpec& c = scene.contact;
+  m.contact.kn = c.normal_stiffness;
+  m.contact.ks = c.normal_stiffness * c.tangential_stiffness_ratio;
+  m.contact.beta = DampingRatio(c.restitution);
+  m.contact.friction = c.friction;
+  m.contact.tangential_damping = c.tangential_damping;
+
+  const PlateSpec& p = scene.plate;
+  m.plate.shape = PlateShapeOf(p);
+  m.plate.speed = p.speed;
+  m.plate.travel = p.travel;
+  m.plate.kn = m.contact.kn * p.stiffness_factor;
+  m.plate.ks = m.contact.ks * p.stiffness_factor;
+  m.plate.friction = p.friction;
+
+  const BedSpec& b = scene.bed;
+  Scene pour = scene;
+  pour.plate.stiffness_factor = PlateSpec{}.stiffness_factor;
+  m.bed = {SceneTimeStep(pour),
+           SceneCriticalTimeStep(pour),
+           b.depth,
+           b.packing_fraction,
+           std::llround(EstimatedGrainCount(scene)),
+           b.settle_friction,
+           b.settle_time_max,
+           b.settle_kinetic_energy,
+           b.cache,
+           b.cache_dir};
+
+  m.plan.settle_steps_max = int64_t(b.settle_time_max / m.bed.dt);
+  m.plan.settle_steps_min = int64_t(kSettleTimeMin / m.bed.dt);
+  m.plan.relax_steps = p.relax_steps;
+  m.plan.plow_steps = int64_t(std::ceil(p.travel / (p.speed * m.dt)));
+  m.plan.log_every = std::max<int64_t>(1, std::llround(scene.output.log_interval / m.dt));
+
+  const OutputSpec& o = scene.output;
+  m.output = {o.log_interval, o.snapshot_interval, o.windows, o.csv, o.hdf5};
+  m.watchdog = {scene.watchdog.max_overlap, scene.watchdog.energy_tolerance};
+
+  const AnalysisSpec& a = scene.analysis;
+  m.analysis.fields = FieldsNeeded(scene);
+  m.analysis.kernel = a.kernel == "lucy" ? KernelShape::kLucy : KernelShape::kGaussian;
+  m.analysis.kernel_width = a.kernel_width;
+  m.analysis.kernel_cutoff = a.kernel_cutoff;
+  m.analysis.grid_nx = a.grid_nx;
+  m.analysis.grid_ny = a.grid_ny;
+  m.analysis.time_window = a.time_window;
+  m.analysis.shear_band = a.shear_band;
+  m.analysis.pile = a.pile;
+  m.analysis.wedge_model = a.wedge_model;
+  m.analysis.fit = a.fit;
+  m.analysis.form = a.printed_form ? WedgeForm::kPrinted : WedgeForm::kDerived;
   return m;
 }
 

@@ -9,16 +9,8 @@
 namespace furrow {
 
 bool NeedsRebuild(const Model& model, const Plate& plate, double max_d) {
-  const double plate_d = std::abs(plate.x0 - plate.x_at_build);
+  const double plate_d = std::abs(plate.pose.lower_x - plate.x_at_build);
   return 2.0 * max_d > model.skin || max_d + plate_d > model.skin;
-}
-
-double DistanceToPlate(const Plate& plate, double px, double py, double& cx, double& cy) {
-  const double s = std::clamp((px - plate.x0) * plate.ux + (py - plate.y0) * plate.uy, 0.0,
-                              plate.length);
-  cx = plate.x0 + s * plate.ux;
-  cy = plate.y0 + s * plate.uy;
-  return std::sqrt((px - cx) * (px - cx) + (py - cy) * (py - cy));
 }
 
 namespace {
@@ -27,7 +19,7 @@ std::unordered_map<uint64_t, double> HistoryByKey(const Grains& g, const Boundar
   std::unordered_map<uint64_t, double> history;
   for (size_t k = 0; k < list.grain.size(); ++k) {
     if (list.xi[k] != 0.0) {
-      history[PairKey(g.id[list.grain[k]], BoundaryId(list.wall[k]))] = list.xi[k];
+      history[PairKey(g.id[list.grain[k]], BoundaryKeyId(list.wall[k]))] = list.xi[k];
     }
   }
   return history;
@@ -82,11 +74,11 @@ CellGrid BinGrains(const Model& model, const Grains& g, double cutoff) {
 void BuildPairs(const Model& model, State& state) {
   Grains& g = state.grains;
   const size_t n = g.size();
-  const double cutoff = 2.0 * model.max_radius + model.skin;
+  const double cutoff = 2.0 * model.grains.max_radius + model.skin;
   const CellGrid grid = BinGrains(model, g, cutoff);
 
-  // The old list stays sorted by (i, j) and grain indices do not change between
-  // rebuilds (RemoveGrains remaps in order), so history carries over by a merge walk.
+  // The old list is sorted by (i, j), and RemoveGrains and ReorderGrains keep its
+  // indices those of the grains now, so history carries over by a merge walk.
   PairList old = std::move(state.pairs);
   PairList& pairs = state.pairs;
   pairs = PairList{};
@@ -112,8 +104,8 @@ void BuildPairs(const Model& model, State& state) {
     std::sort(candidates.begin(), candidates.end());
     const double ma = g.Mass(a);
     for (int32_t b : candidates) {
-      while (cursor < old.size() && (old.i[cursor] < int32_t(a) ||
-                                     (old.i[cursor] == int32_t(a) && old.j[cursor] < b))) {
+      while (cursor < old.size() &&
+             (old.i[cursor] < int32_t(a) || (old.i[cursor] == int32_t(a) && old.j[cursor] < b))) {
         ++cursor;
       }
       const bool kept = cursor < old.size() && old.i[cursor] == int32_t(a) && old.j[cursor] == b;
@@ -121,7 +113,8 @@ void BuildPairs(const Model& model, State& state) {
       pairs.i.push_back(int32_t(a));
       pairs.j.push_back(b);
       pairs.radius_sum.push_back(g.radius[a] + g.radius[b]);
-      pairs.damping.push_back(NormalDamping(model.beta, ma * mb / (ma + mb), model.kn));
+      pairs.damping.push_back(
+          NormalDamping(model.contact.beta, ma * mb / (ma + mb), model.contact.kn));
       pairs.xi.push_back(kept ? old.xi[cursor] : 0.0);
     }
   }
@@ -161,16 +154,16 @@ void BuildWallList(const Model& model, State& state) {
   list.grain.clear();
   list.wall.clear();
   list.xi.clear();
-  auto add = [&](size_t k, Wall wall) {
+  auto add = [&](size_t k, BoundaryId wall) {
     list.grain.push_back(int32_t(k));
-    list.wall.push_back(int32_t(wall));
-    list.xi.push_back(Lookup(history, PairKey(g.id[k], BoundaryId(int32_t(wall)))));
+    list.wall.push_back(wall);
+    list.xi.push_back(Lookup(history, PairKey(g.id[k], BoundaryKeyId(wall))));
   };
   for (size_t k = 0; k < g.size(); ++k) {
     const double reach = g.radius[k] + model.skin;
-    if (g.x[k] < reach) add(k, Wall::kLeft);
-    if (model.width - g.x[k] < reach) add(k, Wall::kRight);
-    if (g.y[k] < reach) add(k, Wall::kBottom);
+    if (g.x[k] < reach) add(k, kWallLeft);
+    if (model.width - g.x[k] < reach) add(k, kWallRight);
+    if (g.y[k] < reach) add(k, kWallBottom);
   }
   ResizeForces(list);
 }
@@ -186,11 +179,11 @@ void BuildPlateList(const Model& model, State& state) {
   if (!state.plate.present) return;
   for (size_t k = 0; k < g.size(); ++k) {
     double cx, cy;
-    const double d = DistanceToPlate(state.plate, g.x[k], g.y[k], cx, cy);
-    if (d < g.radius[k] + state.plate.half_thickness + model.skin) {
+    const double d = state.plate.pose.DistanceToCentreLine(g.x[k], g.y[k], cx, cy);
+    if (d < g.radius[k] + state.plate.pose.half_thickness + model.skin) {
       list.grain.push_back(int32_t(k));
-      list.wall.push_back(-4);  // kPlate in engine/snapshot.h
-      list.xi.push_back(Lookup(history, PairKey(g.id[k], BoundaryId(-4))));
+      list.wall.push_back(kPlate);
+      list.xi.push_back(Lookup(history, PairKey(g.id[k], BoundaryKeyId(kPlate))));
     }
   }
   ResizeForces(list);
@@ -204,7 +197,7 @@ void BuildNeighborLists(const Model& model, State& state) {
   BuildPlateList(model, state);
   state.x_build = state.grains.x;
   state.y_build = state.grains.y;
-  state.plate.x_at_build = state.plate.x0;
+  state.plate.x_at_build = state.plate.pose.lower_x;
   ++state.rebuilds;
 }
 

@@ -1,7 +1,9 @@
 // O(N) neighbour search: a cell grid bins the grains, then a Verlet half list of pairs
 // closer than r_i + r_j + skin is kept until some grain has moved half a skin. The
 // same rebuild collects the few grains near each wall and near the plate, and carries
-// the tangential history of every surviving contact over, keyed by the grains' ids.
+// the tangential history of every surviving contact over: grain pairs by a merge walk
+// over the old list (whose indices removals and reorderings keep up to date), wall and
+// plate contacts by the key of the grain's id and the boundary.
 #pragma once
 
 #include <cstdint>
@@ -16,7 +18,7 @@ namespace furrow {
 inline uint64_t PairKey(uint32_t a, uint32_t b) {
   return a < b ? (uint64_t(a) << 32 | b) : (uint64_t(b) << 32 | a);
 }
-inline uint32_t BoundaryId(int32_t wall) { return 0xFFFFFFF0u + uint32_t(-wall); }
+inline uint32_t BoundaryKeyId(int32_t boundary) { return 0xFFFFFFF0u + uint32_t(-boundary); }
 
 // True when the lists may have missed a contact: a grain moved more than half the skin,
 // or a grain and the plate together closed more than the skin, since the last build.
@@ -24,8 +26,5 @@ inline uint32_t BoundaryId(int32_t wall) { return 0xFFFFFFF0u + uint32_t(-wall);
 bool NeedsRebuild(const Model& model, const Plate& plate, double max_displacement);
 
 void BuildNeighborLists(const Model& model, State& state);
-
-// Distance from (px, py) to the plate's centre line; (cx, cy) the closest point on it.
-double DistanceToPlate(const Plate& plate, double px, double py, double& cx, double& cy);
 
 }  // namespace furrow

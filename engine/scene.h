@@ -1,6 +1,7 @@
-// The validated description of one run: what the user asked for, in SI units
-// (angles in radians). Built once by the scene parser (app/scene_file.h) and never
-// changed afterwards; the simulation State is what each step changes.
+// The validated description of one run: what the scene file says, in SI units (angles
+// in radians), choices as the file names them. Built once by the scene parser
+// (app/scene_file.h), never changed afterwards, and compiled once into the Model
+// (engine/model.h) that everything downstream reads.
 #pragma once
 
 #include <cstdint>
@@ -10,18 +11,19 @@
 namespace furrow {
 
 struct GrainSpec {
-  double mean_radius = 0.005;    // m
-  double polydispersity = 0.2;   // radii uniform in [r(1-p), r(1+p)], p in [0, 1)
-  double density = 2550.0;       // kg/m^3 (disks stand for cylinders 1 m long)
+  double mean_radius = 0.005;   // m
+  double polydispersity = 0.2;  // radii uniform in [r(1-p), r(1+p)], p in [0, 1)
+  double density = 2550.0;      // kg/m^3 (disks stand for cylinders 1 m long)
 };
 
-// Contact law between grains and between grains and the container walls.
+// Contact law between grains and between grains and the container walls: the paper's
+// Eq. 2, a linear spring-dashpot and a Cundall-Strack tangential spring (the only law
+// so far; a scene key chooses one when there is a second).
 struct ContactSpec {
-  std::string law = "linear";           // "linear": paper Eq. 2 (spring-dashpot + Cundall-Strack)
-  double normal_stiffness = 1e5;        // K_n, N/m
+  double normal_stiffness = 1e5;            // K_n, N/m
   double tangential_stiffness_ratio = 1.0;  // K_s / K_n (the paper gives no K_s: ours)
-  double restitution = 0.5;             // e in (0, 1] (the paper gives no e: ours)
-  double friction = 0.46;               // mu_p
+  double restitution = 0.5;                 // e in (0, 1] (the paper gives no e: ours)
+  double friction = 0.46;                   // mu_p
   // c_t / c_n. The paper's Eq. 2 has no tangential dashpot; without one, stuck contacts
   // ring for ever and a settled bed never comes to rest (I ~ 1e-3 everywhere instead of
   // the paper's quasi-static bulk). 0.5 is LAMMPS's gran/hooke/history default; 0 = strict.
@@ -29,8 +31,8 @@ struct ContactSpec {
 };
 
 struct ContainerSpec {
-  double width = 0.6;    // m, left wall at x = 0, right wall at x = width
-  double height = 0.3;   // m, bottom at y = 0
+  double width = 0.6;   // m, left wall at x = 0, right wall at x = width
+  double height = 0.3;  // m, bottom at y = 0
 };
 
 struct BedSpec {
@@ -40,26 +42,26 @@ struct BedSpec {
                                    // to 0.832-0.842 (seeds 1-6); the paper's 0.46 to 0.838-0.853
   double settle_time_max = 3.0;    // s of simulated time before settling gives up
   double settle_kinetic_energy = 1e-7;  // J per grain: settled below this
-  bool cache = true;               // reuse a prepared bed with the same parameters and seed
-  std::string cache_dir = "";      // "" = $XDG_CACHE_HOME/furrow or ~/.cache/furrow
+  bool cache = true;                    // reuse a prepared bed with the same parameters and seed
+  std::string cache_dir = "";           // "" = $XDG_CACHE_HOME/furrow or ~/.cache/furrow
 };
 
 struct PlateSpec {
-  double angle = 1.0471975511965976;  // rad, A in (0, pi): < pi/2 the top edge leads
-  double depth = 0.08;                // m, Z: free surface to the plate's lowest point
-  double speed = 0.1;                 // m/s, V, along +x
-  double travel = 0.1;                // m of plate displacement
-  double rear_gap = 0.12;             // m, left wall to the plate's rearmost point at start
-  double height_above_surface = 0.10; // m, free surface to the plate's highest point
-  double thickness = 0.004;           // m
-  double stiffness_factor = 10.0;     // plate K_n = factor * grain K_n
-  double friction = 0.0;              // grain-plate mu (paper: frictionless)
-  int relax_steps = 2000;             // steps at rest after insertion, before it moves
+  double angle = 1.0471975511965976;   // rad, A in (0, pi): < pi/2 the top edge leads
+  double depth = 0.08;                 // m, Z: free surface to the plate's lowest point
+  double speed = 0.1;                  // m/s, V, along +x
+  double travel = 0.1;                 // m of plate displacement
+  double rear_gap = 0.12;              // m, left wall to the plate's rearmost point at start
+  double height_above_surface = 0.10;  // m, free surface to the plate's highest point
+  double thickness = 0.004;            // m
+  double stiffness_factor = 10.0;      // plate K_n = factor * grain K_n
+  double friction = 0.0;               // grain-plate mu (paper: frictionless)
+  int relax_steps = 2000;              // steps at rest after insertion, before it moves
 };
 
 struct TimeSpec {
-  double dt = 0.0;             // s; 0 = use dt_fraction
-  double dt_fraction = 0.07;   // dt = fraction * t_c, t_c = 2 sqrt(m_min / k_max) / pi
+  double dt = 0.0;            // s; 0 = use dt_fraction
+  double dt_fraction = 0.07;  // dt = fraction * t_c, t_c = 2 sqrt(m_min / k_max) / pi
 };
 
 struct OutputSpec {
@@ -71,26 +73,26 @@ struct OutputSpec {
 };
 
 struct WatchdogSpec {
-  double max_overlap = 0.5;     // largest overlap / radius before the run stops (settling
-                                // impacts at K_n = 1e5 reach ~0.4)
+  double max_overlap = 0.5;       // largest overlap / radius before the run stops (settling
+                                  // impacts at K_n = 1e5 reach ~0.4)
   double energy_tolerance = 0.1;  // stop when energy appears beyond the work put in by more
                                   // than this x the energy scale (engine/watchdog.h)
 };
 
 struct AnalysisSpec {
-  std::vector<std::string> fields;   // of: "density", "velocity", "strain_rate", "stress",
-                                     // "inertial_number"; empty = none computed
-  std::string kernel = "gaussian";   // "gaussian" or "lucy"
-  double kernel_width = 0.0;         // m; 0 = one mean diameter
-  double kernel_cutoff = 4.0;        // in kernel widths (3 leaves 2-5 % errors in gradients)
+  std::vector<std::string> fields;  // of: "density", "velocity", "strain_rate", "stress",
+                                    // "inertial_number"; empty = none computed
+  std::string kernel = "gaussian";  // "gaussian" or "lucy"
+  double kernel_width = 0.0;        // m; 0 = one mean diameter
+  double kernel_cutoff = 4.0;       // in kernel widths (3 leaves 2-5 % errors in gradients)
   int grid_nx = 200;
   int grid_ny = 100;
-  double time_window = 0.0;          // s averaged around each snapshot; 0 = one snapshot
+  double time_window = 0.0;  // s averaged around each snapshot; 0 = one snapshot
   bool shear_band = false;
   bool pile = false;
   bool wedge_model = false;
-  bool fit = false;                  // fit phi_d to the force curve
-  bool printed_form = false;         // Eq. 6 as printed instead of derived
+  bool fit = false;           // fit phi_d to the force curve
+  bool printed_form = false;  // Eq. 6 as printed instead of derived
 };
 
 struct RenderSpec {
@@ -98,8 +100,8 @@ struct RenderSpec {
   std::vector<std::string> layers = {"grains", "walls", "text"};  // see scenes/README.md
   int width = 1280;
   int height = 720;
-  double frames_per_mm = 0.0;        // frames per mm of travel; 0 = use frames_per_second
-  double frames_per_second = 30.0;   // frames per s of simulated time
+  double frames_per_mm = 0.0;       // frames per mm of travel; 0 = use frames_per_second
+  double frames_per_second = 30.0;  // frames per s of simulated time
   std::string colormap = "viridis";
   std::string grain_color = "flat";  // "flat", "speed", "displacement", "size"
   double arrow_scale = 0.0;          // m drawn per m of displacement; 0 = automatic
@@ -109,10 +111,10 @@ struct RenderSpec {
 
 struct Scene {
   std::string name = "unnamed";
-  std::string source_path;   // file it came from ("" when built in code)
-  std::string source_text;   // the file's full text, saved in run.h5
+  std::string source_path;  // file it came from ("" when built in code)
+  std::string source_text;  // the file's full text, saved in run.h5
   uint64_t seed = 1;
-  int threads = 1;           // OpenMP threads; results are deterministic per count
+  int threads = 1;  // OpenMP threads; results are deterministic per count
   GrainSpec grains;
   ContactSpec contact;
   ContainerSpec container;

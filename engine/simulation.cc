@@ -17,19 +17,25 @@ namespace furrow {
 
 const char* StageName(Stage stage) {
   switch (stage) {
-    case Stage::kIntegrate: return "integrate";
-    case Stage::kNeighbors: return "neighbours";
-    case Stage::kPairForces: return "pair forces";
-    case Stage::kGather: return "gather";
-    case Stage::kBoundaries: return "walls+plate";
-    case Stage::kCheck: return "check";
-    case Stage::kCount: break;
+    case Stage::kIntegrate:
+      return "integrate";
+    case Stage::kNeighbors:
+      return "neighbours";
+    case Stage::kPairForces:
+      return "pair forces";
+    case Stage::kGather:
+      return "gather";
+    case Stage::kBoundaries:
+      return "walls+plate";
+    case Stage::kCheck:
+      return "check";
+    case Stage::kCount:
+      break;
   }
   return "?";
 }
 
-Simulation::Simulation(const Scene& scene, const Snapshot& bed)
-    : scene_(scene), model_(MakeModel(scene)), watchdog_(scene, model_) {
+Simulation::Simulation(const Model& model, const Snapshot& bed) : model_(model), watchdog_(model_) {
   Grains& g = state_.grains;
   const size_t n = bed.x.size();
   auto or_zero = [n](const std::vector<double>& v) {
@@ -47,7 +53,7 @@ Simulation::Simulation(const Scene& scene, const Snapshot& bed)
   for (size_t k = 0; k < n; ++k) {
     g.id[k] = bed.id.size() == n ? bed.id[k] : uint32_t(k);
     // Disks stand for cylinders 1 m long: m = rho pi r^2 (1 m), I = m r^2 / 2.
-    const double mass = scene.grains.density * M_PI * g.radius[k] * g.radius[k];
+    const double mass = model_.grains.density * M_PI * g.radius[k] * g.radius[k];
     g.inv_mass[k] = 1.0 / mass;
     g.inv_inertia[k] = 2.0 / (mass * g.radius[k] * g.radius[k]);
   }
@@ -56,7 +62,7 @@ Simulation::Simulation(const Scene& scene, const Snapshot& bed)
   g.torque.assign(n, 0.0);
   g.x_ref = g.x;
   g.y_ref = g.y;
-  state_.friction = scene.contact.friction;
+  state_.friction = model_.contact.friction;
   Rebuild();
 }
 
@@ -111,13 +117,13 @@ void Simulation::Advance(int64_t steps) {
       if (master) {
         if (unfinished) FinishStep();  // the step before, now that every thread is done
         unfinished = false;
-        state_.plate.x0 = plate.x0;
+        state_.plate.pose = plate.pose;
         state_.plate.displacement = plate.displacement;
         lap(Stage::kIntegrate);
         if (rebuild) BuildNeighborLists(model_, state_);
       }
       if (rebuild) {
-        plate.x_at_build = plate.x0;
+        plate.x_at_build = plate.pose.lower_x;
 #pragma omp barrier
       }
       if (master) lap(Stage::kNeighbors);
@@ -130,8 +136,8 @@ void Simulation::Advance(int64_t steps) {
       Kick(model_, state_, slice);
       if (master) unfinished = true;
       if (!check) continue;
-      // The watchdog reads the whole state: every thread waits for it, then for its
-      // verdict, and all stop or all go on.
+        // The watchdog reads the whole state: every thread waits for it, then for its
+        // verdict, and all stop or all go on.
 #pragma omp barrier
       if (master) {
         lap(Stage::kIntegrate);
@@ -162,8 +168,11 @@ void Simulation::FinishStep() {
 
 int Simulation::InsertPlate(double free_surface) {
   free_surface_ = free_surface;
-  state_.plate = PlacePlate(scene_.plate, free_surface);
-  const std::vector<bool> under = GrainsUnderPlate(state_.grains, state_.plate);
+  state_.plate = Plate{};
+  state_.plate.present = true;
+  state_.plate.pose = PlacePlate(model_.plate.shape, free_surface);
+  state_.plate.x_at_build = state_.plate.pose.lower_x;
+  const std::vector<bool> under = GrainsUnderPlate(state_.grains, state_.plate.pose);
   int removed = 0;
   for (bool u : under) removed += u;
   RemoveGrains(state_, under);
@@ -172,19 +181,17 @@ int Simulation::InsertPlate(double free_surface) {
 }
 
 void Simulation::StartPlate() {
-  state_.plate.vx = scene_.plate.speed;
+  state_.plate.vx = model_.plate.speed;
   state_.plate.displacement = 0.0;
   state_.plate_start_time = state_.time;
   state_.grains.x_ref = state_.grains.x;
   state_.grains.y_ref = state_.grains.y;
 }
 
-void Simulation::SetFriction(double mu) { state_.friction = mu; }
-
-void Simulation::SetGravity(double g) {
-  Grains& grains = state_.grains;
-  for (size_t k = 0; k < grains.size(); ++k) grains.fy[k] += grains.Mass(k) * (model_.gravity - g);
-  model_.gravity = g;
+void Simulation::Reorder(const std::vector<int32_t>& order) {
+  ReorderGrains(state_, order);
+  BuildNeighborLists(model_, state_);
+  SyncKinematics(state_);
 }
 
 void Simulation::RestoreState(State state) {
@@ -204,15 +211,12 @@ Snapshot Simulation::TakeSnapshot(bool with_contacts) const {
   s.plate_displacement = state_.plate.displacement;
   s.drag = drag();
   s.lift = lift();
-  if (state_.plate.present) {
-    const Plate& p = state_.plate;
-    s.plate = {p.x0, p.y0, p.x0 + p.length * p.ux, p.y0 + p.length * p.uy,
-               2.0 * p.half_thickness};
-  }
+  s.has_plate = state_.plate.present;
+  if (s.has_plate) s.plate = state_.plate.pose;
   s.free_surface = free_surface_;
   s.container_width = model_.width;
   s.container_height = model_.height;
-  s.grain_density = model_.grain_density;
+  s.grain_density = model_.grains.density;
   s.id = g.id;
   s.x = g.x;
   s.y = g.y;
@@ -241,8 +245,8 @@ Snapshot Simulation::TakeSnapshot(bool with_contacts) const {
   for (const BoundaryList* list : {&state_.walls, &state_.plate_contacts}) {
     for (size_t c = 0; c < list->grain.size(); ++c) {
       if (list->fx[c] == 0.0 && list->fy[c] == 0.0) continue;
-      s.contacts.push_back({list->grain[c], list->wall[c], list->fx[c], list->fy[c], list->cx[c],
-                            list->cy[c]});
+      s.contacts.push_back(
+          {list->grain[c], list->wall[c], list->fx[c], list->fy[c], list->cx[c], list->cy[c]});
     }
   }
   return s;

@@ -1,5 +1,5 @@
-// One simulation: the immutable Scene and Model, the State each step changes, and the
-// step as a short list of named, timed stages.
+// One simulation: the immutable Model, the State each step changes, and the step as a
+// short list of named, timed stages.
 #pragma once
 
 #include <array>
@@ -8,7 +8,6 @@
 
 #include "engine/diagnostics.h"
 #include "engine/model.h"
-#include "engine/scene.h"
 #include "engine/snapshot.h"
 #include "engine/state.h"
 #include "engine/watchdog.h"
@@ -31,23 +30,24 @@ inline constexpr int kCheckInterval = 16;
 class Simulation {
  public:
   // Grains from a bed or any set of disks (Snapshot's x, y, radius; velocities if given).
-  Simulation(const Scene& scene, const Snapshot& grains);
+  Simulation(const Model& model, const Snapshot& grains);
 
   void Step();
   // `steps` steps in one parallel region (cheaper than as many Step() calls on several
   // threads, the same numbers); stops early when the watchdog finds the run unstable.
   void Advance(int64_t steps);
 
-  // Places the plate below the free surface and removes the grains it overlaps.
-  // Returns how many grains were removed.
+  // Places the plate below the free surface (PlacePlate) and removes the grains it
+  // overlaps. Returns how many grains were removed.
   int InsertPlate(double free_surface);
-  // The plate begins to move at the scene's speed; displacements count from here.
+  // The plate begins to move at the model's speed; displacements count from here.
   void StartPlate();
 
-  void SetFriction(double mu);
-  // Also corrects the forces already computed for the next half kick.
-  void SetGravity(double g);
-  void SetBackgroundDamping(double gamma) { model_.background_damping = gamma; }
+  // Puts grain order[k] at index k; every contact keeps its history (engine/plate.h).
+  void Reorder(const std::vector<int32_t>& order);
+
+  void SetFriction(double mu) { state_.friction = mu; }
+  void SetBackgroundDamping(double gamma) { state_.background_damping = gamma; }
 
   // Diagnostics now, and the watchdog's verdict on them.
   Diagnostics Diagnose() const { return furrow::Diagnose(model_, state_); }
@@ -61,10 +61,9 @@ class Simulation {
   Snapshot TakeSnapshot(bool with_contacts) const;
 
   // Replaces the whole state (a checkpoint being loaded, engine/checkpoint.h) and re-arms
-  // the watchdog on it. The state must belong to this scene's model.
+  // the watchdog on it. The state must belong to this model.
   void RestoreState(State state);
 
-  const Scene& scene() const { return scene_; }
   const Model& model() const { return model_; }
   const State& state() const { return state_; }
   State& mutable_state() { return state_; }
@@ -75,13 +74,12 @@ class Simulation {
   void Rebuild();
   void FinishStep();
 
-  Scene scene_;
   Model model_;
   State state_;
   Watchdog watchdog_;
   std::optional<Instability> instability_;
   StageTimes times_;
-  double free_surface_ = 0.0;  // m, the undisturbed surface the plate was placed from
+  double free_surface_ = 0.0;       // m, the undisturbed surface the plate was placed from
   std::vector<double> thread_max_;  // m^2, each thread's largest displacement this step
 };
 

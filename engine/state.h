@@ -5,10 +5,15 @@
 #include <cstdint>
 #include <vector>
 
+#include "engine/boundary.h"
+#include "engine/plate_pose.h"
+
 namespace furrow {
 
 // Grains are indexed 0..n-1 in these arrays; `id` is stable across removals and
-// re-orderings so that contact history is keyed by identity, not position.
+// re-orderings (ReorderGrains, engine/plate.h), and the contact lists follow the grains
+// through both, so that a contact's history belongs to its two grains, not to their
+// positions in the arrays.
 struct Grains {
   std::vector<uint32_t> id;
   std::vector<double> x, y;          // m, centre
@@ -31,15 +36,17 @@ struct alignas(64) GrainKinematics {
   double x, y, vx, vy, omega, radius, pad0, pad1;
 };
 
-// Half neighbour list: each pair once, i < j by index. Per-pair constants are computed
-// when the list is built so the force pass reads them without recomputation.
+// Half neighbour list: each pair once, i < j by index, sorted by (i, j). Per-pair
+// constants are computed when the list is built so the force pass reads them without
+// recomputation. A rebuild carries xi over by a merge walk on (i, j); removing or
+// reordering grains remaps i and j first (engine/plate.h), so xi stays with its grains.
 struct PairList {
   std::vector<int32_t> i, j;
-  std::vector<double> radius_sum;    // m
-  std::vector<double> damping;       // c_n = 2 beta sqrt(m* K_n), N s/m (m* reduced mass)
-  std::vector<double> xi;            // m, tangential spring elongation along the tangent
-  std::vector<double> fx, fy;        // N, force on i from j (this step)
-  std::vector<double> fs;            // N, tangential force magnitude (signed) for torques
+  std::vector<double> radius_sum;  // m
+  std::vector<double> damping;     // c_n = 2 beta sqrt(m* K_n), N s/m (m* reduced mass)
+  std::vector<double> xi;          // m, tangential spring elongation along the tangent
+  std::vector<double> fx, fy;      // N, force on i from j (this step)
+  std::vector<double> fs;          // N, tangential force magnitude (signed) for torques
   // Per-grain gather lists (CSR): grain g's pairs are gather_pair[gather_start[g] ..
   // gather_start[g+1]), with sign +1 where g is i and -1 where g is j.
   std::vector<int32_t> gather_start;
@@ -49,13 +56,10 @@ struct PairList {
   size_t size() const { return i.size(); }
 };
 
-// Wall identifiers match engine/snapshot.h's reserved negative ids.
-enum class Wall : int32_t { kLeft = -1, kRight = -2, kBottom = -3 };
-
 // Grains close to one of the container walls or to the plate.
 struct BoundaryList {
   std::vector<int32_t> grain;
-  std::vector<int32_t> wall;   // Wall value, or kPlate for the plate list
+  std::vector<int32_t> wall;   // BoundaryId (engine/boundary.h): a wall, or kPlate
   std::vector<double> xi;      // m, tangential history
   std::vector<double> fx, fy;  // N, force on the grain this step (0 when apart)
   std::vector<double> cx, cy;  // m, contact point this step
@@ -63,14 +67,11 @@ struct BoundaryList {
 
 struct Plate {
   bool present = false;
-  double x0 = 0.0, y0 = 0.0;     // m, lower end of the centre line
-  double ux = 1.0, uy = 0.0;     // unit vector from the lower to the upper end
-  double length = 0.0;           // m, centre-line length
-  double half_thickness = 0.0;   // m
-  double vx = 0.0;               // m/s, imposed horizontal velocity
-  double displacement = 0.0;     // m since it started moving
-  double fx = 0.0, fy = 0.0;     // N, force of the grains on the plate (this step)
-  double x_at_build = 0.0;       // m, x0 when the plate list was built
+  PlatePose pose;
+  double vx = 0.0;            // m/s, imposed horizontal velocity
+  double displacement = 0.0;  // m since it started moving
+  double fx = 0.0, fy = 0.0;  // N, force of the grains on the plate (this step)
+  double x_at_build = 0.0;    // m, pose.lower_x when the plate list was built
 };
 
 struct State {
@@ -80,11 +81,13 @@ struct State {
   BoundaryList walls;
   BoundaryList plate_contacts;
   Plate plate;
-  double time = 0.0;           // s since the simulation began
+  double time = 0.0;               // s since the simulation began
   double plate_start_time = -1.0;  // s; < 0 until the plate moves
   int64_t step = 0;
-  double work_in = 0.0;        // J, work done on the grains by the moving plate
-  double friction = 0.0;       // grain-grain and grain-wall mu now (settling may lower it)
+  double work_in = 0.0;             // J, work done on the grains by the moving plate
+  double friction = 0.0;            // grain-grain and grain-wall mu now (settling may lower it)
+  double background_damping = 0.0;  // 1/s, drag -gamma m v on every grain (bed
+                                    // preparation and relaxation only: see engine/bed.h)
   std::vector<double> x_build, y_build;  // positions when the lists were built
   int64_t rebuilds = 0;
 };

@@ -18,15 +18,16 @@ std::string Format(const char* fmt, auto... args) {
 }  // namespace
 
 std::string Instability::Message() const {
-  return Format("unstable at step %lld (t = %.6g s): %s; %s", (long long)step, time,
-                cause.c_str(), advice.c_str());
+  return Format("unstable at step %lld (t = %.6g s): %s; %s", (long long)step, time, cause.c_str(),
+                advice.c_str());
 }
 
-Watchdog::Watchdog(const Scene& scene, const Model& model)
-    : max_overlap_(scene.watchdog.max_overlap),
-      energy_tolerance_(scene.watchdog.energy_tolerance),
-      dt_over_tc_(model.dt / SceneCriticalTimeStep(scene)),
-      width_(model.width) {}
+Watchdog::Watchdog(const Model& model)
+    : max_overlap_(model.watchdog.max_overlap),
+      energy_tolerance_(model.watchdog.energy_tolerance),
+      dt_over_tc_(model.dt / model.critical_dt),
+      width_(model.width),
+      height_(model.height) {}
 
 void Watchdog::Arm(const State& state, const Diagnostics& d) {
   reference_energy_ = d.kinetic_energy + d.potential_energy + d.elastic_energy;
@@ -41,13 +42,15 @@ void Watchdog::Arm(const State& state, const Diagnostics& d) {
   }
   mean_r /= std::max<size_t>(g.size(), 1);
   energy_scale_ = d.kinetic_energy + d.elastic_energy + mass * kGravity * mean_r;
-  y_limit_ = 2.0 * std::max(top, 0.3);
+  // Grains may fly above the box's top (it has no lid), but not twice as high.
+  y_limit_ = 2.0 * std::max(top, height_);
 }
 
 std::string Watchdog::TimeStepAdvice() const {
-  return Format("dt is %.3g t_c; lower time.dt or time.dt_fraction (the stable range is below "
-                "%.2g t_c, the paper uses ~0.07 t_c)",
-                dt_over_tc_, kMaxStableTimeStepFraction);
+  return Format(
+      "dt is %.3g t_c; lower time.dt or time.dt_fraction (the stable range is below "
+      "%.2g t_c, the paper uses ~0.07 t_c)",
+      dt_over_tc_, kMaxStableTimeStepFraction);
 }
 
 std::optional<Instability> Watchdog::Check(const State& state, const Diagnostics& d) const {
@@ -62,13 +65,13 @@ std::optional<Instability> Watchdog::Check(const State& state, const Diagnostics
   }
   if (d.max_overlap_ratio > max_overlap_) {
     return unstable(Format("an overlap reached %.3g of a grain radius (bound "
-                           "watchdog.max_overlap = %.3g)", d.max_overlap_ratio, max_overlap_),
+                           "watchdog.max_overlap = %.3g)",
+                           d.max_overlap_ratio, max_overlap_),
                     TimeStepAdvice() + ", or raise contact.stiffness");
   }
   for (size_t k = 0; k < g.size(); ++k) {
     const double r = g.radius[k];
-    if (g.x[k] < -2.0 * r || g.x[k] > width_ + 2.0 * r || g.y[k] < -2.0 * r ||
-        g.y[k] > y_limit_) {
+    if (g.x[k] < -2.0 * r || g.x[k] > width_ + 2.0 * r || g.y[k] < -2.0 * r || g.y[k] > y_limit_) {
       return unstable(Format("grain %u left the box at (%.4g, %.4g) m", g.id[k], g.x[k], g.y[k]),
                       TimeStepAdvice() + ", or raise contact.stiffness");
     }

@@ -8,7 +8,6 @@
 
 #include "engine/diagnostics.h"
 #include "engine/model.h"
-#include "engine/scene.h"
 #include "engine/state.h"
 
 namespace furrow {
@@ -16,14 +15,14 @@ namespace furrow {
 struct Instability {
   int64_t step = 0;
   double time = 0.0;
-  std::string cause;    // what went wrong, with numbers and grain ids
-  std::string advice;   // the setting to change
+  std::string cause;   // what went wrong, with numbers and grain ids
+  std::string advice;  // the setting to change
   std::string Message() const;
 };
 
 class Watchdog {
  public:
-  Watchdog(const Scene& scene, const Model& model);
+  explicit Watchdog(const Model& model);
 
   // Takes the current energy as the reference: energy may only fall below it plus the
   // work the plate does from now on.
@@ -37,7 +36,7 @@ class Watchdog {
   double max_overlap_;
   double energy_tolerance_;
   double dt_over_tc_;
-  double width_, y_limit_ = 0.0;
+  double width_, height_, y_limit_ = 0.0;
   double reference_energy_ = 0.0;  // J, KE + PE + elastic when armed
   double reference_work_ = 0.0;    // J, plate work when armed
   double energy_scale_ = 0.0;      // J

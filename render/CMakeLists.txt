@@ -1,9 +1,9 @@
 # Offscreen renderer: plain Frame data -> pixels -> PNG / video. Never sees the engine.
 file(GLOB render_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-add_library(furrow_render STATIC ${render_sources} ${PROJECT_SOURCE_DIR}/render/CMakeLists.txt)
-set_target_properties(furrow_render PROPERTIES LINKER_LANGUAGE CXX)
+add_library(furrow_render STATIC ${render_sources})
 target_include_directories(furrow_render PUBLIC ${PROJECT_SOURCE_DIR})
-# Only libOSMesa: linking libGL too sends every GL call to glvnd (PLATFORM.md P1).
+# Only libOSMesa: linking libGL too sends every GL call to glvnd, and nothing renders
+# (render/README.md, "Platform notes").
 # nlohmann_json: the Frame <-> JSON reader/writer (frame_json.h).
 # Threads: FrameSink writes frames on a background thread.
 find_package(Threads REQUIRED)

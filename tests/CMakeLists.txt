@@ -16,7 +16,7 @@ function(furrow_test_program name dir)
 endfunction()
 
 furrow_test_program(engine_tests engine furrow_engine)
-furrow_test_program(analysis_tests analysis furrow_engine)
+furrow_test_program(analysis_tests analysis furrow_analysis furrow_engine)
 furrow_test_program(render_tests render furrow_render)
 furrow_test_program(app_tests app furrow_app)
 

@@ -10,6 +10,8 @@
 #include <unordered_set>
 #include <utility>
 
+#include "engine/errors.h"
+
 namespace furrow {
 namespace {
 
@@ -220,7 +222,7 @@ struct Sums {
   }
 };
 
-void Fail(const std::string& what) { throw std::invalid_argument("coarse-graining: " + what); }
+void Fail(const std::string& what) { throw InputError("coarse-graining: " + what); }
 
 bool Finite(const std::vector<double>& v) {
   for (double a : v) {
@@ -410,27 +412,6 @@ FieldGrid DefaultGrid(const Snapshot& s, const CoarseGrainOptions& o) {
 }
 
 }  // namespace
-
-bool FieldGrid::Locate(double x, double y, int* i, int* j) const {
-  if (!(cell > 0.0)) return false;
-  const double fi = std::floor((x - x0) / cell), fj = std::floor((y - y0) / cell);
-  if (!(fi >= 0.0 && fi < nx && fj >= 0.0 && fj < ny)) return false;
-  *i = static_cast<int>(fi);
-  *j = static_cast<int>(fj);
-  return true;
-}
-
-FieldMask WithDependencies(FieldMask m) {
-  if (m & kFieldInertialNumber) m |= kFieldShearRate | kFieldPressure;
-  if (m & kFieldPressure) m |= kFieldStress;
-  if (m & kFieldStress) m |= kFieldVelocity;
-  if (m & kFieldShearRate) m |= kFieldStrainRate;
-  if (m & (kFieldStrainRate | kFieldVorticity)) m |= kFieldVelocityGradient;
-  if (m & kFieldVelocityGradient) m |= kFieldVelocity;
-  if (m & kFieldVelocity) m |= kFieldDensity;
-  // The mask of empty cells needs the packing fraction whatever was asked.
-  return m | kFieldPackingFraction | kFieldDensity;
-}
 
 CoarseGrainer::CoarseGrainer(CoarseGrainOptions o) : options_(std::move(o)) {
   const auto& o2 = options_;

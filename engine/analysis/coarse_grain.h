@@ -34,46 +34,11 @@
 #include <span>
 #include <vector>
 
+#include "engine/analysis/analysis_options.h"
+#include "engine/analysis/field_grid.h"
 #include "engine/snapshot.h"
 
 namespace furrow {
-
-struct FieldGrid {
-  double x0 = 0.0, y0 = 0.0;  // m, lower-left corner of cell (0, 0)
-  double cell = 0.0;          // m, side of the (square) cells
-  int nx = 0, ny = 0;
-
-  double CellX(int i) const { return x0 + (i + 0.5) * cell; }
-  double CellY(int j) const { return y0 + (j + 0.5) * cell; }
-  size_t Index(int i, int j) const { return static_cast<size_t>(j) * nx + i; }
-  size_t size() const { return static_cast<size_t>(nx) * static_cast<size_t>(ny); }
-  // The cell containing (x, y); false when the point is outside the grid.
-  bool Locate(double x, double y, int* i, int* j) const;
-};
-
-// Which fields to compute (a bit set); dependencies are added by the grainer.
-enum FieldFlag : uint32_t {
-  kFieldPackingFraction = 1u << 0,
-  kFieldDensity = 1u << 1,
-  kFieldVelocity = 1u << 2,          // needs density
-  kFieldVelocityGradient = 1u << 3,  // needs velocity
-  kFieldStrainRate = 1u << 4,        // needs velocity gradient
-  kFieldVorticity = 1u << 5,         // needs velocity gradient
-  kFieldShearRate = 1u << 6,         // needs strain rate
-  kFieldStress = 1u << 7,            // needs velocity (kinetic part) and the contacts
-  kFieldPressure = 1u << 8,          // needs stress
-  kFieldInertialNumber = 1u << 9,    // needs shear rate and pressure
-  kFieldAll = (1u << 10) - 1,
-};
-using FieldMask = uint32_t;
-
-// The mask with every dependency of `asked` added.
-FieldMask WithDependencies(FieldMask asked);
-
-enum class KernelShape {
-  kGaussian,  // product of 1D Gaussians of standard deviation w, cut at |dx|, |dy| <= c w
-  kLucy,      // Lucy's quartic (1 + 3q)(1 - q)^3, support radius c w (c = cutoff)
-};
 
 struct CoarseGrainOptions {
   KernelShape kernel = KernelShape::kGaussian;
@@ -117,14 +82,14 @@ struct CoarseFields {
 // threads at once (make one per thread).
 class CoarseGrainer {
  public:
-  // Throws std::invalid_argument on bad options (non-positive width or cut-off, grid
+  // Throws InputError on bad options (non-positive width or cut-off, grid
   // too small, minimum packing fraction outside [0, 1)).
   explicit CoarseGrainer(CoarseGrainOptions options = {});
   ~CoarseGrainer();
   CoarseGrainer(CoarseGrainer&&) noexcept;
   CoarseGrainer& operator=(CoarseGrainer&&) noexcept;
 
-  // Fields of one snapshot. Throws std::invalid_argument with the reason on a bad
+  // Fields of one snapshot. Throws InputError with the reason on a bad
   // snapshot (array sizes that disagree, no grains, non-finite values, contacts that
   // name a missing grain, stress asked without contacts, container of zero size).
   CoarseFields Compute(const Snapshot& snapshot) const;

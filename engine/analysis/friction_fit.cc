@@ -6,17 +6,13 @@
 #include <limits>
 #include <string>
 
+#include "engine/units.h"
+
 namespace furrow {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kPi = 3.14159265358979323846;
-
-std::string Deg(double rad) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.2f deg", rad * 180.0 / kPi);
-  return buf;
-}
 
 FrictionFit Failed(const std::string& why) {
   FrictionFit f;
@@ -62,7 +58,7 @@ FrictionFit FitDynamicFrictionAngle(const WedgeModelParams& model, const std::ve
                   ", force " + std::to_string(force.size()) +
                   (both ? ", lift " + std::to_string(lift.size()) : std::string()) + ")");
   if (!(o.phi_min >= 0.0 && o.phi_max > o.phi_min && o.phi_max < 0.5 * kPi))
-    return Failed("the search interval [" + Deg(o.phi_min) + ", " + Deg(o.phi_max) +
+    return Failed("the search interval [" + DegreesText(o.phi_min) + ", " + DegreesText(o.phi_max) +
                   "] is not inside [0, 90) deg");
   if (!(o.x_max > o.x_min)) return Failed("the travel window is empty");
 
@@ -149,14 +145,14 @@ FrictionFit FitDynamicFrictionAngle(const WedgeModelParams& model, const std::ve
     return f;
   };
   if (phi - o.phi_min < o.bound_margin)
-    return at_bound("the best fit lies at the lower bound phi_d = " + Deg(o.phi_min) +
+    return at_bound("the best fit lies at the lower bound phi_d = " + DegreesText(o.phi_min) +
                     " (the force is below the model's frictionless value)");
   if (hi - phi < o.bound_margin)
     return at_bound(hi < o.phi_max
-                        ? "the best fit lies at phi_d = " + Deg(hi) +
+                        ? "the best fit lies at phi_d = " + DegreesText(hi) +
                               ", where the model's wedge locks at x = " +
                               std::to_string(data.front().x) + " m: start the window later"
-                        : "the best fit lies at the upper bound phi_d = " + Deg(o.phi_max));
+                        : "the best fit lies at the upper bound phi_d = " + DegreesText(o.phi_max));
 
   // Curvature of the residual sum by a central difference; var(phi) = 2 s^2 / R''
   // (R'' = 2 J^T J for a one-parameter least-squares problem).
@@ -166,11 +162,11 @@ FrictionFit FitDynamicFrictionAngle(const WedgeModelParams& model, const std::ve
   const double curvature = (rp - 2.0 * r + rm) / (hstep * hstep);
   const double s2 = fit.points > 1 ? r / (fit.points - 1) : 0.0;
   if (!(curvature > 0.0))
-    return Failed("the residual has no minimum at phi_d = " + Deg(phi) +
+    return Failed("the residual has no minimum at phi_d = " + DegreesText(phi) +
                   " (flat or curved the wrong way: the curve does not constrain phi_d)");
   fit.sigma_phi_d = std::sqrt(2.0 * s2 / curvature);
   fit.ok = true;
-  fit.message = "phi_d = " + Deg(phi) + " +- " + Deg(fit.sigma_phi_d);
+  fit.message = "phi_d = " + DegreesText(phi) + " +- " + DegreesText(fit.sigma_phi_d);
   return fit;
 }
 

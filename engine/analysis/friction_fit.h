@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "engine/analysis/wedge_model.h"
+#include "engine/units.h"
 
 namespace furrow {
 
@@ -24,12 +25,12 @@ struct FrictionFitOptions {
   double x_min = 0.02;
   double x_max = 1e300;  // m
   double phi_min = 0.0;  // rad, search interval (0, 60 deg) by default
-  double phi_max = 1.0471975511965976;
+  double phi_max = Radians(60.0);
   double tolerance = 1e-6;  // rad, on phi_d
   int min_points = 10;      // finite points needed in the window
   // A best fit within this of either end of the search interval (or of the largest
   // phi_d for which the model is finite over the window) is reported as not fitted.
-  double bound_margin = 1.7453292519943295e-3;  // rad (0.1 deg)
+  double bound_margin = Radians(0.1);
 };
 
 struct FrictionFit {
@@ -46,7 +47,7 @@ struct FrictionFit {
 // kDragAndLift (pass lift empty for kTotalForce). `model` gives A, Z, alpha_r, rho*, g
 // and the form; its friction angle is ignored. Points with a non-finite x or force, or
 // outside the window, are skipped. Never throws for a bad curve: the reason is in
-// FrictionFit::message. Throws std::invalid_argument for bad model parameters.
+// FrictionFit::message. Throws InputError for bad model parameters.
 FrictionFit FitDynamicFrictionAngle(const WedgeModelParams& model, const std::vector<double>& x,
                                     const std::vector<double>& force,
                                     const std::vector<double>& lift,

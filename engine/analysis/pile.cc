@@ -8,12 +8,14 @@
 #include <stdexcept>
 #include <utility>
 
+#include "engine/errors.h"
+
 namespace furrow {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-void Fail(const std::string& what) { throw std::invalid_argument("pile: " + what); }
+void Fail(const std::string& what) { throw InputError("pile: " + what); }
 
 void Validate(const Snapshot& s) {
   const size_t n = s.x.size();
@@ -29,18 +31,9 @@ double MeanDiameter(const Snapshot& s) {
   return sum / static_cast<double>(s.radius.size());
 }
 
-// Signed distance of (x, y) from the plate's centre line, positive on the side of its
-// face (normal (sin A, -cos A), towards +x for any A in (0, pi)).
-struct Face {
-  double x0, y0, nx, ny;
-  explicit Face(const PlatePose& p) : x0(p.x0), y0(p.y0) {
-    const double lx = p.x1 - p.x0, ly = p.y1 - p.y0, len = std::hypot(lx, ly);
-    if (!(len > 0.0)) Fail("the plate has zero length");
-    nx = ly / len;
-    ny = -lx / len;
-  }
-  double Distance(double x, double y) const { return (x - x0) * nx + (y - y0) * ny; }
-};
+void CheckPlate(const PlatePose& p) {
+  if (!(p.length > 0.0)) Fail("the plate has zero length");
+}
 
 }  // namespace
 
@@ -52,10 +45,10 @@ SurfaceProfile FreeSurfaceProfile(const Snapshot& s, double column_width, const 
   if (n < 1 || n > 1000000) Fail("column width " + std::to_string(p.dx) + " m is unusable");
   p.height.assign(n, kNaN);
   p.top_x.assign(n, kNaN);
-  std::optional<Face> face;
-  if (plate) face.emplace(*plate);
+  if (plate) CheckPlate(*plate);
   for (size_t g = 0; g < s.x.size(); ++g) {
-    if (face && face->Distance(s.x[g], s.y[g]) <= 0.0) continue;
+    // Only grains on the face's side (the side the plate moves towards) count.
+    if (plate && plate->FaceSide(s.x[g], s.y[g]) <= 0.0) continue;
     const double k = std::floor((s.x[g] - p.x0) / p.dx);
     if (!(k >= 0.0 && k < n)) continue;
     const int c = static_cast<int>(k);
@@ -71,7 +64,7 @@ SurfaceProfile FreeSurfaceProfile(const Snapshot& s, double column_width, const 
 PileAnalysis AnalysePile(const Snapshot& s, double band_angle, double gravity,
                          const PileOptions& o) {
   Validate(s);
-  const Face face(s.plate);
+  CheckPlate(s.plate);
   PileAnalysis a;
   a.surface_y = o.surface_y > 0.0 ? o.surface_y : s.free_surface;
   if (!(a.surface_y > 0.0))
@@ -85,7 +78,7 @@ PileAnalysis AnalysePile(const Snapshot& s, double band_angle, double gravity,
   int peak = -1;
   const int n = static_cast<int>(p.height.size());
   for (int k = 0; k < n; ++k) {
-    if (std::isnan(p.height[k]) || p.ColumnX(k) + 0.5 * p.dx < s.plate.x0) continue;
+    if (std::isnan(p.height[k]) || p.ColumnX(k) + 0.5 * p.dx < s.plate.lower_x) continue;
     if (peak < 0 || p.height[k] > p.height[peak]) peak = k;
   }
   a.height = peak >= 0 ? p.height[peak] - a.surface_y : kNaN;
@@ -144,9 +137,9 @@ PileAnalysis AnalysePile(const Snapshot& s, double band_angle, double gravity,
   const double st = band ? std::sin(band_angle) : 0.0, ct = band ? std::cos(band_angle) : 0.0;
   for (size_t g = 0; g < s.x.size(); ++g) {
     const double x = s.x[g], y = s.y[g];
-    if (face.Distance(x, y) <= 0.0) continue;
+    if (s.plate.FaceSide(x, y) <= 0.0) continue;
     const bool above_surface = y > a.surface_y;
-    const bool above_band = band && (x - s.plate.x0) * st - (y - s.plate.y0) * ct < 0.0;
+    const bool above_band = band && (x - s.plate.lower_x) * st - (y - s.plate.lower_y) * ct < 0.0;
     if (above_surface) a.pile_mass += s.mass[g];
     if (above_surface || above_band) {
       a.wedge_mass += s.mass[g];

@@ -25,7 +25,7 @@ struct SurfaceProfile {
 
 // The profile over the container width. column_width 0 = one mean grain diameter. With
 // `plate`, only grains in front of the plate's face count (the side it moves towards,
-// +x: the pile, not the grains resting on the plate's back). Throws std::invalid_argument
+// +x: the pile, not the grains resting on the plate's back). Throws InputError
 // for an empty snapshot, mismatched arrays or a container of zero width.
 SurfaceProfile FreeSurfaceProfile(const Snapshot& s, double column_width = 0.0,
                                   const PlatePose* plate = nullptr);
@@ -64,12 +64,10 @@ struct PileAnalysis {
   // Percier et al.: natural logs of drag / (M g), lift / (M g), |F| / (M g) with
   // M = wedge_mass and the snapshot's drag and lift; NaN where not positive.
   double log_drag_ratio = 0.0, log_lift_ratio = 0.0, log_force_ratio = 0.0;
-
-  double repose_degrees() const { return repose * 57.29577951308232; }
 };
 
 // band_angle: the shear band's theta in rad (from FindShearBand, or the wedge model's
-// Eq. (5) when no band was found); NaN for the pile alone. Throws std::invalid_argument
+// Eq. (5) when no band was found); NaN for the pile alone. Throws InputError
 // for a bad snapshot or plate (zero length), or no undisturbed surface height.
 PileAnalysis AnalysePile(const Snapshot& s, double band_angle, double gravity = 9.81,
                          const PileOptions& options = {});

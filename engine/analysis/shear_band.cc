@@ -6,17 +6,14 @@
 #include <limits>
 #include <stdexcept>
 
+#include "engine/errors.h"
+#include "engine/units.h"
+
 namespace furrow {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kPi = 3.14159265358979323846;
-
-std::string Deg(double rad) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.2f deg", rad * 180.0 / kPi);
-  return buf;
-}
 
 // Bilinear interpolation of a cell-centred field; NaN outside the grid or next to a
 // NaN cell.
@@ -79,33 +76,31 @@ ShearBand NoBand(ShearBand b, const std::string& why) {
 ShearBand FindShearBand(const CoarseFields& f, const PlatePose& plate, double surface_y,
                         const ShearBandOptions& o) {
   if (f.shear_rate.size() != f.grid.size() || f.grid.size() == 0)
-    throw std::invalid_argument("shear band: the fields hold no shear rate (ask for it)");
-  const double px = plate.x1 - plate.x0, py = plate.y1 - plate.y0;
-  if (!(std::hypot(px, py) > 0.0))
-    throw std::invalid_argument("shear band: the plate has zero length");
-  if (!(surface_y > plate.y0))
-    throw std::invalid_argument(
-        "shear band: the plate's lower edge (y = " + std::to_string(plate.y0) +
-        " m) is not below the surface (" + std::to_string(surface_y) + " m)");
-  const double a = std::atan2(py, px);  // plate angle A
+    throw InputError("shear band: the fields hold no shear rate (ask for it)");
+  if (!(plate.length > 0.0)) throw InputError("shear band: the plate has zero length");
+  if (!(surface_y > plate.lower_y))
+    throw InputError("shear band: the plate's lower edge (y = " + std::to_string(plate.lower_y) +
+                     " m) is not below the surface (" + std::to_string(surface_y) + " m)");
+  const double a = plate.angle;
   double hi = o.max_angle;
   if (a < 0.5 * kPi) hi = std::min(hi, a - o.face_margin);
   ShearBand band;
-  band.origin_x = plate.x0;
-  band.origin_y = plate.y0;
+  band.origin_x = plate.lower_x;
+  band.origin_y = plate.lower_y;
   if (!(hi > o.min_angle))
-    return NoBand(band, "no angle to scan between " + Deg(o.min_angle) + " and " + Deg(hi));
+    return NoBand(
+        band, "no angle to scan between " + DegreesText(o.min_angle) + " and " + DegreesText(hi));
 
   const double skip = o.skip > 0.0 ? o.skip : 2.0 * f.mean_diameter;
   const double top = o.top_margin > 0.0     ? o.top_margin
                      : f.kernel_width > 0.0 ? f.kernel_width
                                             : f.mean_diameter;
-  if (!(surface_y - top - plate.y0 > skip))
+  if (!(surface_y - top - plate.lower_y > skip))
     return NoBand(band, "the plate's lower edge is too close to the surface for a band");
   const double width = f.kernel_width > 0.0 ? f.kernel_width : f.mean_diameter;
   const double clearance = o.face_clearance > 0.0 ? o.face_clearance : width;
-  const LineScan scan{f,    plate.x0, plate.y0,  surface_y - top - plate.y0,
-                      skip, a,        clearance, o.min_valid_fraction};
+  const LineScan scan{f, plate.lower_x, plate.lower_y,       surface_y - top - plate.lower_y, skip,
+                      a, clearance,     o.min_valid_fraction};
 
   // Coarse scan.
   int best = -1;
@@ -157,7 +152,7 @@ ShearBand FindShearBand(const CoarseFields& f, const PlatePose& plate, double su
     band.angle = band.scan_angle[best];
     band.mean_shear_rate = band.scan_mean[best];
   }
-  band.surface_x = plate.x0 + (surface_y - plate.y0) / std::tan(band.angle);
+  band.surface_x = plate.lower_x + (surface_y - plate.lower_y) / std::tan(band.angle);
   band.surface_y = surface_y;
   band.contrast = band.background > 0.0 ? band.mean_shear_rate / band.background
                                         : std::numeric_limits<double>::infinity();
@@ -184,7 +179,7 @@ ShearBand FindShearBand(const CoarseFields& f, const PlatePose& plate, double su
     char buf[128];
     std::snprintf(buf, sizeof buf,
                   "the best line (%s) has only %.2f x the background shear rate (need %.2f)",
-                  Deg(band.angle).c_str(), band.contrast, o.min_contrast);
+                  DegreesText(band.angle).c_str(), band.contrast, o.min_contrast);
     return NoBand(band, buf);
   }
   // A maximum at either end of the measurable lines is no peak: the band may lie beyond
@@ -196,10 +191,11 @@ ShearBand FindShearBand(const CoarseFields& f, const PlatePose& plate, double su
     last = band.scan_angle[k];
   }
   if (band.angle - first < 0.5 * o.scan_step || last - band.angle < 0.5 * o.scan_step)
-    return NoBand(band, "the best line lies at the end of the measurable lines (" + Deg(first) +
-                            " .. " + Deg(last) + "): " + Deg(band.angle));
+    return NoBand(band, "the best line lies at the end of the measurable lines (" +
+                            DegreesText(first) + " .. " + DegreesText(last) +
+                            "): " + DegreesText(band.angle));
   band.found = true;
-  band.message = "shear band at theta = " + Deg(band.angle);
+  band.message = "shear band at theta = " + DegreesText(band.angle);
   return band;
 }
 

@@ -8,17 +8,18 @@
 
 #include "engine/analysis/coarse_grain.h"
 #include "engine/snapshot.h"
+#include "engine/units.h"
 
 namespace furrow {
 
 struct ShearBandOptions {
-  double min_angle = 0.017453292519943295;  // rad (1 deg), smallest theta scanned
-  double max_angle = 1.5533430342749532;    // rad (89 deg), largest theta scanned
+  double min_angle = Radians(1.0);   // smallest theta scanned
+  double max_angle = Radians(89.0);  // largest theta scanned
   // Lines closer than this to the plate's face (theta > A - margin, for A < 90 deg) are
   // not scanned: the grains sliding along a frictionless face shear too.
-  double face_margin = 0.08726646259971647;  // rad (5 deg)
-  double scan_step = 0.008726646259971648;   // rad (0.5 deg), coarse scan
-  double tolerance = 1.7453292519943296e-4;  // rad (0.01 deg), golden-section refinement
+  double face_margin = Radians(5.0);
+  double scan_step = Radians(0.5);   // coarse scan
+  double tolerance = Radians(0.01);  // golden-section refinement
   // Samples nearer the lower edge than this are left out: every line passes through the
   // edge, whose shear is shared by all and blurs the contrast. 0 = two mean diameters.
   double skip = 0.0;  // m
@@ -51,13 +52,11 @@ struct ShearBand {
                                             // with distance, so its mean falls only as ~1/delta.
   std::vector<double> scan_angle;           // rad, the coarse scan ...
   std::vector<double> scan_mean;            // 1/s ... and its line means (NaN: too few samples)
-
-  double angle_degrees() const { return angle * 57.29577951308232; }
 };
 
 // `fields` must hold the shear rate. `surface_y` is the height at which the band ends
 // (the undisturbed free surface, Snapshot::free_surface). Never throws for a field with
-// no band: says so in the result. Throws std::invalid_argument when the shear rate is
+// no band: says so in the result. Throws InputError when the shear rate is
 // missing, the plate has zero length, or the lower edge is not below surface_y.
 ShearBand FindShearBand(const CoarseFields& fields, const PlatePose& plate, double surface_y,
                         const ShearBandOptions& options = {});

@@ -6,15 +6,16 @@
 #include <stdexcept>
 #include <string>
 
+#include "engine/errors.h"
+#include "engine/units.h"
+
 namespace furrow {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kPi = 3.14159265358979323846;
 
-void Fail(const std::string& what) { throw std::invalid_argument("wedge model: " + what); }
-
-std::string Deg(double rad) { return std::to_string(rad * 180.0 / kPi) + " deg"; }
+void Fail(const std::string& what) { throw InputError("wedge model: " + what); }
 
 // cot A + cot alpha_r: the pile's base per unit height (plate side plus slope side).
 double Spread(const WedgeModelParams& p) {
@@ -25,13 +26,13 @@ double Spread(const WedgeModelParams& p) {
 
 void ValidateWedgeModel(const WedgeModelParams& p) {
   if (!(p.angle > 0.0 && p.angle < kPi))
-    Fail("angle A = " + Deg(p.angle) + " is outside (0, 180) deg");
+    Fail("angle A = " + DegreesText(p.angle) + " is outside (0, 180) deg");
   if (!(p.depth > 0.0) || !std::isfinite(p.depth))
     Fail("depth Z = " + std::to_string(p.depth) + " m must be positive");
   if (!(p.repose > 0.0 && p.repose < 0.5 * kPi))
-    Fail("angle of repose = " + Deg(p.repose) + " is outside (0, 90) deg");
+    Fail("angle of repose = " + DegreesText(p.repose) + " is outside (0, 90) deg");
   if (!(p.friction_angle >= 0.0 && p.friction_angle < 0.5 * kPi))
-    Fail("friction angle phi_d = " + Deg(p.friction_angle) + " is outside [0, 90) deg");
+    Fail("friction angle phi_d = " + DegreesText(p.friction_angle) + " is outside [0, 90) deg");
   if (!(p.bulk_density > 0.0) || !std::isfinite(p.bulk_density))
     Fail("bulk density = " + std::to_string(p.bulk_density) + " kg/m^3 must be positive");
   if (!(p.gravity > 0.0) || !std::isfinite(p.gravity))
@@ -39,8 +40,14 @@ void ValidateWedgeModel(const WedgeModelParams& p) {
   // A bulldozer blade (A > 90) steeper than the repose slope on its face side would
   // leave no room for a pile: cot A + cot alpha_r must be positive.
   if (!(Spread(p) > 0.0))
-    Fail("A = " + Deg(p.angle) + " and alpha_r = " + Deg(p.repose) +
+    Fail("A = " + DegreesText(p.angle) + " and alpha_r = " + DegreesText(p.repose) +
          " give no pile (cot A + cot alpha_r <= 0: A must be below 180 deg - alpha_r)");
+}
+
+double PassiveWedgeAngle(double friction) { return 0.25 * kPi - 0.5 * std::atan(friction); }
+
+double PassiveWedgeReach(double depth, double friction) {
+  return depth / std::tan(PassiveWedgeAngle(friction));
 }
 
 // Eq. (3): the pile above the undisturbed surface holds the area the plate swept, x Z
@@ -141,7 +148,7 @@ std::string FormatWedgeCurveCsv(const std::vector<WedgePoint>& curve) {
   };
   for (const WedgePoint& w : curve) {
     char f[7][32];
-    const double v[7] = {w.x, w.h, w.area, w.theta * 180.0 / kPi, w.force, w.drag, w.lift};
+    const double v[7] = {w.x, w.h, w.area, Degrees(w.theta), w.force, w.drag, w.lift};
     for (int k = 0; k < 7; ++k) num(v[k], f[k], sizeof f[k]);
     std::snprintf(line, sizeof line, "%s,%s,%s,%s,%s,%s,%s\n", f[0], f[1], f[2], f[3], f[4], f[5],
                   f[6]);

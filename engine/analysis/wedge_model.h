@@ -17,20 +17,18 @@
 #include <string>
 #include <vector>
 
+#include "engine/analysis/analysis_options.h"
+#include "engine/units.h"
+
 namespace furrow {
 
-enum class WedgeForm {
-  kDerived,  // F = W (sin t + mu cos t) / [sin A (cos t - mu sin t) - cos A (sin t + mu cos t)]
-  kPrinted,  // F = W (sin t + mu cos t) / [sin A (cos t + mu sin t) - cos A (sin t + mu cos t)]
-};
-
 struct WedgeModelParams {
-  double angle = 0.7853981633974483;            // rad, A, plate from the horizontal, (0, pi)
-  double depth = 0.08;                          // m, Z, free surface to the plate's lower edge
-  double repose = 0.4363323129985824;           // rad, alpha_r, the pile's front slope, (0, pi/2)
-  double friction_angle = 0.20943951023931956;  // rad, phi_d (mu_d = tan phi_d), [0, pi/2)
-  double bulk_density = 0.84 * 2550.0;          // kg/m^3, rho* (packing fraction x grain density)
-  double gravity = 9.81;                        // m/s^2, g
+  double angle = Radians(45.0);           // A, plate from the horizontal, (0, pi)
+  double depth = 0.08;                    // m, Z, free surface to the plate's lower edge
+  double repose = Radians(25.0);          // alpha_r, the pile's front slope, (0, pi/2)
+  double friction_angle = Radians(12.0);  // phi_d (mu_d = tan phi_d), [0, pi/2)
+  double bulk_density = 0.84 * 2550.0;    // kg/m^3, rho* (packing fraction x grain density)
+  double gravity = 9.81;                  // m/s^2, g
   WedgeForm form = WedgeForm::kDerived;
 };
 
@@ -47,7 +45,7 @@ struct WedgePoint {
   double lift = 0.0;   // N, F cos A, Eq. (8)
 };
 
-// Throws std::invalid_argument naming the parameter when one is out of range.
+// Throws InputError naming the parameter when one is out of range.
 void ValidateWedgeModel(const WedgeModelParams& p);
 
 double PileHeight(const WedgeModelParams& p, double x);  // Eq. (3), m
@@ -58,8 +56,14 @@ double BandAngle(const WedgeModelParams& p, double x);   // Eq. (5), rad
 double TotalForce(const WedgeModelParams& p, double x);
 WedgePoint EvaluateWedge(const WedgeModelParams& p, double x);  // Eqs. (3)-(8)
 
+// Coulomb's passive wedge of a vertical wall (Eq. 1): the band rises at
+// theta0 = pi/4 - phi/2 with phi = atan(mu) (paper, text after Eq. 1), rad ...
+double PassiveWedgeAngle(double friction);
+// ... and meets the surface Z / tan(theta0) ahead of the wall's foot, m.
+double PassiveWedgeReach(double depth, double friction);
+
 // The model on `points` evenly spaced x from 0 to `travel` (both ends included).
-// Throws std::invalid_argument for bad parameters, travel <= 0 or points < 2.
+// Throws InputError for bad parameters, travel <= 0 or points < 2.
 std::vector<WedgePoint> WedgeModelCurve(const WedgeModelParams& p, double travel, int points = 101);
 
 // The curve as CSV: a header row, then one row per point, SI units, angles in degrees:

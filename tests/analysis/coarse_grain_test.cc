@@ -7,6 +7,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "engine/errors.h"
 #include "tests/analysis/synthetic.h"
 
 namespace furrow {
@@ -414,40 +415,40 @@ TEST(CoarseGrainTest, BadInputIsRefusedWithTheReason) {
         o.cutoff = 0.5;
         CoarseGrainer g(o);
       },
-      ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("cut-off")));
+      ::testing::ThrowsMessage<InputError>(HasSubstr("cut-off")));
   EXPECT_THAT(
       [] {
         CoarseGrainOptions o;
         o.min_packing_fraction = 1.5;
         CoarseGrainer g(o);
       },
-      ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("minimum packing")));
+      ::testing::ThrowsMessage<InputError>(HasSubstr("minimum packing")));
   CoarseGrainer grainer;
   Snapshot empty;
   empty.container_width = 0.6;
   empty.container_height = 0.3;
   EXPECT_THAT([&] { grainer.Compute(empty); },
-              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("no grains")));
+              ::testing::ThrowsMessage<InputError>(HasSubstr("no grains")));
   Snapshot s = RandomGrains(10, 2);
   s.mass.pop_back();
   EXPECT_THAT([&] { grainer.Compute(s); },
-              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("disagree in size")));
+              ::testing::ThrowsMessage<InputError>(HasSubstr("disagree in size")));
   s = RandomGrains(10, 2);
   EXPECT_THAT([&] { grainer.Compute(s); },
-              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("no contacts")));
+              ::testing::ThrowsMessage<InputError>(HasSubstr("no contacts")));
   s.contacts.push_back({0, 42, 1.0, 0.0, 0.0, 0.0});
   EXPECT_THAT([&] { grainer.Compute(s); },
-              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("names grain")));
+              ::testing::ThrowsMessage<InputError>(HasSubstr("names grain")));
   s = RandomGrains(10, 2);
   s.x[3] = std::nan("");
   EXPECT_THAT([&] { grainer.Compute(s); },
-              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("not finite")));
+              ::testing::ThrowsMessage<InputError>(HasSubstr("not finite")));
   s = RandomGrains(10, 2);
   s.container_width = 0.0;
   CoarseGrainOptions density_only;
   density_only.fields = kFieldDensity;
   EXPECT_THAT([&] { CoarseGrainer(density_only).Compute(s); },
-              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("container")));
+              ::testing::ThrowsMessage<InputError>(HasSubstr("container")));
 }
 
 }  // namespace

@@ -8,6 +8,9 @@
 #include <random>
 #include <stdexcept>
 
+#include "engine/errors.h"
+#include "engine/units.h"
+
 namespace furrow {
 namespace {
 
@@ -27,14 +30,7 @@ void AddGrain(Snapshot* s, double x, double y, double r = kR) {
 }
 
 // A plate at 45 deg with its lower edge 8 cm below the surface at x = 0.2 m.
-PlatePose Plate45() {
-  PlatePose p;
-  p.x0 = 0.2;
-  p.y0 = kSurface - 0.08;
-  p.x1 = p.x0 + 0.2 * std::cos(45 * kDeg);
-  p.y1 = p.y0 + 0.2 * std::sin(45 * kDeg);
-  return p;
-}
+PlatePose Plate45() { return MakePlatePose(45 * kDeg, 0.2, kSurface - 0.08, 0.2, 0.002); }
 
 // A synthetic heap against the plate: apex at height h above the surface on the face,
 // front slope at alpha down to the toe, flat beyond. A layer of touching grains lies on
@@ -47,8 +43,9 @@ Snapshot Heap(double h, double alpha, double jitter, uint64_t seed) {
   s.container_height = 0.3;
   s.grain_density = kRhoG;
   s.free_surface = kSurface;
+  s.has_plate = true;
   s.plate = Plate45();
-  const double apex_x = s.plate.x0 + (kSurface + h - s.plate.y0) / std::tan(45 * kDeg);
+  const double apex_x = s.plate.lower_x + (kSurface + h - s.plate.lower_y) / std::tan(45 * kDeg);
   const double toe_x = apex_x + h / std::tan(alpha);
   auto top = [&](double x) {
     if (x < apex_x) return kSurface + h;
@@ -56,7 +53,8 @@ Snapshot Heap(double h, double alpha, double jitter, uint64_t seed) {
     return kSurface;
   };
   auto front = [&](double x, double y) {
-    return (x - s.plate.x0) * std::sin(45 * kDeg) - (y - s.plate.y0) * std::cos(45 * kDeg);
+    return (x - s.plate.lower_x) * std::sin(45 * kDeg) -
+           (y - s.plate.lower_y) * std::cos(45 * kDeg);
   };
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-jitter, jitter);
@@ -77,7 +75,7 @@ Snapshot Heap(double h, double alpha, double jitter, uint64_t seed) {
     }
   }
   // A grain lying on the plate's back, above the pile's apex: not part of the pile.
-  AddGrain(&s, s.plate.x0 + 0.15, s.plate.y0 + 0.15 + 0.01);
+  AddGrain(&s, s.plate.lower_x + 0.15, s.plate.lower_y + 0.15 + 0.01);
   return s;
 }
 
@@ -90,7 +88,7 @@ TEST(PileTest, SyntheticHeapHasItsReposeAngle) {
       const Snapshot s = Heap(0.05, alpha * kDeg, 0.0, 1);
       const PileAnalysis a = AnalysePile(s, std::nan(""));
       ASSERT_TRUE(a.has_repose) << a.message;
-      EXPECT_NEAR(a.repose_degrees(), alpha, 1e-6);
+      EXPECT_NEAR(Degrees(a.repose), alpha, 1e-6);
       EXPECT_GE(a.fit_points, 4);
     }
     // Jitter of +-0.5 mm on the top layer: ~7 points over ~6 cm give a slope error of
@@ -99,7 +97,7 @@ TEST(PileTest, SyntheticHeapHasItsReposeAngle) {
     const Snapshot s = Heap(0.05, alpha * kDeg, 0.0005, 2);
     const PileAnalysis a = AnalysePile(s, std::nan(""));
     ASSERT_TRUE(a.has_repose) << a.message;
-    EXPECT_NEAR(a.repose_degrees(), alpha, 1.0);
+    EXPECT_NEAR(Degrees(a.repose), alpha, 1.0);
     // The apex grain sits a radius ahead of the apex, its top r (1 / cos - 1) under the
     // line: h = 0.05 - r tan(alpha) - r (1 / cos(alpha) - 1), +- the 0.5 mm jitter.
     const double t = alpha * kDeg;
@@ -145,6 +143,7 @@ TEST(PileTest, WedgeMassCountsTheGrainsBetweenFaceBandAndSurface) {
   Snapshot s;
   s.container_width = 0.6;
   s.free_surface = kSurface;
+  s.has_plate = true;
   s.plate = Plate45();
   s.drag = 30.0;
   s.lift = 20.0;
@@ -172,16 +171,15 @@ TEST(PileTest, WedgeMassCountsTheGrainsBetweenFaceBandAndSurface) {
 
 TEST(PileTest, BadInputIsRefused) {
   Snapshot s;
-  EXPECT_THROW(AnalysePile(s, 0.3), std::invalid_argument);
+  EXPECT_THROW(AnalysePile(s, 0.3), InputError);
   s = Heap(0.05, 25 * kDeg, 0.0, 1);
   s.free_surface = 0.0;
   EXPECT_THAT([&] { AnalysePile(s, 0.3); },
-              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("undisturbed surface")));
+              ::testing::ThrowsMessage<InputError>(HasSubstr("undisturbed surface")));
   s = Heap(0.05, 25 * kDeg, 0.0, 1);
-  s.plate.x1 = s.plate.x0;
-  s.plate.y1 = s.plate.y0;
+  s.plate.length = 0.0;
   EXPECT_THAT([&] { AnalysePile(s, 0.3); },
-              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("zero length")));
+              ::testing::ThrowsMessage<InputError>(HasSubstr("zero length")));
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 
 #include "engine/analysis/coarse_grain.h"
 #include "engine/bed.h"
+#include "engine/model.h"
 #include "engine/simulation.h"
 
 namespace furrow {
@@ -17,12 +18,12 @@ namespace {
 
 TEST(SettledBed, PressureIsTheWeightAboveAndTheBedIsQuasiStatic) {
   omp_set_num_threads(1);  // barriers on a loaded 2-core machine would dominate
-  Scene scene;  // the paper's bed
+  Scene scene;             // the paper's bed
   scene.time.dt = 6.2e-5;
-  const PreparedBed bed = PrepareBed(scene);
+  const PreparedBed bed = PrepareBed(CompileModel(scene));
   ASSERT_TRUE(bed.settled) << bed.note;
-  Simulation sim(scene, bed.grains);
-  ReseatBed(sim, scene);  // as a run does before the plate goes in
+  Simulation sim(CompileModel(scene), bed.grains);
+  ReseatBed(sim);  // as a run does before the plate goes in
   Snapshot s = sim.TakeSnapshot(true);
   s.free_surface = bed.free_surface;
   const CoarseFields f = CoarseGrainer().Compute(s);

@@ -7,6 +7,8 @@
 #include <limits>
 #include <random>
 
+#include "engine/errors.h"
+#include "engine/units.h"
 #include "tests/analysis/synthetic.h"
 
 namespace furrow {
@@ -20,13 +22,7 @@ constexpr double kSurface = 0.2;  // m, undisturbed free surface
 
 // The paper's plate: lower edge 8 cm below the surface, at angle A.
 PlatePose Plate(double a_deg) {
-  PlatePose p;
-  p.x0 = 0.2;
-  p.y0 = kSurface - 0.08;
-  p.x1 = p.x0 + 0.18 * std::cos(a_deg * kDeg);
-  p.y1 = p.y0 + 0.18 * std::sin(a_deg * kDeg);
-  p.thickness = 0.004;
-  return p;
+  return MakePlatePose(a_deg * kDeg, 0.2, kSurface - 0.08, 0.18, 0.002);
 }
 
 // A synthetic shear-rate field on the default 200 x 100 grid of 3 mm cells: background
@@ -48,7 +44,7 @@ CoarseFields BandField(double theta_deg, double a_deg, double band_amplitude, ui
   const double t = theta_deg * kDeg, a = a_deg * kDeg, sigma = 0.01;
   for (int j = 0; j < f.grid.ny; ++j) {
     for (int i = 0; i < f.grid.nx; ++i) {
-      const double x = f.grid.CellX(i) - p.x0, y = f.grid.CellY(j) - p.y0;
+      const double x = f.grid.CellX(i) - p.lower_x, y = f.grid.CellY(j) - p.lower_y;
       if (f.grid.CellY(j) > kSurface) continue;
       // Behind the face (the side the plate comes from): no grains of the wedge.
       if (x * std::sin(a) - y * std::cos(a) < 0.0 && y > 0.0) continue;
@@ -77,7 +73,7 @@ TEST(ShearBandTest, FindsASyntheticBandWithinOneDegree) {
       // The line mean is a smooth function of angle peaking at the band; the noise (20 %
       // per cell, averaged over a line) and the face layer and hot spot pull it by up to
       // 0.5 deg (measured: A = 90, theta = 24), inside the 1 degree.
-      EXPECT_NEAR(b.angle_degrees(), theta, 1.0) << "A " << a << " theta " << theta;
+      EXPECT_NEAR(Degrees(b.angle), theta, 1.0) << "A " << a << " theta " << theta;
       EXPECT_NEAR(b.surface_x, 0.2 + 0.08 / std::tan(b.angle), 1e-12);
       EXPECT_EQ(b.surface_y, kSurface);
       EXPECT_GE(b.contrast, ShearBandOptions().min_contrast);
@@ -102,18 +98,14 @@ TEST(ShearBandTest, FindsTheBandOfASlidingWedgeOfGrains) {
     for (double theta : {15.0, 20.0, 25.0}) {
       Snapshot s = testing::HexLattice(60, 24, 0.005, 2550.0);
       const double surface = s.free_surface;
-      PlatePose p;
-      p.x0 = 0.2;
-      p.y0 = surface - 0.08;
-      p.x1 = p.x0 + 0.15 * std::cos(a * kDeg);
-      p.y1 = p.y0 + 0.15 * std::sin(a * kDeg);
+      const PlatePose p = MakePlatePose(a * kDeg, 0.2, surface - 0.08, 0.15, 0.002);
       const double ux = std::cos(a * kDeg), uy = std::sin(a * kDeg);
       const double t = theta * kDeg, v = 0.1;
       Snapshot kept = s;
       kept.x.clear(), kept.y.clear(), kept.radius.clear(), kept.mass.clear();
       kept.vx.clear(), kept.vy.clear();
       for (size_t k = 0; k < s.x.size(); ++k) {
-        const double x = s.x[k] - p.x0, y = s.y[k] - p.y0;
+        const double x = s.x[k] - p.lower_x, y = s.y[k] - p.lower_y;
         const double along = x * ux + y * uy, across = x * uy - y * ux;              // + in front
         if (along > -0.005 && along < 0.155 && std::fabs(across) < 0.007) continue;  // plate
         double vx = 0.0, vy = 0.0;
@@ -135,7 +127,7 @@ TEST(ShearBandTest, FindsTheBandOfASlidingWedgeOfGrains) {
       const CoarseFields f = CoarseGrainer(o).Compute(kept);
       const ShearBand b = FindShearBand(f, p, surface);
       ASSERT_TRUE(b.found) << b.message << " A " << a << " theta " << theta;
-      EXPECT_NEAR(b.angle_degrees(), theta, 1.0) << "A " << a;
+      EXPECT_NEAR(Degrees(b.angle), theta, 1.0) << "A " << a;
     }
   }
 }
@@ -168,11 +160,11 @@ TEST(ShearBandTest, SaysWhenTheFieldIsEmpty) {
 
 TEST(ShearBandTest, RefusesMissingShearRateAndBadGeometry) {
   CoarseFields none;
-  EXPECT_THROW(FindShearBand(none, Plate(45.0), kSurface), std::invalid_argument);
+  EXPECT_THROW(FindShearBand(none, Plate(45.0), kSurface), InputError);
   const CoarseFields f = BandField(17.5, 45.0, 8.0, 1);
-  EXPECT_THROW(FindShearBand(f, Plate(45.0), 0.05), std::invalid_argument);
+  EXPECT_THROW(FindShearBand(f, Plate(45.0), 0.05), InputError);
   PlatePose dot;
-  EXPECT_THROW(FindShearBand(f, dot, kSurface), std::invalid_argument);
+  EXPECT_THROW(FindShearBand(f, dot, kSurface), InputError);
 }
 
 }  // namespace

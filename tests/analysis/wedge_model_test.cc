@@ -4,9 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+
+#include "engine/errors.h"
 
 namespace furrow {
 namespace {
@@ -139,21 +142,33 @@ TEST(WedgeModelTest, BadParametersAreRefused) {
   WedgeModelParams p = Case45();
   p.angle = 190 * kDeg;
   EXPECT_THAT([&] { ValidateWedgeModel(p); },
-              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("angle A")));
+              ::testing::ThrowsMessage<InputError>(HasSubstr("angle A")));
   p = Case45();
   p.depth = -1.0;
   EXPECT_THAT([&] { WedgeModelCurve(p, 0.1); },
-              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("depth Z")));
+              ::testing::ThrowsMessage<InputError>(HasSubstr("depth Z")));
   p = Case45();
   p.repose = 95 * kDeg;
   EXPECT_THAT([&] { ValidateWedgeModel(p); },
-              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("repose")));
+              ::testing::ThrowsMessage<InputError>(HasSubstr("repose")));
   p = Case45();
   p.angle = 170 * kDeg;  // cot 170 + cot 25 < 0
   EXPECT_THAT([&] { ValidateWedgeModel(p); },
-              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("no pile")));
+              ::testing::ThrowsMessage<InputError>(HasSubstr("no pile")));
   EXPECT_THAT([&] { WedgeModelCurve(Case45(), 0.0); },
-              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("travel")));
+              ::testing::ThrowsMessage<InputError>(HasSubstr("travel")));
+}
+
+TEST(WedgeModelTest, PassiveWedgeAngleIsCoulombs) {
+  constexpr double kPi = std::numbers::pi;
+  // theta0 = 45 deg - phi / 2: frictionless 45 deg, phi = 30 deg gives 30 deg.
+  EXPECT_NEAR(PassiveWedgeAngle(0.0), kPi / 4.0, 1e-12);
+  EXPECT_NEAR(PassiveWedgeAngle(std::tan(kPi / 6.0)), kPi / 6.0, 1e-12);
+  // Reach Z / tan(theta0): Z at 45 deg, Z sqrt(3) at 30 deg; the paper's mu = 0.46 gives
+  // phi = 24.70 deg, theta0 = 32.65 deg, tan(theta0) = 0.6407.
+  EXPECT_NEAR(PassiveWedgeReach(0.08, 0.0), 0.08, 1e-12);
+  EXPECT_NEAR(PassiveWedgeReach(0.08, std::tan(kPi / 6.0)), 0.08 * std::sqrt(3.0), 1e-12);
+  EXPECT_NEAR(PassiveWedgeReach(0.08, 0.46), 0.1249, 1e-4);
 }
 
 }  // namespace

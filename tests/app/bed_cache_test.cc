@@ -12,6 +12,8 @@
 #include <sstream>
 
 #include "app/run_file.h"
+#include "engine/fnv1a.h"
+#include "engine/model.h"
 
 namespace furrow {
 namespace {
@@ -80,8 +82,7 @@ TEST(BedCacheKey, IsSixteenHexDigitsAndStable) {
   EXPECT_EQ(key.find_first_not_of("0123456789abcdef"), std::string::npos);
   EXPECT_EQ(BedCacheKey(Scene{}), key);
   // The canonical text prints every double with 17 significant digits.
-  EXPECT_THAT(BedCacheCanonicalText(scene),
-              HasSubstr("grains.radius = 0.0050000000000000001\n"));
+  EXPECT_THAT(BedCacheCanonicalText(scene), HasSubstr("grains.radius = 0.0050000000000000001\n"));
   EXPECT_THAT(BedCacheCanonicalText(scene), HasSubstr("seed = 1\n"));
 }
 
@@ -99,7 +100,7 @@ TEST(BedCacheKey, ChangesWithWhatShapesTheBed) {
   EXPECT_NE(key_with([](Scene& s) { s.grains.density = 2500.0; }), base);
   EXPECT_NE(key_with([](Scene& s) { s.contact.normal_stiffness = 2e5; }), base);
   EXPECT_NE(key_with([](Scene& s) { s.contact.restitution = 0.9; }), base);
-  EXPECT_NE(key_with([](Scene& s) { s.contact.law = "hertz"; }), base);
+  EXPECT_NE(key_with([](Scene& s) { s.contact.tangential_damping = 0.0; }), base);
   EXPECT_NE(key_with([](Scene& s) { s.container.width = 0.8; }), base);
   EXPECT_NE(key_with([](Scene& s) { s.bed.depth = 0.15; }), base);
   EXPECT_NE(key_with([](Scene& s) { s.bed.settle_friction = 0.1; }), base);
@@ -255,16 +256,16 @@ TEST(BedCacheDir, OverrideThenXdgThenHome) {
   Scene scene;
   setenv("XDG_CACHE_HOME", "/tmp/xdg", 1);
   setenv("HOME", "/home/someone", 1);
-  EXPECT_EQ(BedCacheDir(scene), "/tmp/xdg/furrow");
+  EXPECT_EQ(BedCacheDir(CompileModel(scene)), "/tmp/xdg/furrow");
   setenv("XDG_CACHE_HOME", "relative/is/ignored", 1);
-  EXPECT_EQ(BedCacheDir(scene), "/home/someone/.cache/furrow");
+  EXPECT_EQ(BedCacheDir(CompileModel(scene)), "/home/someone/.cache/furrow");
   unsetenv("XDG_CACHE_HOME");
-  EXPECT_EQ(BedCacheDir(scene), "/home/someone/.cache/furrow");
+  EXPECT_EQ(BedCacheDir(CompileModel(scene)), "/home/someone/.cache/furrow");
   scene.bed.cache_dir = "my_cache";
-  EXPECT_EQ(BedCacheDir(scene), "my_cache");
+  EXPECT_EQ(BedCacheDir(CompileModel(scene)), "my_cache");
   scene.bed.cache_dir = "";
   unsetenv("HOME");
-  EXPECT_EQ(BedCacheDir(scene), "");
+  EXPECT_EQ(BedCacheDir(CompileModel(scene)), "");
   if (old_xdg) setenv("XDG_CACHE_HOME", saved_xdg.c_str(), 1);
   if (old_home) setenv("HOME", saved_home.c_str(), 1);
 }

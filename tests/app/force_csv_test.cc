@@ -11,7 +11,7 @@
 #include <limits>
 #include <sstream>
 
-#include "app/run_file.h"  // IoError
+#include "engine/errors.h"
 
 namespace furrow {
 namespace {
@@ -77,9 +77,14 @@ TEST_F(ForceCsvTest, HeaderCommentsGiveUnitsSignsAndProvenance) {
   EXPECT_THAT(comments, HasSubstr("# scene: paper_A30_V0.02\n"));
   EXPECT_THAT(comments, HasSubstr("# seed: 17\n"));
   EXPECT_THAT(comments, HasSubstr("# version: 0.1.0\n"));
+  // The one sign convention, and every column's unit and meaning (app/force_log.h).
+  EXPECT_THAT(comments, HasSubstr(std::string("# ") + kSignConvention + "\n"));
   EXPECT_THAT(comments, HasSubstr("opposing its motion"));
-  EXPECT_THAT(comments, HasSubstr("positive = up"));
+  EXPECT_THAT(comments, HasSubstr("positive up"));
   EXPECT_THAT(comments, HasSubstr("negative during the relaxation"));
+  for (const ForceLogColumn& c : ForceLogColumns()) {
+    EXPECT_THAT(comments, HasSubstr(std::string("# ") + c.csv + " [" + c.unit + "]: " + c.meaning));
+  }
   EXPECT_THAT(comments, HasSubstr("# plate angle 30 deg, speed 0.02 m/s\n"));
 }
 
@@ -131,7 +136,7 @@ TEST_F(ForceCsvTest, MalformedRowNamesTheLine) {
   const std::string path = Path("forces.csv");
   {
     std::ofstream out(path);
-    out << "# comment\n" << kForceCsvHeaderRow << "\n0,0,1,2,3,4,5,6\n0,0,1,x,3,4,5,6\n";
+    out << "# comment\n" << ForceCsvHeaderRow() << "\n0,0,1,2,3,4,5,6\n0,0,1,x,3,4,5,6\n";
   }
   try {
     ForceCsv::Read(path);
@@ -141,7 +146,7 @@ TEST_F(ForceCsvTest, MalformedRowNamesTheLine) {
   }
   {
     std::ofstream out(path);
-    out << kForceCsvHeaderRow << "\n0,0,1,2,3,4,5,6,\n";
+    out << ForceCsvHeaderRow() << "\n0,0,1,2,3,4,5,6,\n";
   }
   EXPECT_THROW(ForceCsv::Read(path), IoError) << "a trailing ninth field";
 }

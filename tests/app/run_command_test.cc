@@ -116,8 +116,10 @@ TEST_F(RunCommandTest, BadInputRunsNothingAndWritesNothing) {
 }
 
 TEST_F(RunCommandTest, AnUnstableRunStopsWithCodeThreeAndKeepsItsFiles) {
-  // An overlap bound no contact can respect: the watchdog stops the run at its first check.
-  const Result r = Furrow(Tiny("--set watchdog.max_overlap=1e-6"));
+  // A plate 20 times softer than the grains: pushing the pile, its contacts overlap
+  // beyond the bound (a tenth of the force the paper's plate feels needs 2 cm of overlap).
+  ASSERT_EQ(Furrow(Tiny()).code, 0);  // the bed, settled and cached
+  const Result r = Furrow(Tiny("--set plate.stiffness_factor=0.05"));
   EXPECT_EQ(r.code, 3) << r.output;
   EXPECT_THAT(r.output, HasSubstr("unstable at step"));
   EXPECT_THAT(r.output, HasSubstr("watchdog.max_overlap"));
@@ -125,6 +127,20 @@ TEST_F(RunCommandTest, AnUnstableRunStopsWithCodeThreeAndKeepsItsFiles) {
   const auto status = RunFile::ReadMetaAttribute(Out() + "/run.h5", "status");
   ASSERT_TRUE(status.has_value());
   EXPECT_THAT(std::get<std::string>(*status), HasSubstr("unstable"));
+  EXPECT_GT(ForceCsv::Read(Out() + "/forces.csv").size(), 10u);
+}
+
+// Settling is watched like plowing: a pour that goes unstable stops the run there, with
+// the watchdog's message, and summary.json says so.
+TEST_F(RunCommandTest, AnUnstablePourStopsTheRunBeforeThePlateGoesIn) {
+  // An overlap bound no contact can respect: the watchdog stops at its first check.
+  const Result r = Furrow(Tiny("--set watchdog.max_overlap=1e-6"));
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("the bed went unstable while settling"));
+  EXPECT_THAT(r.output, HasSubstr("watchdog.max_overlap"));
+  EXPECT_EQ(Summary()["status"]["state"], "unstable");
+  EXPECT_FALSE(fs::exists(Out() + "/run.h5"));
+  EXPECT_FALSE(fs::exists(dir_ / "cache")) << "an unsettled bed must not be cached";
 }
 
 TEST_F(RunCommandTest, AnInterruptedRunClosesItsFiles) {

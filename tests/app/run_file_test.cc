@@ -44,9 +44,9 @@ RunMeta TestMeta() {
   meta.threads = 2;
   meta.dt = 6.2e-5;
   meta.grain_count = 3012;
-  meta.settings = {{"plate.angle_deg", 45.0},
+  meta.settings = {{"plate.angle", 45.0},
                    {"plate.relax_steps", int64_t{2000}},
-                   {"contact.law", std::string("linear")}};
+                   {"analysis.kernel", std::string("gaussian")}};
   return meta;
 }
 
@@ -86,7 +86,8 @@ Snapshot TestSnapshot(int n, bool with_contacts, double shift) {
   s.plate_displacement = 0.025 + shift;
   s.drag = 12.5;
   s.lift = -3.25;
-  s.plate = {0.12, 0.12, 0.19, 0.19 + shift, 0.004};
+  s.has_plate = true;
+  s.plate = MakePlatePose(0.8 + shift, 0.12, 0.12, 0.1, 0.002);
   s.container_width = 0.6;
   s.container_height = 0.3;
   s.free_surface = 0.2;
@@ -117,11 +118,12 @@ void ExpectSnapshotsEqual(const Snapshot& a, const Snapshot& b) {
   EXPECT_EQ(a.plate_displacement, b.plate_displacement);
   EXPECT_EQ(a.drag, b.drag);
   EXPECT_EQ(a.lift, b.lift);
-  EXPECT_EQ(a.plate.x0, b.plate.x0);
-  EXPECT_EQ(a.plate.y0, b.plate.y0);
-  EXPECT_EQ(a.plate.x1, b.plate.x1);
-  EXPECT_EQ(a.plate.y1, b.plate.y1);
-  EXPECT_EQ(a.plate.thickness, b.plate.thickness);
+  EXPECT_EQ(a.has_plate, b.has_plate);
+  for (auto member : {&PlatePose::angle, &PlatePose::lower_x, &PlatePose::lower_y,
+                      &PlatePose::upper_x, &PlatePose::upper_y, &PlatePose::ux, &PlatePose::uy,
+                      &PlatePose::length, &PlatePose::half_thickness}) {
+    EXPECT_EQ(a.plate.*member, b.plate.*member);
+  }
   EXPECT_EQ(a.container_width, b.container_width);
   EXPECT_EQ(a.container_height, b.container_height);
   EXPECT_EQ(a.free_surface, b.free_surface);
@@ -220,9 +222,9 @@ TEST_F(RunFileTest, MetaAndSettingsAreAttributes) {
             V(std::string("unstable: overlap 0.3 at step 1234")));
   EXPECT_EQ(RunFile::ReadMetaAttribute(path, "packing_fraction"), V(0.8375));
   EXPECT_EQ(RunFile::ReadMetaAttribute(path, "steps"), V(int64_t{123456}));
-  EXPECT_EQ(RunFile::ReadMetaAttribute(path, "plate.angle_deg", true), V(45.0));
+  EXPECT_EQ(RunFile::ReadMetaAttribute(path, "plate.angle", true), V(45.0));
   EXPECT_EQ(RunFile::ReadMetaAttribute(path, "plate.relax_steps", true), V(int64_t{2000}));
-  EXPECT_EQ(RunFile::ReadMetaAttribute(path, "contact.law", true), V(std::string("linear")));
+  EXPECT_EQ(RunFile::ReadMetaAttribute(path, "analysis.kernel", true), V(std::string("gaussian")));
   EXPECT_EQ(RunFile::ReadMetaAttribute(path, "no_such_attribute"), std::nullopt);
 }
 
@@ -255,8 +257,8 @@ TEST_F(RunFileTest, SnapshotWithMismatchedArraysIsRefused) {
   bad.mass.pop_back();
   try {
     file.WriteSnapshot(bad);
-    FAIL() << "expected std::invalid_argument";
-  } catch (const std::invalid_argument& e) {
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("mass"));
   }
   // Nothing was written: the next snapshot is still number 0.
@@ -278,8 +280,7 @@ TEST_F(RunFileTest, FieldsRoundTripAsRowsOfY) {
     file.WriteSnapshot(TestSnapshot(3, false, 0.0));
     file.WriteField(0, "density", grid, density, "kg/m^3");
     file.WriteField(0, "pressure", grid, pressure, "Pa");
-    EXPECT_THROW(file.WriteField(0, "wrong_size", grid, std::vector<double>(20), "1"),
-                 std::invalid_argument);
+    EXPECT_THROW(file.WriteField(0, "wrong_size", grid, std::vector<double>(20), "1"), InputError);
     EXPECT_THROW(file.WriteField(0, "density", grid, density, "kg/m^3"), IoError)
         << "a field written twice";
   }
@@ -465,8 +466,7 @@ TEST_F(RunFileTest, MakeRunMetaFlattensTheScene) {
   auto angle = RunFile::ReadMetaAttribute(path, "plate.angle", true);
   ASSERT_TRUE(angle && std::holds_alternative<double>(*angle));
   EXPECT_NEAR(std::get<double>(*angle), 45.0, 1e-12);
-  EXPECT_EQ(RunFile::ReadMetaAttribute(path, "contact.stiffness", true),
-            AttributeValue(1e5));
+  EXPECT_EQ(RunFile::ReadMetaAttribute(path, "contact.stiffness", true), AttributeValue(1e5));
   EXPECT_EQ(RunFile::ReadMetaAttribute(path, "analysis.fields", true),
             AttributeValue("density,inertial_number"));
   EXPECT_EQ(RunFile::ReadMetaAttribute(path, "plate.relax_steps", true),

@@ -118,7 +118,7 @@ TEST(SceneFileTest, DefaultsFillWhatTheFileLeavesOut) {
   EXPECT_DOUBLE_EQ(s.grains.mean_radius, 0.005);
   EXPECT_DOUBLE_EQ(s.grains.polydispersity, 0.2);
   EXPECT_DOUBLE_EQ(s.grains.density, 2550.0);
-  EXPECT_EQ(s.contact.law, "linear");
+  EXPECT_DOUBLE_EQ(s.contact.tangential_damping, 0.5);
   EXPECT_DOUBLE_EQ(s.contact.restitution, 0.5);
   EXPECT_DOUBLE_EQ(s.contact.tangential_stiffness_ratio, 1.0);
   EXPECT_DOUBLE_EQ(s.container.width, 0.6);
@@ -273,7 +273,7 @@ TEST(BadSceneTest, PlateDeeperThanTheBed) {
 TEST(BadSceneTest, PlateOutsideTheBox) {
   EXPECT_THAT(ErrorsOf("plate_outside_box.toml"),
               HasSubstr("plate_outside_box.toml:8:12: plate.rear_gap: plate outside the box: "
-                        "at the start it spans x = 0.12 .. 1.14 m"));
+                        "at the start it spans x = 0.12 .. 1.12 m"));
 }
 
 TEST(BadSceneTest, PlateBehindTheLeftWall) {
@@ -290,13 +290,14 @@ TEST(BadSceneTest, PlateTopAboveTheBox) {
 }
 
 TEST(BadSceneTest, TravelIntoTheFarWall) {
-  // Vertical plate from x = 0.12 m, travel 0.3 m: lower edge at 0.42 m, the wedge
-  // (Z / tan 32.65 deg = 0.125 m) reaches 0.545 m > 0.6 - 10 d = 0.5 m.
+  // Vertical plate 4 mm thick from x = 0.12 m (its edge's centre at 0.122 m), travel
+  // 0.3 m: lower edge at 0.422 m, the wedge (Z / tan 32.65 deg = 0.125 m) reaches
+  // 0.547 m > 0.6 - 10 d = 0.5 m.
   const std::string errors = ErrorsOf("travel_into_wall.toml");
   EXPECT_THAT(errors, HasSubstr("travel_into_wall.toml:8:10: plate.travel: travel into the far "
                                 "wall: at the end of travel the plate's lower edge is at "
-                                "x = 0.42 m and its passive wedge reaches the surface 0.125 m"));
-  EXPECT_THAT(errors, HasSubstr("shorten plate.travel to at most 0.255 m"));
+                                "x = 0.422 m and its passive wedge reaches the surface 0.125 m"));
+  EXPECT_THAT(errors, HasSubstr("shorten plate.travel to at most 0.253 m"));
 }
 
 TEST(BadSceneTest, TimeStepAboveTheStableRange) {
@@ -346,12 +347,20 @@ TEST(BadSceneTest, OddRenderSize) {
 
 TEST(BadSceneTest, UnknownChoices) {
   const std::string errors = ErrorsOf("bad_choice.toml");
-  EXPECT_THAT(errors, HasSubstr("bad_choice.toml:5:7: contact.law: \"hertz\" is not allowed; "
-                                "allowed values: linear"));
+  EXPECT_THAT(errors, HasSubstr("bad_choice.toml:5:10: analysis.kernel: \"hertz\" is not "
+                                "allowed; allowed values: gaussian, lucy"));
   EXPECT_THAT(errors, HasSubstr("bad_choice.toml:13:21: render.layers: \"grain\" is not "
                                 "allowed; did you mean \"grains\"?"));
   EXPECT_THAT(errors, HasSubstr("bad_choice.toml:13:39: render.layers: \"walls\" is listed "
                                 "twice"));
+}
+
+// A choice without an implementation is not accepted: there is one contact law, so the
+// scene has no key to choose it.
+TEST(BadSceneTest, ContactLawIsNotAKey) {
+  const SceneLoad load =
+      ParseSceneText(std::string(kMinimal) + "[contact]\nlaw = \"linear\"\n", "law.toml");
+  EXPECT_THAT(Joined(load.errors), HasSubstr("contact.law: unknown key"));
 }
 
 TEST(BadSceneTest, EveryErrorInAFileIsReported) {

@@ -101,7 +101,7 @@ TEST_F(SummaryJsonTest, WritesEveryFieldAndLeavesNoTemporaryFile) {
   s.scene_name = "paper_A60_V0.2";
   s.seed = 3;
   s.version = "0.1.0";
-  s.status = "unstable";
+  s.status = RunStatus::kUnstable;
   s.status_message = "step 120: overlap 0.31 > 0.25; lower time.dt_fraction";
   s.grain_count = 3012;
   s.packing_fraction = 0.8391;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "engine/model.h"
 #include "tests/engine/engine_test_util.h"
 
 namespace furrow {
@@ -28,7 +29,7 @@ TEST(Bed, RandomIsSplitMix64) {
 TEST(Bed, GrainCountFillsTheDepthAtThePackingFraction) {
   Scene scene;
   // phi W D / (pi r^2 (1 + p^2 / 3)) = 0.84 * 0.6 * 0.2 / (pi 0.005^2 * 1.013333) = 1266.5
-  EXPECT_EQ(BedGrainCount(scene), 1267);
+  EXPECT_EQ(CompileModel(scene).bed.grain_count, 1267);
 }
 
 TEST(Bed, MeasuresOfASquareLattice) {
@@ -54,12 +55,12 @@ TEST(Bed, MeasuresOfASquareLattice) {
 TEST(Bed, PapersSceneSettlesToItsPackingAndDepth) {
   Scene scene;  // the paper's grains, box and bed
   scene.time.dt = 6.2e-5;
-  const PreparedBed bed = PrepareBed(scene);
+  const PreparedBed bed = PrepareBed(CompileModel(scene));
   EXPECT_TRUE(bed.settled) << bed.note;
   RecordProperty("packing_fraction", testing::Sci(bed.packing_fraction));
   RecordProperty("free_surface", testing::Sci(bed.free_surface));
   RecordProperty("settle_time", testing::Sci(bed.settle_time));
-  EXPECT_EQ(bed.grains.x.size(), size_t(BedGrainCount(scene)));
+  EXPECT_EQ(bed.grains.x.size(), size_t(CompileModel(scene).bed.grain_count));
   // 0.84 +- 0.01: the lead measured 0.838-0.845 over seeds 1-4 with settle_friction
   // 0.46; the spread between seeds is ~0.004, so 0.01 is 2.5 spreads.
   EXPECT_NEAR(bed.packing_fraction, 0.84, 0.01);
@@ -77,15 +78,26 @@ TEST(Bed, PapersSceneSettlesToItsPackingAndDepth) {
 
 TEST(Bed, SameSeedSameBedOtherSeedOtherBed) {
   const Scene scene = testing::SmallBedScene();
-  const PreparedBed a = PrepareBed(scene);
-  const PreparedBed b = PrepareBed(scene);
+  const PreparedBed a = PrepareBed(CompileModel(scene));
+  const PreparedBed b = PrepareBed(CompileModel(scene));
   EXPECT_EQ(a.grains.x, b.grains.x);
   EXPECT_EQ(a.grains.y, b.grains.y);
   EXPECT_EQ(a.grains.vx, b.grains.vx);
   Scene other = scene;
   other.seed = 2;
-  const PreparedBed c = PrepareBed(other);
+  const PreparedBed c = PrepareBed(CompileModel(other));
   EXPECT_NE(a.grains.x, c.grains.x);
+}
+
+TEST(Bed, GrainCountUsesTheMeanSquaredRadius) {
+  Scene scene;
+  // Radii uniform in [a, b]: <r^2> = (a^2 + a b + b^2) / 3.
+  const double a = 0.004;
+  const double b = 0.006;
+  const double mean_r2 = (a * a + a * b + b * b) / 3.0;
+  const double expected = 0.84 * 0.6 * 0.2 / (std::numbers::pi * mean_r2);
+  EXPECT_NEAR(EstimatedGrainCount(scene), expected, 1e-9 * expected);
+  EXPECT_EQ(CompileModel(scene).bed.grain_count, std::llround(expected));  // 1267, the paper's bed
 }
 
 }  // namespace

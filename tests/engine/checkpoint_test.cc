@@ -15,6 +15,9 @@
 #include <string>
 
 #include "engine/bed.h"
+#include "engine/errors.h"
+#include "engine/fnv1a.h"
+#include "engine/model.h"
 #include "tests/engine/engine_test_util.h"
 
 namespace furrow {
@@ -40,7 +43,7 @@ void WriteBytes(const std::string& path, const std::string& bytes) {
 
 // A plow in progress: bed, plate inserted, relaxed, moving.
 Simulation StartedPlow(const Scene& scene, const PreparedBed& bed) {
-  Simulation sim(scene, bed.grains);
+  Simulation sim(CompileModel(scene), bed.grains);
   sim.InsertPlate(bed.free_surface);
   for (int step = 0; step < scene.plate.relax_steps; ++step) sim.Step();
   sim.StartPlate();
@@ -64,7 +67,7 @@ void ExpectSameState(const State& a, const State& b) {
   EXPECT_EQ(a.walls.xi, b.walls.xi);
   EXPECT_EQ(a.plate_contacts.grain, b.plate_contacts.grain);
   EXPECT_EQ(a.plate_contacts.xi, b.plate_contacts.xi);
-  EXPECT_EQ(a.plate.x0, b.plate.x0);
+  EXPECT_EQ(a.plate.pose.lower_x, b.plate.pose.lower_x);
   EXPECT_EQ(a.plate.displacement, b.plate.displacement);
   EXPECT_EQ(a.plate.fx, b.plate.fx);
   EXPECT_EQ(a.plate.fy, b.plate.fy);
@@ -81,7 +84,7 @@ class CheckpointTest : public ::testing::Test {
  protected:
   void SetUp() override {
     scene_ = testing::SmallBedScene();
-    bed_ = PrepareBed(scene_);
+    bed_ = PrepareBed(CompileModel(scene_));
     path_ = TempPath(::testing::UnitTest::GetInstance()->current_test_info()->name());
   }
   void TearDown() override { std::filesystem::remove(path_); }
@@ -97,9 +100,9 @@ class CheckpointTest : public ::testing::Test {
   void ExpectRefused(const std::string& bytes, const std::string& reason) {
     WriteBytes(path_, bytes);
     try {
-      LoadCheckpoint(path_, scene_);
+      LoadCheckpoint(path_, CompileModel(scene_));
       ADD_FAILURE() << "loaded a bad checkpoint; expected: " << reason;
-    } catch (const std::runtime_error& error) {
+    } catch (const InputError& error) {
       EXPECT_THAT(error.what(), HasSubstr(path_));
       EXPECT_THAT(error.what(), HasSubstr(reason));
     }
@@ -122,7 +125,7 @@ TEST_F(CheckpointTest, RestartIsBitForBit) {
     first.Step();
   }
   SaveCheckpoint(path_, first);
-  Simulation resumed = LoadCheckpoint(path_, scene_);
+  Simulation resumed = LoadCheckpoint(path_, CompileModel(scene_));
   ExpectSameState(first.state(), resumed.state());
   for (int step = 0; step < half; ++step) {
     straight.Step();
@@ -136,21 +139,27 @@ TEST_F(CheckpointTest, RestartIsBitForBit) {
   EXPECT_FALSE(std::filesystem::exists(path_ + ".tmp"));
 }
 
-TEST_F(CheckpointTest, GravityAndBackgroundDampingTravel) {
-  Simulation a(scene_, bed_.grains);
-  a.SetGravity(3.0);
+// What a run changes on the way (settling lowers the friction, the pour adds a drag)
+// travels with the state; a model of other gravity is another scene.
+TEST_F(CheckpointTest, FrictionAndBackgroundDampingTravelGravityMustMatch) {
+  Simulation a(CompileModel(scene_), bed_.grains);
+  a.SetFriction(0.3);
   a.SetBackgroundDamping(5.0);
   SaveCheckpoint(path_, a);
-  const Simulation b = LoadCheckpoint(path_, scene_);
-  EXPECT_EQ(b.model().gravity, 3.0);
-  EXPECT_EQ(b.model().background_damping, 5.0);
+  const Simulation b = LoadCheckpoint(path_, CompileModel(scene_));
+  EXPECT_EQ(b.state().friction, 0.3);
+  EXPECT_EQ(b.state().background_damping, 5.0);
+  Model lighter = CompileModel(scene_);
+  lighter.gravity = 3.0;
+  EXPECT_THAT([&] { LoadCheckpoint(path_, lighter); },
+              ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("gravity")));
 }
 
 TEST_F(CheckpointTest, MissingFileIsRefused) {
   try {
-    LoadCheckpoint(path_ + ".none", scene_);
+    LoadCheckpoint(path_ + ".none", CompileModel(scene_));
     ADD_FAILURE() << "loaded a missing file";
-  } catch (const std::runtime_error& error) {
+  } catch (const InputError& error) {
     EXPECT_THAT(error.what(), HasSubstr(path_ + ".none"));
     EXPECT_THAT(error.what(), HasSubstr("cannot open"));
   }
@@ -180,17 +189,7 @@ TEST_F(CheckpointTest, CorruptFileIsRefused) {
 TEST_F(CheckpointTest, OtherVersionIsRefused) {
   std::string bytes = ValidBytes();
   bytes[8] = char(kCheckpointVersion + 1);
-  ExpectRefused(bytes, "format version 2");
-}
-
-// The file's own hash (FNV-1a 64 of the payload), to forge files that pass it.
-uint64_t Fnv1a64(const std::string& bytes) {
-  uint64_t hash = 14695981039346656037ull;
-  for (unsigned char c : bytes) {
-    hash ^= c;
-    hash *= 1099511628211ull;
-  }
-  return hash;
+  ExpectRefused(bytes, "format version " + std::to_string(kCheckpointVersion + 1));
 }
 
 TEST_F(CheckpointTest, ForgedLengthIsRefused) {
@@ -232,21 +231,21 @@ TEST_F(CheckpointTest, OtherSceneIsRefused) {
   Scene other = scene_;
   other.time.dt = 5e-5;
   try {
-    LoadCheckpoint(path_, other);
+    LoadCheckpoint(path_, CompileModel(other));
     ADD_FAILURE() << "loaded a checkpoint of another scene";
-  } catch (const std::runtime_error& error) {
+  } catch (const InputError& error) {
     EXPECT_THAT(error.what(), HasSubstr(path_));
     EXPECT_THAT(error.what(), HasSubstr("another scene: model dt"));
   }
 }
 
 TEST_F(CheckpointTest, UnwritablePathIsAnError) {
-  const Simulation sim(scene_, bed_.grains);
+  const Simulation sim(CompileModel(scene_), bed_.grains);
   const std::string path = path_ + "_no_such_dir/x.ckpt";
   try {
     SaveCheckpoint(path, sim);
     ADD_FAILURE() << "wrote into a missing directory";
-  } catch (const std::runtime_error& error) {
+  } catch (const IoError& error) {
     EXPECT_THAT(error.what(), HasSubstr(path));
   }
 }

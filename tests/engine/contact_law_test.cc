@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "engine/model.h"
 #include "engine/neighbor_list.h"
 #include "engine/simulation.h"
 #include "tests/engine/engine_test_util.h"
@@ -102,9 +103,8 @@ double HeadOnRestitution(double e) {
   // part of a step by which the end of the contact is missed, are all O(omega dt).
   scene.time.dt = 1e-6;
   const double r = 0.005, v = 0.1;
-  Simulation sim(scene, MakeDisks({{0.5 - r - 1e-5, 0.5, r, v, 0.0, 0.0},
-                                   {0.5 + r + 1e-5, 0.5, r, -v, 0.0, 0.0}}));
-  testing::SetGravityFromStart(sim, 0.0);
+  Simulation sim(testing::Weightless(scene), MakeDisks({{0.5 - r - 1e-5, 0.5, r, v, 0.0, 0.0},
+                                                        {0.5 + r + 1e-5, 0.5, r, -v, 0.0, 0.0}}));
   const Grains& g = sim.state().grains;
   bool touched = false;
   for (int step = 0; step < 100000; ++step) {
@@ -152,8 +152,7 @@ Impact DropOn(bool on_floor, double ratio, double e, double dt) {
     disks.push_back({cx, cy + big + r + 1e-5, r, 0.0, -v, 0.0});
     disks.push_back({cx, cy, big, 0.0, 0.0, 0.0});
   }
-  Simulation sim(scene, MakeDisks(disks));
-  testing::SetGravityFromStart(sim, 0.0);
+  Simulation sim(testing::Weightless(scene), MakeDisks(disks));
   Grains& g = sim.mutable_state().grains;
   if (!on_floor) {
     // Density ratio * rho: the engine gives every grain the scene's density.

@@ -11,6 +11,7 @@
 
 #include "engine/bed.h"
 #include "engine/forces.h"
+#include "engine/model.h"
 #include "engine/scene.h"
 #include "engine/simulation.h"
 #include "engine/snapshot.h"
@@ -37,14 +38,11 @@ inline Snapshot MakeDisks(const std::vector<Disk>& disks) {
   return s;
 }
 
-// Simulation::SetGravity changes the model only: the forces of t = 0, computed by the
-// constructor with gravity on, would still give the first half kick -g dt / 2. This
-// re-gathers them. Only for a state with no wall contact touching yet (AddBoundaryForces
-// would advance a touching contact's tangential spring a second time).
-inline void SetGravityFromStart(Simulation& sim, double gravity) {
-  sim.SetGravity(gravity);
-  GatherForces(sim.model(), sim.mutable_state());
-  AddBoundaryForces(sim.model(), sim.mutable_state());
+// The scene's model without gravity: collisions and contacts on their own.
+inline Model Weightless(const Scene& scene) {
+  Model model = CompileModel(scene);
+  model.gravity = 0.0;
+  return model;
 }
 
 // For RecordProperty: std::to_string prints 6 fixed decimals.
@@ -103,7 +101,7 @@ inline uint64_t HashState(const State& s) {
   h.Add(s.pairs.xi);
   h.Add(s.walls.xi);
   h.Add(s.plate_contacts.xi);
-  h.Add(s.plate.x0);
+  h.Add(s.plate.pose.lower_x);
   h.Add(s.plate.fx);
   h.Add(s.plate.fy);
   h.Add(s.work_in);

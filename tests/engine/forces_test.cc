@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/model.h"
 #include "engine/simulation.h"
 #include "tests/engine/engine_test_util.h"
 
@@ -42,7 +43,7 @@ Simulation GoldenScene() {
                      0.0045 + 0.001 * std::fmod(0.37 * k, 1.0), 0.05 * std::sin(k),
                      0.03 * std::cos(k), 5.0 * std::sin(3.0 * k)});
   }
-  return Simulation(scene, testing::MakeDisks(disks));
+  return Simulation(CompileModel(scene), testing::MakeDisks(disks));
 }
 
 std::vector<Row> ComputeRows() {

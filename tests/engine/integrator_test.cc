@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "engine/bed.h"
+#include "engine/model.h"
 #include "engine/simulation.h"
 #include "engine/time_step.h"
 #include "tests/engine/engine_test_util.h"
@@ -36,9 +37,9 @@ TEST(Integrator, ConservesEnergyWithoutDampingOrFriction) {
   // No plate in this scene: t_c from the grain contact itself, dt = 7 % of it.
   scene.plate.stiffness_factor = 1.0;
   scene.time.dt_fraction = 0.07;
-  const Snapshot loose = LooseGrains(scene);
+  const Snapshot loose = LooseGrains(CompileModel(scene));
   ASSERT_GT(loose.x.size(), 200u);
-  Simulation sim(scene, loose);
+  Simulation sim(CompileModel(scene), loose);
   double lowest_potential = 0.0;
   for (size_t k = 0; k < loose.x.size(); ++k) {
     lowest_potential +=
@@ -79,8 +80,7 @@ TEST(Integrator, ConservesLinearMomentumInAFreeCluster) {
                        random.Uniform(-20.0, 20.0)});
     }
   }
-  Simulation sim(scene, MakeDisks(disks));
-  testing::SetGravityFromStart(sim, 0.0);
+  Simulation sim(testing::Weightless(scene), MakeDisks(disks));
   const Grains& g = sim.state().grains;
   auto momentum = [&](double& px, double& py, double& scale) {
     px = py = scale = 0.0;
@@ -122,7 +122,7 @@ TEST(Integrator, SlidingDiskDeceleratesAtMuGThenRolls) {
   const double mu = 0.3, v0 = 0.5;
   FloorDisk f = MakeFloorDisk(mu);
   const double y0 = f.r - f.m * kGravity / f.scene.contact.normal_stiffness;
-  Simulation sim(f.scene, MakeDisks({{0.3, y0, f.r, v0, 0.0, 0.0}}));
+  Simulation sim(CompileModel(f.scene), MakeDisks({{0.3, y0, f.r, v0, 0.0, 0.0}}));
   const Grains& g = sim.state().grains;
   const double dt = sim.model().dt;
   // While sliding: dv/dt = -mu g, d(omega r)/dt = 2 mu g (I = m r^2 / 2), so rolling
@@ -177,7 +177,7 @@ TEST(Integrator, StickingTangentialSpringConservesEnergy) {
   FloorDisk f = MakeFloorDisk(0.5);
   f.scene.contact.restitution = 1.0;
   const double y0 = f.r - f.m * kGravity / f.scene.contact.normal_stiffness;
-  Simulation sim(f.scene, MakeDisks({{0.3, y0, f.r, v0, 0.0, 0.0}}));
+  Simulation sim(CompileModel(f.scene), MakeDisks({{0.3, y0, f.r, v0, 0.0, 0.0}}));
   const double e0 = TotalEnergy(sim.Diagnose());
   const double ringing = 0.5 * f.m * v0 * v0;
   double worst = 0.0, largest_xi = 0.0;
@@ -203,7 +203,7 @@ TEST(Integrator, DiskRollingWithoutSlipKeepsItsSpeed) {
   const double v0 = 0.2;
   FloorDisk f = MakeFloorDisk(0.46);
   const double y0 = f.r - f.m * kGravity / f.scene.contact.normal_stiffness;
-  Simulation sim(f.scene, MakeDisks({{0.1, y0, f.r, v0, 0.0, -v0 / f.r}}));
+  Simulation sim(CompileModel(f.scene), MakeDisks({{0.1, y0, f.r, v0, 0.0, -v0 / f.r}}));
   const Grains& g = sim.state().grains;
   // 1 s, 0.2 m of rolling.
   while (sim.state().time < 1.0) sim.Step();

@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "engine/bed.h"
+#include "engine/model.h"
 #include "engine/simulation.h"
 #include "tests/engine/engine_test_util.h"
 
@@ -30,7 +31,7 @@ TEST(NeighborList, FindsEveryPairAndWallContactWithinReach) {
     // Overlapping freely, some below the floor or past the walls' faces.
     disks.push_back({random.Uniform(0.0, 0.3), random.Uniform(-0.002, 0.15), r});
   }
-  Simulation sim(scene, MakeDisks(disks));
+  Simulation sim(testing::Weightless(scene), MakeDisks(disks));
   const State& s = sim.state();
   const Grains& g = s.grains;
   const double skin = sim.model().skin;
@@ -72,9 +73,9 @@ TEST(NeighborList, FindsEveryPairAndWallContactWithinReach) {
   std::set<std::pair<int32_t, int32_t>> walls_expected, walls_found;
   for (size_t k = 0; k < g.size(); ++k) {
     const double reach = g.radius[k] + skin;
-    if (g.x[k] < reach) walls_expected.insert({int32_t(k), int32_t(Wall::kLeft)});
-    if (0.3 - g.x[k] < reach) walls_expected.insert({int32_t(k), int32_t(Wall::kRight)});
-    if (g.y[k] < reach) walls_expected.insert({int32_t(k), int32_t(Wall::kBottom)});
+    if (g.x[k] < reach) walls_expected.insert({int32_t(k), kWallLeft});
+    if (0.3 - g.x[k] < reach) walls_expected.insert({int32_t(k), kWallRight});
+    if (g.y[k] < reach) walls_expected.insert({int32_t(k), kWallBottom});
   }
   for (size_t c = 0; c < s.walls.grain.size(); ++c) {
     walls_found.insert({s.walls.grain[c], s.walls.wall[c]});
@@ -96,9 +97,8 @@ TEST(NeighborList, ContactsFromBeyondTheSkinAreFoundInTime) {
   scene.plate.height_above_surface = 0.02;
   const double r = 0.005;
   Simulation sim(
-      scene,
+      testing::Weightless(scene),
       MakeDisks({{0.3, 0.25, r, 1.0, 0.0, 0.0}, {0.35, 0.25, r, -1.0, 0.0, 0.0}, {0.25, r, r}}));
-  testing::SetGravityFromStart(sim, 0.0);
   sim.InsertPlate(0.05);
   sim.StartPlate();
   const Grains& g = sim.state().grains;
@@ -151,7 +151,7 @@ enum class Rebuilds { kOnlyWhenNeeded, kEveryStep, kEveryStepForgetting };
 
 Simulation RunSticking(Rebuilds rebuilds, int steps) {
   const StickingScene setup = MakeStickingScene();
-  Simulation sim(setup.scene, setup.disks);
+  Simulation sim(CompileModel(setup.scene), setup.disks);
   for (int step = 0; step < steps; ++step) {
     sim.Step();
     if (rebuilds == Rebuilds::kOnlyWhenNeeded) continue;

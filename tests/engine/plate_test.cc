@@ -11,36 +11,72 @@
 #include <utility>
 
 #include "engine/bed.h"
+#include "engine/model.h"
 #include "engine/simulation.h"
+#include "engine/units.h"
 #include "tests/engine/engine_test_util.h"
 
 namespace furrow {
 namespace {
 
-constexpr double kDegree = std::numbers::pi / 180.0;
-
 TEST(Plate, PlacementMeetsDepthHeightAndRearGap) {
   for (double degrees : {30.0, 60.0, 90.0, 120.0}) {
     SCOPED_TRACE(degrees);
     PlateSpec spec;
-    spec.angle = degrees * kDegree;
+    spec.angle = Radians(degrees);
     const double surface = 0.2;
-    const Plate p = PlacePlate(spec, surface);
-    const double x1 = p.x0 + p.length * p.ux, y1 = p.y0 + p.length * p.uy;
-    const double h = p.half_thickness;
+    const PlatePose p = PlacePlate(PlateShapeOf(spec), surface);
     EXPECT_NEAR(p.ux, std::cos(spec.angle), 1e-15);
     EXPECT_NEAR(p.uy, std::sin(spec.angle), 1e-15);
+    EXPECT_NEAR(p.upper_x, p.lower_x + p.length * p.ux, 1e-15);
+    EXPECT_NEAR(p.upper_y, p.lower_y + p.length * p.uy, 1e-15);
+    EXPECT_LT(p.lower_y, p.upper_y);
+    // The face's normal looks forward (+x), down for A < 90 deg.
+    EXPECT_NEAR(p.normal_x(), std::sin(spec.angle), 1e-15);
+    EXPECT_NEAR(p.normal_y(), -std::cos(spec.angle), 1e-15);
     // The capsule's lowest point is depth below the surface, its highest
     // height_above_surface above it, its rearmost rear_gap from the left wall.
-    EXPECT_NEAR(std::min(p.y0, y1) - h, surface - spec.depth, 1e-12);
-    EXPECT_NEAR(std::max(p.y0, y1) + h, surface + spec.height_above_surface, 1e-12);
-    EXPECT_NEAR(std::min(p.x0, x1) - h, spec.rear_gap, 1e-12);
+    EXPECT_NEAR(p.lowest_y(), surface - spec.depth, 1e-12);
+    EXPECT_NEAR(p.highest_y(), surface + spec.height_above_surface, 1e-12);
+    EXPECT_NEAR(p.rear_x(), spec.rear_gap, 1e-12);
+    // Moved, it keeps its shape.
+    const PlatePose q = p.Shifted(0.05);
+    EXPECT_NEAR(q.rear_x(), spec.rear_gap + 0.05, 1e-12);
+    EXPECT_EQ(q.lower_y, p.lower_y);
   }
+}
+
+// The paper's plate: Z = 0.08 m, 0.10 m above the surface, 0.12 m from the left wall.
+PlateShape PaperShape(double degrees) {
+  PlateSpec spec;
+  spec.angle = Radians(degrees);
+  spec.thickness = 0.0;  // the centre line alone, for the hand values below
+  return PlateShapeOf(spec);
+}
+
+TEST(Plate, VerticalPlateStandsAtTheRearGap) {
+  const PlatePose p = PlacePlate(PaperShape(90), 0.2);
+  EXPECT_NEAR(p.lower_x, 0.12, 1e-12);
+  EXPECT_NEAR(p.upper_x, 0.12, 1e-12);
+  EXPECT_NEAR(p.lower_y, 0.2 - 0.08, 1e-12);
+  EXPECT_NEAR(p.upper_y, 0.2 + 0.10, 1e-12);
+}
+
+TEST(Plate, BelowNinetyDegreesTheTopLeadsAboveItTrails) {
+  // At 45 degrees the horizontal run equals the vertical span 0.18 m.
+  const PlatePose a = PlacePlate(PaperShape(45), 0.2);
+  EXPECT_NEAR(a.lower_x, 0.12, 1e-12);
+  EXPECT_NEAR(a.upper_x, 0.12 + 0.18, 1e-12);
+  const PlatePose b = PlacePlate(PaperShape(135), 0.2);
+  EXPECT_NEAR(b.upper_x, 0.12, 1e-12);
+  EXPECT_NEAR(b.lower_x, 0.12 + 0.18, 1e-12);
+  const PlatePose c = PlacePlate(PaperShape(60), 0.2);
+  EXPECT_NEAR(c.length, 0.18 / std::sin(Radians(60)), 1e-12);
 }
 
 TEST(Plate, RemovingGrainsKeepsTheOthersHistory) {
   const Scene scene = testing::SmallBedScene();
-  Simulation sim(scene, PrepareBed(scene).grains);
+  Simulation sim(CompileModel(scene), PrepareBed(CompileModel(scene)).grains);
   // A few steps at the run's friction so that springs are stretched.
   sim.SetFriction(scene.contact.friction);
   for (int step = 0; step < 50; ++step) sim.Step();
@@ -73,7 +109,7 @@ struct PlateRun {
 };
 
 PlateRun DragPlate(const Scene& scene, const PreparedBed& bed) {
-  Simulation sim(scene, bed.grains);
+  Simulation sim(CompileModel(scene), bed.grains);
   sim.InsertPlate(bed.free_surface);
   for (int step = 0; step < scene.plate.relax_steps; ++step) sim.Step();
   sim.StartPlate();
@@ -100,7 +136,7 @@ PlateRun DragPlate(const Scene& scene, const PreparedBed& bed) {
 // own process under CTest).
 TEST(Plate, FrictionlessPlatePushesAlongItsNormal) {
   Scene scene = testing::SmallBedScene();
-  const PreparedBed bed = PrepareBed(scene);
+  const PreparedBed bed = PrepareBed(CompileModel(scene));
   ASSERT_TRUE(bed.settled) << bed.note;
   for (double degrees : {30.0, 45.0, 60.0}) {
     SCOPED_TRACE(degrees);

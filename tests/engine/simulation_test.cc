@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/model.h"
+
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -28,7 +30,7 @@ struct ForceSeries {
 
 // Bed, plate inserted and relaxed, then `steps` steps of plow.
 ForceSeries PlowRun(const Scene& scene, const PreparedBed& bed, int steps) {
-  Simulation sim(scene, bed.grains);
+  Simulation sim(CompileModel(scene), bed.grains);
   sim.InsertPlate(bed.free_surface);
   for (int step = 0; step < scene.plate.relax_steps; ++step) sim.Step();
   sim.StartPlate();
@@ -45,8 +47,8 @@ ForceSeries PlowRun(const Scene& scene, const PreparedBed& bed, int steps) {
 
 TEST(Simulation, SameSeedGivesBitIdenticalForceSeries) {
   const Scene scene = testing::SmallBedScene();
-  const ForceSeries a = PlowRun(scene, PrepareBed(scene), 2000);
-  const ForceSeries b = PlowRun(scene, PrepareBed(scene), 2000);
+  const ForceSeries a = PlowRun(scene, PrepareBed(CompileModel(scene)), 2000);
+  const ForceSeries b = PlowRun(scene, PrepareBed(CompileModel(scene)), 2000);
   EXPECT_EQ(a.drag, b.drag);
   EXPECT_EQ(a.lift, b.lift);
   EXPECT_EQ(a.final_hash, b.final_hash);
@@ -61,10 +63,10 @@ TEST(Simulation, ThreadCountDoesNotChangeTheResult) {
   Scene scene = testing::SmallBedScene();
   scene.container.width = 0.3;
   omp_set_num_threads(1);
-  const PreparedBed bed1 = PrepareBed(scene);
+  const PreparedBed bed1 = PrepareBed(CompileModel(scene));
   const ForceSeries one = PlowRun(scene, bed1, 500);
   omp_set_num_threads(2);
-  const PreparedBed bed2 = PrepareBed(scene);
+  const PreparedBed bed2 = PrepareBed(CompileModel(scene));
   const ForceSeries two = PlowRun(scene, bed2, 500);
   omp_set_num_threads(1);
   EXPECT_EQ(bed1.grains.x, bed2.grains.x);
@@ -76,7 +78,7 @@ TEST(Simulation, ThreadCountDoesNotChangeTheResult) {
 
 TEST(Simulation, ReorderingTheGrainsChangesOnlyRoundOff) {
   const Scene scene = testing::SmallBedScene();
-  const Snapshot bed = PrepareBed(scene).grains;
+  const Snapshot bed = PrepareBed(CompileModel(scene)).grains;
   const size_t n = bed.x.size();
   // A fixed random permutation, applied to every array and to the ids together.
   std::vector<size_t> order(n);
@@ -95,7 +97,7 @@ TEST(Simulation, ReorderingTheGrainsChangesOnlyRoundOff) {
   permute(shuffled.omega, bed.omega);
   permute(shuffled.radius, bed.radius);
 
-  Simulation a(scene, bed), b(scene, shuffled);
+  Simulation a(CompileModel(scene), bed), b(CompileModel(scene), shuffled);
   const int steps = 200;
   for (int step = 0; step < steps; ++step) {
     a.Step();
@@ -123,8 +125,8 @@ TEST(Simulation, DampingNeverAddsEnergy) {
   // Grains poured into the box (restitution 0.5, friction 0.46, no plate): the total
   // energy may only fall.
   Scene scene = testing::SmallBedScene();
-  const Snapshot loose = LooseGrains(scene);
-  Simulation sim(scene, loose);
+  const Snapshot loose = LooseGrains(CompileModel(scene));
+  Simulation sim(CompileModel(scene), loose);
   const auto energy = [&] {
     const Diagnostics d = sim.Diagnose();
     return d.kinetic_energy + d.potential_energy + d.elastic_energy;

@@ -45,7 +45,7 @@ TEST(TimeStep, SceneUsesTheLightestGrainAndTheStiffestContact) {
   // An explicit dt wins over the fraction, and it is what the Model uses.
   scene.time.dt = 6.2e-5;
   EXPECT_EQ(SceneTimeStep(scene), 6.2e-5);
-  EXPECT_EQ(MakeModel(scene).dt, 6.2e-5);
+  EXPECT_EQ(CompileModel(scene).dt, 6.2e-5);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "engine/bed.h"
+#include "engine/model.h"
 #include "engine/simulation.h"
 #include "engine/time_step.h"
 #include "tests/engine/engine_test_util.h"
@@ -26,12 +27,12 @@ void RunUntilUnstable(Simulation& sim, int max_steps) {
 
 TEST(Watchdog, TimeStepFarAboveTheStableRangeStopsTheRun) {
   Scene scene = testing::SmallBedScene();
-  const PreparedBed bed = PrepareBed(scene);
+  const PreparedBed bed = PrepareBed(CompileModel(scene));
   // 5 t_c, which scene validation would refuse: the plate-free bed's grain contacts
   // (t_c of the grain pair is sqrt(10) x the scene's) are integrated at omega dt ~ 2.5,
   // beyond Verlet's limit of 2, so every contact's energy grows each step.
   scene.time.dt = 5.0 * SceneCriticalTimeStep(scene);
-  Simulation sim(scene, bed.grains);
+  Simulation sim(CompileModel(scene), bed.grains);
   RunUntilUnstable(sim, 1000);
   ASSERT_TRUE(sim.instability());
   const Instability& why = *sim.instability();
@@ -48,7 +49,7 @@ TEST(Watchdog, TimeStepFarAboveTheStableRangeStopsTheRun) {
 
 TEST(Watchdog, NaNInAVelocityIsCaught) {
   const Scene scene = testing::SmallBedScene();
-  Simulation sim(scene, PrepareBed(scene).grains);
+  Simulation sim(CompileModel(scene), PrepareBed(CompileModel(scene)).grains);
   for (int step = 0; step < 5; ++step) sim.Step();
   ASSERT_FALSE(sim.instability());
   // Index 0: the first non-finite grain the diagnostics report, whatever the NaN
@@ -64,8 +65,8 @@ TEST(Watchdog, NaNInAVelocityIsCaught) {
 
 TEST(Watchdog, StaysQuietOnAStableRun) {
   Scene scene = testing::SmallBedScene();
-  const PreparedBed bed = PrepareBed(scene);
-  Simulation sim(scene, bed.grains);
+  const PreparedBed bed = PrepareBed(CompileModel(scene));
+  Simulation sim(CompileModel(scene), bed.grains);
   sim.InsertPlate(bed.free_surface);
   sim.StartPlate();
   for (int step = 0; step < 2000; ++step) sim.Step();
@@ -74,7 +75,7 @@ TEST(Watchdog, StaysQuietOnAStableRun) {
 
 TEST(Watchdog, EnergyFromNowhereIsCaught) {
   const Scene scene = testing::SmallBedScene();
-  Simulation sim(scene, PrepareBed(scene).grains);
+  Simulation sim(CompileModel(scene), PrepareBed(CompileModel(scene)).grains);
   for (int step = 0; step < 5; ++step) sim.Step();
   // Lift every grain by 3 mean radii at once: energy appears with no work put in,
   // ~3x the watchdog's energy scale (the weight lifted by one mean radius), against a

@@ -1,0 +1,129 @@
+#include "app/run_outputs.h"
+
+#include <filesystem>
+#include <iostream>
+
+#include "app/figures.h"
+#include "engine/errors.h"
+
+namespace furrow {
+
+const char* Version();
+
+RunOutputs::RunOutputs(const Scene& scene, const Model& model, const RenderModel& render,
+                       const std::string& dir, Pipeline& pipeline)
+    : model_(model), render_(render), dir_(dir) {
+  const Simulation& sim = pipeline.simulation();
+  const int64_t grains = int64_t(sim.state().grains.size());
+  try {
+    if (model.output.hdf5) {
+      h5_.emplace(
+          RunFile::Create(dir + "/run.h5", MakeRunMeta(scene, Version(), model.dt, grains)));
+    }
+    if (model.output.csv) {
+      csv_.emplace(ForceCsv::Create(dir + "/forces.csv", {model.name, model.seed, Version(), {}}));
+    }
+  } catch (const IoError& e) {
+    // Nothing ran yet: an output that cannot be created is bad input, and nothing of
+    // this run is left behind.
+    h5_.reset();
+    csv_.reset();
+    std::error_code ignored;
+    std::filesystem::remove(dir + "/run.h5", ignored);
+    std::filesystem::remove(dir + "/forces.csv", ignored);
+    throw InputError(e.what());
+  }
+  // Observers exist only when the scene asks for what they make.
+  if (model.analysis.wanted()) analysis_.emplace(model);
+  if (render.enabled) {
+    frames_.emplace(render, dir);
+    if (!frames_->ok()) std::cerr << "furrow: no frames: " << frames_->error() << "\n";
+  }
+  figures_ = frames_ && frames_->ok() && analysis_;
+
+  const PreparedBed& bed = pipeline.bed();
+  summary_.scene_name = model.name;
+  summary_.seed = model.seed;
+  summary_.version = Version();
+  summary_.packing_fraction = bed.packing_fraction;
+  summary_.dt = model.dt;
+  summary_.dt_over_tc = model.dt / model.critical_dt;
+  summary_.plate_angle = model.plate.shape.angle;
+  summary_.plate_speed = model.plate.speed;
+  summary_.travel = model.plate.travel;
+  summary_.grain_count = grains;
+  summary_.extra["bed"] = {{"note", bed.note},
+                           {"grains_removed_by_plate", pipeline.grains_removed()},
+                           {"free_surface_m", bed.free_surface},
+                           {"reseat_time_s", pipeline.seat_time()}};
+}
+
+RunOutputs::~RunOutputs() = default;
+
+void RunOutputs::Attach(Pipeline& pipeline) {
+  log_.emplace(model_, h5_ ? &*h5_ : nullptr, csv_ ? &*csv_ : nullptr);
+  pipeline.Observe(&*log_);
+  if (h5_ || analysis_) {
+    snapshots_.emplace(model_, h5_ ? &*h5_ : nullptr, analysis_ ? &*analysis_ : nullptr);
+    snapshots_->OnAnalysed(
+        [this](const Snapshot& s, const SnapshotAnalysis& a) { MaybeFigure8(s, a); });
+    pipeline.Observe(&*snapshots_);
+  }
+  if (frames_ && frames_->ok()) {
+    frame_observer_.emplace(model_, render_, *frames_, *log_, snapshots_ ? &*snapshots_ : nullptr,
+                            analysis_ ? &*analysis_ : nullptr);
+    pipeline.Observe(&*frame_observer_);
+  }
+}
+
+// Fig. 8 from the first analysed snapshot at x >= 6 d (the snapshots every 1 cm of the
+// paper's scenes give x = 6 d exactly).
+void RunOutputs::MaybeFigure8(const Snapshot& snapshot, const SnapshotAnalysis& analysis) {
+  if (!figures_ || figure8_done_) return;
+  if (snapshot.plate_displacement < Figure8Displacement(model_) - 1e-9) return;
+  figure8_done_ = true;
+  WriteFigure8(model_, render_, *frames_, snapshot, analysis, dir_);
+}
+
+RunSummary RunOutputs::Finish(const Pipeline& pipeline, double wall_seconds, bool quiet) {
+  const RunOutcome& outcome = pipeline.outcome();
+  const Simulation& sim = pipeline.simulation();
+  RunSummary& s = summary_;
+  s.status = outcome.status;
+  s.status_message = outcome.message;
+  s.steps = sim.state().step;
+  s.wall_time = wall_seconds;
+  const PhaseRecord& plow = outcome.of(Phase::kPlow);
+  s.particle_steps_per_second = plow.wall_seconds > 0.0
+                                    ? double(plow.steps) * double(s.grain_count) / plow.wall_seconds
+                                    : 0.0;
+  const std::vector<ForceLogRow>& rows = log_->rows();
+  s.forces = ComputeTravelWindows(rows, model_.plate.travel, model_.output.windows,
+                                  model_.plate.shape.angle);
+  if (analysis_) {
+    const AnalysisSummary analysis = analysis_->Summarise(rows);
+    s.extra["analysis"] = ToJson(analysis);
+    if (figures_ && outcome.status == RunStatus::kComplete) {
+      const Snapshot snap = sim.TakeSnapshot(true);
+      WriteFigure10(model_, render_, *frames_, snap, analysis_->Analyse(snap), rows, analysis,
+                    dir_);
+    }
+  }
+  if (frames_) {
+    const std::string line = frames_->Close();
+    if (!quiet && !line.empty()) std::cerr << line << "\n";
+  }
+  const std::string status =
+      outcome.status == RunStatus::kComplete
+          ? RunStatusName(outcome.status)
+          : std::string(RunStatusName(outcome.status)) + ": " + outcome.message;
+  if (h5_) {
+    h5_->SetAttribute("status", status);
+    h5_->Close();
+  }
+  if (csv_) csv_->Close();
+  WriteSummaryJson(dir_ + "/summary.json", s);
+  return s;
+}
+
+}  // namespace furrow

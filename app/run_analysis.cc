@@ -237,6 +237,7 @@ std::vector<NamedField> FieldsToSave(const CoarseFields& f) {
   add(kFieldStress, "stress_xy", f.stress_xy, "Pa");
   add(kFieldStress, "stress_yy", f.stress_yy, "Pa");
   add(kFieldPressure, "pressure", f.pressure, "Pa");
+  add(kFieldPrincipalStress, "principal_stress_angle", f.principal_stress_angle, "rad");
   add(kFieldInertialNumber, "inertial_number", f.inertial_number, "1");
   return out;
 }

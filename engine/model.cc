@@ -30,7 +30,7 @@ FieldMask FieldsNeeded(const Scene& scene) {
   if (Lists(f, "density")) mask |= kFieldDensity | kFieldPackingFraction;
   if (Lists(f, "velocity")) mask |= kFieldVelocity;
   if (Lists(f, "strain_rate")) mask |= kFieldStrainRate | kFieldShearRate | kFieldVorticity;
-  if (Lists(f, "stress")) mask |= kFieldStress | kFieldPressure;
+  if (Lists(f, "stress")) mask |= kFieldStress | kFieldPressure | kFieldPrincipalStress;
   if (Lists(f, "inertial_number")) mask |= kFieldInertialNumber;
   if (scene.analysis.shear_band) mask |= kFieldShearRate;
   if (scene.render.enabled && Lists(scene.render.layers, "inertial_number")) {

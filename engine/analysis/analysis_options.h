@@ -19,7 +19,8 @@ enum FieldFlag : uint32_t {
   kFieldStress = 1u << 7,            // needs velocity (kinetic part) and the contacts
   kFieldPressure = 1u << 8,          // needs stress
   kFieldInertialNumber = 1u << 9,    // needs shear rate and pressure
-  kFieldAll = (1u << 10) - 1,
+  kFieldPrincipalStress = 1u << 10,  // the most compressive principal axis; needs stress
+  kFieldAll = (1u << 11) - 1,
 };
 using FieldMask = uint32_t;
 
@@ -27,6 +28,7 @@ using FieldMask = uint32_t;
 // that the mask of empty cells needs, whatever was asked).
 constexpr FieldMask WithDependencies(FieldMask m) {
   if (m & kFieldInertialNumber) m |= kFieldShearRate | kFieldPressure;
+  if (m & kFieldPrincipalStress) m |= kFieldStress;
   if (m & kFieldPressure) m |= kFieldStress;
   if (m & kFieldStress) m |= kFieldVelocity;
   if (m & kFieldShearRate) m |= kFieldStrainRate;

@@ -1,5 +1,6 @@
 #include "engine/analysis/coarse_grain.h"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <initializer_list>
@@ -537,46 +538,60 @@ void CoarseGrainer::ComputeAverage(std::span<const Snapshot* const> window,
   }
   if (m & kFieldStrainRate) {
     for (auto* v : {&out.strain_xx, &out.strain_xy, &out.strain_yy}) field(v);
-    for (size_t k = 0; k < n; ++k) {
-      out.strain_xx[k] = out.grad_xx[k];
-      out.strain_yy[k] = out.grad_yy[k];
-      out.strain_xy[k] = 0.5 * (out.grad_xy[k] + out.grad_yx[k]);
-    }
   }
-  if (m & kFieldVorticity) {
-    field(&out.vorticity);
-    for (size_t k = 0; k < n; ++k) out.vorticity[k] = out.grad_yx[k] - out.grad_xy[k];
-  }
-  if (m & kFieldShearRate) {
-    // 2 D':D' = 2 [((Dxx - Dyy)/2)^2 * 2 + 2 Dxy^2] = (Dxx - Dyy)^2 + 4 Dxy^2.
-    field(&out.shear_rate);
-    for (size_t k = 0; k < n; ++k) {
-      const double a = out.strain_xx[k] - out.strain_yy[k], b = out.strain_xy[k];
-      out.shear_rate[k] = std::sqrt(a * a + 4.0 * b * b);
-    }
-  }
+  if (m & kFieldVorticity) field(&out.vorticity);
+  if (m & kFieldShearRate) field(&out.shear_rate);
   if (m & kFieldStress) {
     for (auto* v : {&out.stress_xx, &out.stress_xy, &out.stress_yx, &out.stress_yy}) field(v);
-    const bool kin = options_.kinetic_stress;
-    for (size_t k = 0; k < n; ++k) {
-      if (empty[k]) continue;
-      double kxx = 0.0, kxy = 0.0, kyy = 0.0;
-      if (kin) {
-        // sum m v' v' W = sum m v v W - rho V V (v' = v - V, sum m v W = rho V).
-        const double r = out.density[k], vx = out.vx[k], vy = out.vy[k];
-        kxx = sums.kxx[k] - r * vx * vx;
-        kxy = sums.kxy[k] - r * vx * vy;
-        kyy = sums.kyy[k] - r * vy * vy;
-      }
-      out.stress_xx[k] = sums.sxx[k] - kxx;
-      out.stress_xy[k] = sums.sxy[k] - kxy;
-      out.stress_yx[k] = sums.syx[k] - kxy;
-      out.stress_yy[k] = sums.syy[k] - kyy;
-    }
   }
-  if (m & kFieldPressure) {
-    field(&out.pressure);
-    for (size_t k = 0; k < n; ++k) out.pressure[k] = -0.5 * (out.stress_xx[k] + out.stress_yy[k]);
+  if (m & kFieldPressure) field(&out.pressure);
+  if (m & kFieldPrincipalStress) field(&out.principal_stress_angle);
+  const bool kinetic = options_.kinetic_stress;
+  // Each cell's tensors as 2x2 matrices (Eigen): the velocity gradient L gives the strain
+  // rate D = (L + L^T) / 2, the vorticity and the shear rate sqrt(2 D':D') (D' the
+  // deviator, 2D: D' = D - tr(D) I / 2); the stress sigma gives P = -tr(sigma) / 2 and its
+  // principal axes. Empty cells keep NaN.
+  for (size_t k = 0; k < n; ++k) {
+    if (m & kFieldVelocityGradient) {
+      Eigen::Matrix2d l;
+      l << out.grad_xx[k], out.grad_xy[k], out.grad_yx[k], out.grad_yy[k];
+      const Eigen::Matrix2d d = 0.5 * (l + l.transpose());
+      if (m & kFieldStrainRate) {
+        out.strain_xx[k] = d(0, 0);
+        out.strain_xy[k] = d(0, 1);
+        out.strain_yy[k] = d(1, 1);
+      }
+      if (m & kFieldVorticity) out.vorticity[k] = l(1, 0) - l(0, 1);
+      if (m & kFieldShearRate) {
+        const Eigen::Matrix2d deviator = d - 0.5 * d.trace() * Eigen::Matrix2d::Identity();
+        out.shear_rate[k] = std::sqrt(2.0 * deviator.squaredNorm());
+      }
+    }
+    if (!(m & kFieldStress) || empty[k]) continue;
+    Eigen::Matrix2d sigma;
+    sigma << sums.sxx[k], sums.sxy[k], sums.syx[k], sums.syy[k];
+    if (kinetic) {
+      // sum m v' v' W = sum m v v W - rho V V (v' = v - V, sum m v W = rho V).
+      const Eigen::Vector2d v(out.vx[k], out.vy[k]);
+      Eigen::Matrix2d moment;
+      moment << sums.kxx[k], sums.kxy[k], sums.kxy[k], sums.kyy[k];
+      sigma -= moment - out.density[k] * v * v.transpose();
+    }
+    out.stress_xx[k] = sigma(0, 0);
+    out.stress_xy[k] = sigma(0, 1);
+    out.stress_yx[k] = sigma(1, 0);
+    out.stress_yy[k] = sigma(1, 1);
+    if (m & kFieldPressure) out.pressure[k] = -0.5 * sigma.trace();
+    if (m & kFieldPrincipalStress) {
+      // The most compressive axis: the eigenvector of the smallest eigenvalue (tension is
+      // positive) of the symmetric part, as an angle from +x in (-pi/2, pi/2].
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(0.5 * (sigma + sigma.transpose()));
+      const Eigen::Vector2d axis = eigen.eigenvectors().col(0);
+      double angle = std::atan2(axis.y(), axis.x());
+      if (angle <= -0.5 * kPi) angle += kPi;
+      if (angle > 0.5 * kPi) angle -= kPi;
+      out.principal_stress_angle[k] = angle;
+    }
   }
   if (m & kFieldInertialNumber) {
     field(&out.inertial_number);
@@ -600,6 +615,7 @@ void CoarseGrainer::ComputeAverage(std::span<const Snapshot* const> window,
   drop(kFieldStress, {&out.stress_xx, &out.stress_xy, &out.stress_yx, &out.stress_yy});
   drop(kFieldPressure, {&out.pressure});
   drop(kFieldInertialNumber, {&out.inertial_number});
+  drop(kFieldPrincipalStress, {&out.principal_stress_angle});
 }
 
 double BranchKernelIntegral(const CoarseGrainOptions& options, double width, double px, double py,

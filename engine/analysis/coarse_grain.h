@@ -19,7 +19,8 @@
 //   plate contact at point c, branch from the contact point to the centre). Kinetic part
 //   -sum m v' (x) v' W with v' = v_i - v(r). Pressure P = -tr(sigma) / 2, compression
 //   positive. Inertial number I = gamma_dot d / sqrt(P / rho_grain), d the mean grain
-//   diameter; NaN where P <= 0.
+//   diameter; NaN where P <= 0. The tensors of a cell are handled as 2x2 Eigen matrices
+//   (strain rate, deviator, principal axes); the kernel sums stay plain arrays.
 // - 2D sums over grains that are 1 m cylinders: sum m W is kg/m^2 and sum f l W is N/m,
 //   which for the 1 m deep bed are the density in kg/m^3 and the stress in Pa.
 // - Near the container walls and the free surface part of each kernel falls outside
@@ -74,6 +75,9 @@ struct CoarseFields {
   std::vector<double> stress_xx, stress_xy, stress_yx, stress_yy;
   std::vector<double> pressure;         // Pa, -tr(sigma)/2, compression positive
   std::vector<double> inertial_number;  // 1
+  // rad from +x, in (-pi/2, pi/2]: the axis of the most compressive principal stress
+  // (horizontal ahead of a plate pushing a Coulomb passive wedge).
+  std::vector<double> principal_stress_angle;
 
   bool Has(FieldFlag f) const { return (computed & f) != 0; }
 };

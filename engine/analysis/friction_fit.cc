@@ -1,11 +1,13 @@
 #include "engine/analysis/friction_fit.h"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <string>
 
+#include "engine/analysis/least_squares.h"
 #include "engine/units.h"
 
 namespace furrow {
@@ -24,6 +26,25 @@ FrictionFit Failed(const std::string& why) {
 struct Sample {
   double x, a, b;  // b is the lift for kDragAndLift
 };
+
+// The model's values at the samples: F(x) for kTotalForce, F sin A then F cos A (drag,
+// lift) for kDragAndLift.
+Eigen::VectorXd ModelValues(WedgeModelParams p, const std::vector<Sample>& data, FitTarget target,
+                            double phi) {
+  p.friction_angle = phi;
+  const bool both = target == FitTarget::kDragAndLift;
+  Eigen::VectorXd v(Eigen::Index(data.size() * (both ? 2 : 1)));
+  for (size_t k = 0; k < data.size(); ++k) {
+    const double f = TotalForce(p, data[k].x);
+    if (both) {
+      v(Eigen::Index(2 * k)) = f * std::sin(p.angle);
+      v(Eigen::Index(2 * k + 1)) = f * std::cos(p.angle);
+    } else {
+      v(Eigen::Index(k)) = f;
+    }
+  }
+  return v;
+}
 
 // Residual sum of squares at phi; +inf where the model is not finite at some point
 // (the wedge locked: the model has no force there).
@@ -109,26 +130,9 @@ FrictionFit FitDynamicFrictionAngle(const WedgeModelParams& model, const std::ve
       best = phi;
     }
   }
-  double a = std::max(o.phi_min, best - step), b = std::min(hi, best + step);
-  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
-  double c = b - g * (b - a), d = a + g * (b - a);
-  double rc = Residuals(p, data, o.target, c), rd = Residuals(p, data, o.target, d);
-  while (b - a > o.tolerance) {
-    if (rc < rd) {
-      b = d;
-      d = c;
-      rd = rc;
-      c = b - g * (b - a);
-      rc = Residuals(p, data, o.target, c);
-    } else {
-      a = c;
-      c = d;
-      rc = rd;
-      d = a + g * (b - a);
-      rd = Residuals(p, data, o.target, d);
-    }
-  }
-  const double phi = 0.5 * (a + b);
+  const double phi = GoldenSectionMinimum([&](double t) { return Residuals(p, data, o.target, t); },
+                                          std::max(o.phi_min, best - step),
+                                          std::min(hi, best + step), o.tolerance);
   const double r = Residuals(p, data, o.target, phi);
 
   FrictionFit fit;
@@ -154,17 +158,18 @@ FrictionFit FitDynamicFrictionAngle(const WedgeModelParams& model, const std::ve
                               std::to_string(data.front().x) + " m: start the window later"
                         : "the best fit lies at the upper bound phi_d = " + DegreesText(o.phi_max));
 
-  // Curvature of the residual sum by a central difference; var(phi) = 2 s^2 / R''
-  // (R'' = 2 J^T J for a one-parameter least-squares problem).
-  const double hstep = std::min({1e-4, 0.5 * (phi - o.phi_min), 0.5 * (hi - phi)});
-  const double rp = Residuals(p, data, o.target, phi + hstep);
-  const double rm = Residuals(p, data, o.target, phi - hstep);
-  const double curvature = (rp - 2.0 * r + rm) / (hstep * hstep);
+  // One standard error from the model's Jacobian at the fit (Gauss-Newton): var(phi_d)
+  // = s^2 / (J^T J), J = d model / d phi_d by central differences, s^2 = R / (n - 1).
+  const double h = std::min({1e-4, 0.5 * (phi - o.phi_min), 0.5 * (hi - phi)});
+  const Eigen::VectorXd jacobian =
+      (ModelValues(p, data, o.target, phi + h) - ModelValues(p, data, o.target, phi - h)) /
+      (2.0 * h);
+  const double jtj = jacobian.squaredNorm();
   const double s2 = fit.points > 1 ? r / (fit.points - 1) : 0.0;
-  if (!(curvature > 0.0))
-    return Failed("the residual has no minimum at phi_d = " + DegreesText(phi) +
-                  " (flat or curved the wrong way: the curve does not constrain phi_d)");
-  fit.sigma_phi_d = std::sqrt(2.0 * s2 / curvature);
+  if (!(jtj > 0.0) || !std::isfinite(jtj))
+    return Failed("the model does not change with phi_d at phi_d = " + DegreesText(phi) +
+                  ": the curve does not constrain it");
+  fit.sigma_phi_d = std::sqrt(s2 / jtj);
   fit.ok = true;
   fit.message = "phi_d = " + DegreesText(phi) + " +- " + DegreesText(fit.sigma_phi_d);
   return fit;

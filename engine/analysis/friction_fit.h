@@ -37,7 +37,7 @@ struct FrictionFit {
   bool ok = false;
   std::string message;        // "cannot be fitted: ..." when !ok
   double phi_d = 0.0;         // rad
-  double sigma_phi_d = 0.0;   // rad, one standard error: sqrt(2 s^2 / R''), s^2 = R / (n - 1)
+  double sigma_phi_d = 0.0;   // rad, one standard error: sqrt(s^2 / J^T J), s^2 = R / (n - 1)
   double rms_residual = 0.0;  // N, sqrt(R / n)
   int points = 0;             // residuals used (two per x for kDragAndLift)
   double phi_limit = 0.0;     // rad, the largest phi_d searched (the model's finite range)

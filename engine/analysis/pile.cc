@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "engine/analysis/least_squares.h"
 #include "engine/errors.h"
 
 namespace furrow {
@@ -93,39 +94,32 @@ PileAnalysis AnalysePile(const Snapshot& s, double band_angle, double gravity,
                   a.height, min_h);
     a.message = buf;
   } else {
-    double sx = 0, sy = 0, sxx = 0, sxy = 0;
-    std::vector<std::pair<double, double>> pts;
+    std::vector<double> xs, ys;
     for (int k = peak; k < n; ++k) {
       if (std::isnan(p.height[k])) continue;
       const double rel = p.height[k] - a.surface_y;
       if (rel < o.fit_low * a.height) break;
       if (rel > o.fit_high * a.height) continue;
-      pts.emplace_back(p.top_x[k], p.height[k]);
+      xs.push_back(p.top_x[k]);
+      ys.push_back(p.height[k]);
     }
-    for (const auto& [x, y] : pts) {
-      sx += x;
-      sy += y;
-      sxx += x * x;
-      sxy += x * y;
-    }
-    const double m = static_cast<double>(pts.size());
-    const double den = m * sxx - sx * sx;
-    a.fit_points = static_cast<int>(pts.size());
-    if (a.fit_points < std::max(o.min_fit_points, 2) || !(den > 0.0)) {
+    const LineFit line = FitLine(xs, ys);
+    a.fit_points = line.points;
+    if (a.fit_points < std::max(o.min_fit_points, 3) || !line.ok) {
       a.message = "only " + std::to_string(a.fit_points) + " columns on the front slope between " +
                   std::to_string(o.fit_low) + " and " + std::to_string(o.fit_high) +
                   " of the pile height";
     } else {
-      const double slope = (m * sxy - sx * sy) / den, icpt = (sy - slope * sx) / m;
-      double ss = 0.0;
-      for (const auto& [x, y] : pts) ss += (y - icpt - slope * x) * (y - icpt - slope * x);
-      a.fit_rms = std::sqrt(ss / m);
-      if (!(slope < 0.0)) {
-        a.message = "the front slope does not descend (fitted slope " + std::to_string(slope) + ")";
+      a.fit_rms = line.rms;
+      if (!(line.slope < 0.0)) {
+        a.message =
+            "the front slope does not descend (fitted slope " + std::to_string(line.slope) + ")";
       } else {
         a.has_repose = true;
-        a.repose = std::atan(-slope);
-        a.toe_x = (a.surface_y - icpt) / slope;
+        a.repose = std::atan(-line.slope);
+        // d(atan s)/ds = 1 / (1 + s^2).
+        a.repose_sigma = line.sigma_slope / (1.0 + line.slope * line.slope);
+        a.toe_x = (a.surface_y - line.intercept) / line.slope;
       }
     }
   }

@@ -48,9 +48,10 @@ struct PileAnalysis {
   double height = 0.0;     // m, h: highest front column above the undisturbed surface
   double peak_x = 0.0;     // m, x of that column's top grain
   bool has_repose = false;
-  std::string message;  // why there is no repose angle, when !has_repose
-  double repose = 0.0;  // rad, alpha_r of the front slope
-  double toe_x = 0.0;   // m, where the fitted slope meets the undisturbed surface
+  std::string message;        // why there is no repose angle, when !has_repose
+  double repose = 0.0;        // rad, alpha_r of the front slope
+  double repose_sigma = 0.0;  // rad, its standard error from the fit's scatter
+  double toe_x = 0.0;         // m, where the fitted slope meets the undisturbed surface
   int fit_points = 0;
   double fit_rms = 0.0;  // m, vertical RMS residual of the slope fit
   // Grains in front of the face above the undisturbed surface (kg per m of plate: the

@@ -6,6 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "engine/analysis/least_squares.h"
 #include "engine/errors.h"
 #include "engine/units.h"
 
@@ -125,28 +126,12 @@ ShearBand FindShearBand(const CoarseFields& f, const PlatePose& plate, double su
   // Golden-section refinement around the best line of the scan.
   double lo = std::max(o.min_angle, band.scan_angle[best] - o.scan_step);
   double up = std::min(hi, band.scan_angle[best] + o.scan_step);
-  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
-  auto neg = [&](double t) {
-    const double m = scan.Mean(t);
-    return std::isfinite(m) ? -m : 0.0;
-  };
-  double c = up - g * (up - lo), d = lo + g * (up - lo), fc = neg(c), fd = neg(d);
-  while (up - lo > o.tolerance) {
-    if (fc < fd) {
-      up = d;
-      d = c;
-      fd = fc;
-      c = up - g * (up - lo);
-      fc = neg(c);
-    } else {
-      lo = c;
-      c = d;
-      fc = fd;
-      d = lo + g * (up - lo);
-      fd = neg(d);
-    }
-  }
-  band.angle = 0.5 * (lo + up);
+  band.angle = GoldenSectionMinimum(
+      [&](double t) {
+        const double m = scan.Mean(t);
+        return std::isfinite(m) ? -m : 0.0;
+      },
+      lo, up, o.tolerance);
   band.mean_shear_rate = scan.Mean(band.angle);
   if (!std::isfinite(band.mean_shear_rate) || band.mean_shear_rate < band.scan_mean[best]) {
     band.angle = band.scan_angle[best];

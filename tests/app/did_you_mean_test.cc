@@ -34,7 +34,8 @@ TEST(DidYouMeanTest, NothingForAFarWord) {
 
 TEST(DidYouMeanTest, TiesGoToTheFirstCandidate) {
   // "cat" is one edit from both.
-  EXPECT_EQ(DidYouMean("cat", {"bat", "car"}), "bat");
+  const std::vector<std::string> words = {"bat", "car"};
+  EXPECT_EQ(DidYouMean("cat", words), "bat");
 }
 
 }  // namespace

@@ -18,6 +18,7 @@
 #include "engine/errors.h"
 #include "engine/fnv1a.h"
 #include "engine/model.h"
+#include "engine/pipeline.h"
 #include "tests/engine/engine_test_util.h"
 
 namespace furrow {
@@ -41,11 +42,12 @@ void WriteBytes(const std::string& path, const std::string& bytes) {
   out.write(bytes.data(), std::streamsize(bytes.size()));
 }
 
-// A plow in progress: bed, plate inserted, relaxed, moving.
+// A plow in progress: the run's pipeline through the relaxation, then the plate moving.
 Simulation StartedPlow(const Scene& scene, const PreparedBed& bed) {
-  Simulation sim(CompileModel(scene), bed.grains);
-  sim.InsertPlate(bed.free_surface);
-  for (int step = 0; step < scene.plate.relax_steps; ++step) sim.Step();
+  Pipeline pipeline(CompileModel(scene),
+                    [&bed](const Model&, const SettleProgress&) { return bed; });
+  EXPECT_EQ(pipeline.Run(Phase::kRelax).status, RunStatus::kComplete);
+  Simulation sim = std::move(pipeline.simulation());
   sim.StartPlate();
   return sim;
 }

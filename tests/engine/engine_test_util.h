@@ -12,6 +12,7 @@
 #include "engine/bed.h"
 #include "engine/forces.h"
 #include "engine/model.h"
+#include "engine/pipeline.h"
 #include "engine/scene.h"
 #include "engine/simulation.h"
 #include "engine/snapshot.h"
@@ -107,6 +108,40 @@ inline uint64_t HashState(const State& s) {
   h.Add(s.work_in);
   h.Add(s.time);
   return h.value();
+}
+
+// The drag and lift after every plow step of a run, and the state it ends in.
+struct PlowRecord {
+  std::vector<double> drag, lift;  // N/m
+  uint64_t final_hash = 0;
+  RunOutcome outcome;
+};
+
+class PlowRecorder : public RunObserver {
+ public:
+  explicit PlowRecorder(PlowRecord* record) : record_(record) {}
+  void Advanced(const PhaseTick& tick, const Simulation& sim) override {
+    if (tick.phase != Phase::kPlow) return;
+    record_->drag.push_back(sim.drag());
+    record_->lift.push_back(sim.lift());
+  }
+
+ private:
+  PlowRecord* record_;
+};
+
+// The run's own pipeline (engine/pipeline.h) on a given bed, with `plow_steps` steps of
+// plow, observed after every step.
+inline PlowRecord RunPlow(Model model, const PreparedBed& bed, int64_t plow_steps) {
+  model.plan.plow_steps = plow_steps;
+  model.plan.log_every = 1;
+  Pipeline pipeline(model, [&bed](const Model&, const SettleProgress&) { return bed; });
+  PlowRecord record;
+  PlowRecorder recorder(&record);
+  pipeline.Observe(&recorder);
+  record.outcome = pipeline.Run();
+  record.final_hash = HashState(pipeline.simulation().state());
+  return record;
 }
 
 }  // namespace furrow::testing

@@ -18,37 +18,18 @@
 #endif
 
 #include "engine/bed.h"
+#include "engine/pipeline.h"
 #include "tests/engine/engine_test_util.h"
 
 namespace furrow {
 namespace {
 
-struct ForceSeries {
-  std::vector<double> drag, lift;
-  uint64_t final_hash = 0;
-};
-
-// Bed, plate inserted and relaxed, then `steps` steps of plow.
-ForceSeries PlowRun(const Scene& scene, const PreparedBed& bed, int steps) {
-  Simulation sim(CompileModel(scene), bed.grains);
-  sim.InsertPlate(bed.free_surface);
-  for (int step = 0; step < scene.plate.relax_steps; ++step) sim.Step();
-  sim.StartPlate();
-  ForceSeries series;
-  for (int step = 0; step < steps; ++step) {
-    sim.Step();
-    series.drag.push_back(sim.drag());
-    series.lift.push_back(sim.lift());
-  }
-  EXPECT_FALSE(sim.instability());
-  series.final_hash = testing::HashState(sim.state());
-  return series;
-}
-
 TEST(Simulation, SameSeedGivesBitIdenticalForceSeries) {
   const Scene scene = testing::SmallBedScene();
-  const ForceSeries a = PlowRun(scene, PrepareBed(CompileModel(scene)), 2000);
-  const ForceSeries b = PlowRun(scene, PrepareBed(CompileModel(scene)), 2000);
+  const Model model = CompileModel(scene);
+  const testing::PlowRecord a = testing::RunPlow(model, PrepareBed(model), 2000);
+  const testing::PlowRecord b = testing::RunPlow(model, PrepareBed(model), 2000);
+  ASSERT_EQ(a.outcome.status, RunStatus::kComplete) << a.outcome.message;
   EXPECT_EQ(a.drag, b.drag);
   EXPECT_EQ(a.lift, b.lift);
   EXPECT_EQ(a.final_hash, b.final_hash);
@@ -62,12 +43,13 @@ TEST(Simulation, ThreadCountDoesNotChangeTheResult) {
   // per-grain loop split between the threads.
   Scene scene = testing::SmallBedScene();
   scene.container.width = 0.3;
+  const Model model = CompileModel(scene);
   omp_set_num_threads(1);
-  const PreparedBed bed1 = PrepareBed(CompileModel(scene));
-  const ForceSeries one = PlowRun(scene, bed1, 500);
+  const PreparedBed bed1 = PrepareBed(model);
+  const testing::PlowRecord one = testing::RunPlow(model, bed1, 500);
   omp_set_num_threads(2);
-  const PreparedBed bed2 = PrepareBed(CompileModel(scene));
-  const ForceSeries two = PlowRun(scene, bed2, 500);
+  const PreparedBed bed2 = PrepareBed(model);
+  const testing::PlowRecord two = testing::RunPlow(model, bed2, 500);
   omp_set_num_threads(1);
   EXPECT_EQ(bed1.grains.x, bed2.grains.x);
   EXPECT_EQ(bed1.grains.y, bed2.grains.y);
@@ -119,6 +101,70 @@ TEST(Simulation, ReorderingTheGrainsChangesOnlyRoundOff) {
   // (2e-10 radius) leaves room for their growth through the contact network (measured
   // 1.4e-17 m), and a real dependence on the order would be far above it.
   EXPECT_LT(worst, 1e-12);
+}
+
+// Grains re-sorted in the middle of a plow (as a large bed is, for cache locality) keep
+// every contact's tangential history: the run goes on as if nothing happened, to
+// round-off (the order of each grain's force sum changes).
+TEST(Simulation, ReorderingGrainsMidRunKeepsEveryContactsHistory) {
+  const Scene scene = testing::SmallBedScene();
+  const Model model = CompileModel(scene);
+  const PreparedBed bed = PrepareBed(model);
+  Pipeline pipeline(model, [&bed](const Model&, const SettleProgress&) { return bed; });
+  ASSERT_EQ(pipeline.Run(Phase::kRelax).status, RunStatus::kComplete);
+  Simulation a = pipeline.simulation();
+  a.StartPlate();
+  for (int step = 0; step < 300; ++step) a.Step();
+  Simulation b = a, forgetful = a;
+  // Row by row of one grain diameter, left to right: the order a cell sort gives.
+  const Grains& g = a.state().grains;
+  std::vector<int32_t> order(g.size());
+  std::iota(order.begin(), order.end(), 0);
+  const double d = 2.0 * scene.grains.mean_radius;
+  std::sort(order.begin(), order.end(), [&](int32_t i, int32_t j) {
+    const int ri = int(g.y[i] / d), rj = int(g.y[j] / d);
+    return ri != rj ? ri < rj : g.x[i] < g.x[j];
+  });
+  b.Reorder(order);
+  // A control that reorders without carrying the history: the test can tell.
+  forgetful.Reorder(order);
+  State& f = forgetful.mutable_state();
+  std::fill(f.pairs.xi.begin(), f.pairs.xi.end(), 0.0);
+  std::fill(f.walls.xi.begin(), f.walls.xi.end(), 0.0);
+
+  ASSERT_NE(b.state().grains.id, a.state().grains.id) << "the order did change";
+  double worst = 0.0, worst_forgetful = 0.0, scale = 0.0;
+  for (int step = 0; step < 200; ++step) {
+    a.Step();
+    b.Step();
+    forgetful.Step();
+    worst = std::max({worst, std::abs(a.drag() - b.drag()), std::abs(a.lift() - b.lift())});
+    worst_forgetful = std::max(worst_forgetful, std::abs(a.drag() - forgetful.drag()));
+    scale = std::max(scale, std::abs(a.drag()));
+  }
+  ASSERT_FALSE(a.instability());
+  ASSERT_GT(scale, 1.0);  // the plate is in the bed
+  RecordProperty("worst_force_difference", testing::Sci(worst / scale));
+  RecordProperty("worst_force_difference_forgetting", testing::Sci(worst_forgetful / scale));
+  // Round-off: a few ulp of the force per step, grown through the contacts over 200
+  // steps (measured 3e-16 of the largest drag); forgetting the history moved it by 11 %.
+  EXPECT_LT(worst / scale, 1e-9);
+  EXPECT_GT(worst_forgetful / scale, 1e-3);
+  // Every pair's history is where its two grains are.
+  std::map<std::pair<uint32_t, uint32_t>, double> xi_a;
+  for (size_t p = 0; p < a.state().pairs.size(); ++p) {
+    const auto& s = a.state();
+    xi_a[std::minmax(s.grains.id[s.pairs.i[p]], s.grains.id[s.pairs.j[p]])] = s.pairs.xi[p];
+  }
+  size_t compared = 0;
+  for (size_t p = 0; p < b.state().pairs.size(); ++p) {
+    const auto& s = b.state();
+    const auto it = xi_a.find(std::minmax(s.grains.id[s.pairs.i[p]], s.grains.id[s.pairs.j[p]]));
+    if (it == xi_a.end() || it->second == 0.0) continue;
+    EXPECT_NEAR(s.pairs.xi[p], it->second, 1e-12 * scene.grains.mean_radius);
+    ++compared;
+  }
+  EXPECT_GT(compared, 100u);
 }
 
 TEST(Simulation, DampingNeverAddsEnergy) {

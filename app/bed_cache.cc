@@ -2,16 +2,23 @@
 
 #include "app/scene_schema.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <map>
 #include <system_error>
+#include <thread>
 
+#include "app/interrupt.h"
 #include "app/run_file.h"
 
 namespace furrow {
@@ -168,6 +175,44 @@ bool SaveCachedBed(const std::string& dir, const std::string& key, const Snapsho
     warnings << "furrow: warning: the prepared bed is not cached: " << e.what() << "\n";
     return false;
   }
+}
+
+std::string BedCacheLockPath(const std::string& dir, const std::string& key) {
+  return (std::filesystem::path(dir) / ("bed-" + key + ".lock")).string();
+}
+
+BedCacheLock::BedCacheLock(const std::string& dir, const std::string& key, std::ostream& warnings) {
+  if (dir.empty()) return;
+  const std::string path = BedCacheLockPath(dir, key);
+  std::error_code error;
+  std::filesystem::create_directories(dir, error);
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+  if (fd < 0) {
+    warnings << "furrow: warning: cannot open the bed lock " << path << ": " << std::strerror(errno)
+             << "; settling without it\n";
+    return;
+  }
+  // Polled rather than blocking, so that Ctrl-C stops a process waiting for another's bed.
+  constexpr auto kPoll = std::chrono::milliseconds(20);
+  while (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    if (errno != EWOULDBLOCK && errno != EINTR) {
+      warnings << "furrow: warning: cannot lock " << path << ": " << std::strerror(errno)
+               << "; settling without the lock\n";
+      ::close(fd);
+      return;
+    }
+    if (InterruptRequested()) {
+      ::close(fd);
+      return;
+    }
+    std::this_thread::sleep_for(kPoll);
+  }
+  fd_ = fd;
+}
+
+BedCacheLock::~BedCacheLock() {
+  // Closing the only descriptor releases the flock.
+  if (fd_ >= 0) ::close(fd_);
 }
 
 }  // namespace furrow

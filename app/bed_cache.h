@@ -2,6 +2,11 @@
 // saved in HDF5 under a key that hashes every parameter the bed depends on, so the nine paper
 // cases that share a seed settle their bed once.
 //
+// Several processes (a study's runs, a Slurm array) may need the same bed at once: ObtainBed
+// holds a BedCacheLock around "load it, else settle and save it", so one settles it and the
+// others wait, then read it; saves are atomic (temporary file + rename), so a reader never
+// sees half a file.
+//
 // Key: FNV-1a 64 over a canonical text of the values (doubles printed %.17g), stable across runs
 // and machines. It covers grains, contact, container, bed settings (not bed.cache and
 // bed.cache_dir), seed, time step and furrow's version; not the plate, output, render, analysis
@@ -40,5 +45,29 @@ std::optional<Snapshot> LoadCachedBed(const std::string& dir, const std::string&
 // cache); returns whether the bed was saved.
 bool SaveCachedBed(const std::string& dir, const std::string& key, const Snapshot& bed,
                    std::ostream& warnings = std::cerr);
+
+// dir/bed-<key>.lock
+std::string BedCacheLockPath(const std::string& dir, const std::string& key);
+
+// An exclusive lock on one bed of the cache, held for the object's lifetime: flock(2) on
+// dir/bed-<key>.lock (created with dir; the empty file stays). The kernel drops a flock when
+// its holder exits, however it dies, so a killed process never leaves a stale lock. Waiting
+// ends early when the process is asked to stop (InterruptRequested, app/interrupt.h): the
+// caller then goes on unlocked and stops at its next check. Where the lock cannot be taken
+// (no flock on the file system, no permission) it is not held, with a warning: two processes
+// may then settle the same bed, but the cache still never holds half a file. Not for nesting:
+// a second lock on the same bed in the same process would wait for ever.
+class BedCacheLock {
+ public:
+  BedCacheLock(const std::string& dir, const std::string& key, std::ostream& warnings = std::cerr);
+  ~BedCacheLock();
+  BedCacheLock(const BedCacheLock&) = delete;
+  BedCacheLock& operator=(const BedCacheLock&) = delete;
+
+  bool held() const { return fd_ >= 0; }
+
+ private:
+  int fd_ = -1;
+};
 
 }  // namespace furrow

@@ -5,6 +5,7 @@
 #include <exception>
 #include <iostream>
 
+#include "app/bed_command.h"
 #include "app/bench_command.h"
 #include "app/replay_commands.h"
 #include "app/run_command.h"
@@ -89,6 +90,16 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   model_cmd->add_flag("--printed", model.printed, "Eq. 6 as printed instead of the derived form");
 
+  BedOptions bed;
+  std::optional<int64_t> bed_seed;
+  CLI::App* bed_cmd =
+      app.add_subcommand("bed", "prepare a scene's bed into the cache, and run nothing else");
+  bed_cmd->add_option("scene", bed.scene_path, "scene file (TOML)")->required();
+  bed_cmd->add_option("--seed", bed_seed, "random seed (overrides the scene's)")
+      ->check(CLI::NonNegativeNumber);
+  bed_cmd->add_option("--set", bed.overrides, "override a scene value: key=value (repeatable)");
+  bed_cmd->add_flag("-q,--quiet", bed.quiet, "no progress output");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -107,6 +118,10 @@ int main(int argc, char** argv) {
       return kExitOk;
     }
     if (*bench_cmd) return BenchCommand(bench);
+    if (*bed_cmd) {
+      if (bed_seed) bed.seed = uint64_t(*bed_seed);
+      return BedCommand(bed);
+    }
     if (*render_cmd) {
       if (!layers.empty()) render.layers = layers;
       if (!size.empty()) render.size = size;

@@ -52,6 +52,9 @@ ProgressOptions ProgressMode(bool show) {
 PreparedBed ObtainBed(const Scene& scene, bool show_progress) {
   const std::string dir = scene.bed.cache ? BedCacheDir(scene) : "";
   const std::string key = BedCacheKey(scene);
+  // Of several processes that need this bed at once, one settles it, the others wait, then read.
+  std::optional<BedCacheLock> lock;
+  if (!dir.empty()) lock.emplace(dir, key);
   if (!dir.empty()) {
     if (std::optional<Snapshot> cached = LoadCachedBed(dir, key)) {
       PreparedBed bed;

@@ -54,6 +54,8 @@ TEST(SceneFileTest, EverySceneUnderScenesLoadsClean) {
   int count = 0;
   for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
     if (entry.path().extension() != ".toml") continue;
+    // Study files (scenes/studies/) are not scenes: tests/app/study_file_test.cc loads them.
+    if (entry.path().parent_path().filename() == "studies") continue;
     ++count;
     const SceneLoad load = LoadSceneFile(entry.path().string());
     EXPECT_TRUE(load.scene.has_value()) << entry.path();
@@ -378,6 +380,8 @@ TEST(BadSceneTest, AtLeastFourteenBadScenesAndEachFails) {
   for (const auto& entry :
        std::filesystem::directory_iterator(std::string(FURROW_TEST_DATA) + "/bad_scenes")) {
     if (entry.path().extension() != ".toml") continue;
+    // Study files (scenes/studies/) are not scenes: tests/app/study_file_test.cc loads them.
+    if (entry.path().parent_path().filename() == "studies") continue;
     ++count;
     const SceneLoad load = LoadSceneFile(entry.path().string());
     EXPECT_FALSE(load.scene.has_value()) << entry.path();

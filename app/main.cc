@@ -7,8 +7,10 @@
 
 #include "app/bed_command.h"
 #include "app/bench_command.h"
+#include "app/merge_command.h"
 #include "app/replay_commands.h"
 #include "app/run_command.h"
+#include "app/study_command.h"
 
 namespace furrow {
 const char* Version();
@@ -90,6 +92,26 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   model_cmd->add_flag("--printed", model.printed, "Eq. 6 as printed instead of the derived form");
 
+  StudyOptions study;
+  CLI::App* study_cmd =
+      app.add_subcommand("study", "every case of a study for every seed, in parallel processes");
+  study_cmd->add_option("study", study.study_path, "study file (TOML, scenes/studies/README.md)")
+      ->required();
+  study_cmd->add_option("-o,--out", study.out_dir,
+                        "output folder (default out/<study name>[-shard-K-of-N])");
+  study_cmd->add_option("--jobs", study.jobs, "processes at once (default: the cores)")
+      ->check(CLI::PositiveNumber);
+  study_cmd->add_option("--shard", study.shard,
+                        "run only part K of N (K from 0) of the runs, for a job array");
+  study_cmd->add_flag("-q,--quiet", study.quiet, "no progress line");
+
+  MergeOptions merge;
+  CLI::App* merge_cmd =
+      app.add_subcommand("merge", "join a study's shard folders into one, with its ensemble");
+  merge_cmd->add_option("folders", merge.folders, "study folders (shards)")->required();
+  merge_cmd->add_option("-o,--out", merge.out_dir, "the merged study folder")->required();
+  merge_cmd->add_flag("-q,--quiet", merge.quiet, "no closing summary");
+
   BedOptions bed;
   std::optional<int64_t> bed_seed;
   CLI::App* bed_cmd =
@@ -118,6 +140,8 @@ int main(int argc, char** argv) {
       return kExitOk;
     }
     if (*bench_cmd) return BenchCommand(bench);
+    if (*study_cmd) return StudyCommand(study);
+    if (*merge_cmd) return MergeCommand(merge);
     if (*bed_cmd) {
       if (bed_seed) bed.seed = uint64_t(*bed_seed);
       return BedCommand(bed);

@@ -4,7 +4,7 @@ BUILD ?= build
 JOBS ?= 2
 DEMO_OUT ?= out/demo
 
-.PHONY: deps build test demo bench update-golden clean
+.PHONY: deps build test test-slurm demo bench update-golden clean
 
 deps:
 	@./scripts/install-deps
@@ -17,6 +17,11 @@ build: deps $(BUILD)/CMakeCache.txt
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j$(JOBS) --timeout 900
+
+# A study on a real one-node Slurm cluster (installs Slurm and munge; needs root). Not part of
+# `make test`: it starts daemons.
+test-slurm: deps
+	BUILD=$(BUILD) ./scripts/test-slurm
 
 demo: build
 	./$(BUILD)/furrow run scenes/demo.toml -o $(DEMO_OUT)

@@ -59,6 +59,11 @@ int MergeCommand(const MergeOptions& options) {
     return kExitBadInput;
   }
 
+  const StudyFolderLock folder_lock(out);
+  if (!folder_lock.held()) {
+    std::cerr << "furrow: another furrow study or merge is writing " << out << "\n";
+    return kExitBadInput;
+  }
   StudyIndex merged = indices.front();
   merged.shard = Shard{};
   const StudyPlan& plan = merged.plan;

@@ -1,6 +1,5 @@
 #include "app/study_command.h"
 
-#include <csignal>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -278,6 +277,11 @@ int StudyCommand(const StudyOptions& options) {
     }
   } else if (!problem.empty()) {
     std::cerr << "furrow: " << problem << "; choose another folder with -o\n";
+    return kExitBadInput;
+  }
+  const StudyFolderLock folder_lock(out);
+  if (!folder_lock.held()) {
+    std::cerr << "furrow: another furrow study or merge is writing " << out << "\n";
     return kExitBadInput;
   }
   const int jobs = options.jobs > 0 ? options.jobs : AvailableCores();

@@ -1,5 +1,7 @@
 #include "app/study_folder.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -176,7 +178,12 @@ std::optional<StudyIndex> ExistingStudy(const std::string& folder, std::string* 
     *error = folder + " exists and is not a folder";
     return std::nullopt;
   }
-  if (fs::is_empty(folder, ec)) return std::nullopt;
+  // Empty, or holding only the lock of a study that stopped before it wrote anything.
+  bool empty = true;
+  for (const auto& entry : fs::directory_iterator(folder, ec)) {
+    if (entry.path().filename() != ".lock") empty = false;
+  }
+  if (empty) return std::nullopt;
   if (!fs::exists(fs::path(folder) / kStudyIndexName, ec)) {
     *error = folder + " is not empty and holds no study (no " + kStudyIndexName + ")";
     return std::nullopt;
@@ -187,6 +194,22 @@ std::optional<StudyIndex> ExistingStudy(const std::string& folder, std::string* 
     *error = e.what();
     return std::nullopt;
   }
+}
+
+StudyFolderLock::StudyFolderLock(const std::string& folder) {
+  std::error_code error;
+  fs::create_directories(folder, error);
+  const int fd = ::open((fs::path(folder) / ".lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+  if (fd < 0) return;
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd);
+    return;
+  }
+  fd_ = fd;
+}
+
+StudyFolderLock::~StudyFolderLock() {
+  if (fd_ >= 0) ::close(fd_);
 }
 
 bool RunStatus::finished() const {

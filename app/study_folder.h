@@ -9,6 +9,7 @@
 //                             once summary.json says complete
 //   beds/bed-<key>.log        the output of preparing each bed
 //   study.h5, study.csv       the ensemble, once the folder holds every run of the study
+//   .lock                     held by the study or merge writing the folder
 //
 // A run counts as finished only with run.hash equal to its scene's hash: a run folder with
 // another scene, or without run.hash, is redone.
@@ -45,6 +46,21 @@ StudyIndex ReadStudyIndex(const std::string& folder);
 // missing or empty: nullopt, *error empty), a study (its index), or something else (nullopt,
 // *error says what).
 std::optional<StudyIndex> ExistingStudy(const std::string& folder, std::string* error);
+
+// An exclusive lock on a study folder for a study or a merge writing into it (flock on
+// folder/.lock, which it creates with the folder): two of them in one folder would redo each
+// other's runs. held() is false when another process holds it.
+class StudyFolderLock {
+ public:
+  explicit StudyFolderLock(const std::string& folder);
+  ~StudyFolderLock();
+  StudyFolderLock(const StudyFolderLock&) = delete;
+  StudyFolderLock& operator=(const StudyFolderLock&) = delete;
+  bool held() const { return fd_ >= 0; }
+
+ private:
+  int fd_ = -1;
+};
 
 // What a run folder holds.
 struct RunStatus {

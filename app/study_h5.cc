@@ -229,7 +229,7 @@ void WriteStudyH5(const std::string& path, const StudyIndex& index, const std::s
       DoubleAttribute(group, "travel_m", c.travel);
       Int64Attribute(group, "windows", c.windows);
       Int64Attribute(group, "curve_bins", static_cast<int64_t>(e.binned[0].x_begin.size()));
-      Int64Attribute(group, "runs", static_cast<int64_t>(e.runs.size()));
+      Int64Attribute(group, "run_count", static_cast<int64_t>(e.runs.size()));
       Int64Attribute(group, "runs_complete", e.complete);
       DoubleAttribute(group, "phi_d_mean_deg", e.phi_d.mean);
       DoubleAttribute(group, "phi_d_se_deg", e.phi_d.se);

@@ -13,7 +13,7 @@
 //   /seeds, /axes           the study's seeds and axis keys
 //   /cases/case-NNN         attributes: index, label, dir (its runs: runs/case-NNN/seed-*),
 //                           one per axis key with the case's value, travel_m, windows,
-//                           curve_bins, runs, runs_complete, phi_d_{mean,se}_deg, phi_d_n
+//                           curve_bins, run_count, runs_complete, phi_d_{mean,se}_deg, phi_d_n
 //   /cases/case-NNN/runs    rows of /runs holding the case's runs, in seed order
 //   /cases/case-NNN/{curve,window,whole}/
 //                           x_begin_m, x_end_m and, for drag, lift, pile_height, repose,

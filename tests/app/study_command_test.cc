@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "app/run_file.h"
+#include "app/study_folder.h"
 
 namespace furrow {
 namespace {
@@ -303,6 +304,16 @@ TEST_F(StudyCommandTest, AFolderThatHoldsSomethingElseIsRefused) {
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.output, HasSubstr("holds no study"));
   EXPECT_THAT(r.output, Not(HasSubstr("runs 1/1")));
+}
+
+TEST_F(StudyCommandTest, TwoStudiesNeverWriteOneFolderAtOnce) {
+  const std::string study = WriteStudy("locked", "[1]", "");
+  const StudyFolderLock busy(Out("L"));  // as a study writing the folder would hold it
+  ASSERT_TRUE(busy.held());
+  const Result r = Furrow("study " + study + " -o " + Out("L"));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("another furrow study or merge is writing"));
+  EXPECT_FALSE(fs::exists(Out("L") + "/study.json"));
 }
 
 }  // namespace

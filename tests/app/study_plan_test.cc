@@ -158,6 +158,27 @@ TEST(StudyPlanTest, TheStudyHashFollowsTheStudyFileAndItsBaseScene) {
   EXPECT_NE(StudyHash(a), StudyHash(b));
 }
 
+TEST(StudyPlanTest, ThePapersStudyIsNineCasesOfFiftySeedsOnFiftyBeds) {
+  const StudyLoad load =
+      LoadStudyFile(std::string(FURROW_SOURCE_DIR) + "/scenes/studies/paper.toml");
+  ASSERT_TRUE(load.spec) << Joined(load.errors);
+  const StudyPlanResult r = PlanStudy(*load.spec);
+  ASSERT_TRUE(r.plan) << Joined(r.errors);
+  EXPECT_TRUE(r.warnings.empty()) << Joined(r.warnings);
+  ASSERT_EQ(r.plan->cases.size(), 9u);
+  EXPECT_EQ(r.plan->cases[0].label, "plate.angle=30 plate.speed=0.02");
+  EXPECT_EQ(r.plan->cases[8].label, "plate.angle=60 plate.speed=0.2");
+  EXPECT_EQ(r.plan->runs.size(), 450u);
+  std::set<std::string> beds;
+  for (const StudyRun& run : r.plan->runs) beds.insert(run.bed_key);
+  EXPECT_EQ(beds.size(), 50u);
+  const SceneLoad run = ParseSceneText(r.plan->runs[8].scene_text, "scene.toml");
+  ASSERT_TRUE(run.scene);
+  EXPECT_EQ(run.scene->plate.speed, 0.2);
+  EXPECT_EQ(run.scene->time.dt, 6.2e-5);
+  EXPECT_TRUE(run.scene->analysis.pile);
+}
+
 TEST(StudyPlanTest, ShardsAreDisjointContiguousAndComplete) {
   for (size_t runs : {0u, 1u, 4u, 9u, 10u, 450u, 451u}) {
     for (int n : {1, 2, 3, 4, 7, 16}) {

@@ -80,7 +80,9 @@ std::array<std::vector<double>, kEnsembleQuantities> RunBinMeans(const EnsembleR
     counts[q].assign(static_cast<size_t>(bins), 0.0);
   }
   for (const SnapshotMeasures& s : run.snapshots) {
-    const int k = TravelBin(s.x, travel, bins);
+    // The last snapshot is taken when the travel is done, up to a step past it: it belongs to
+    // the last bin (every snapshot of a run lies within its travel).
+    const int k = TravelBin(std::min(s.x, travel), travel, bins);
     if (k < 0) continue;
     const double values[kEnsembleQuantities] = {kNaN,     kNaN,    s.pile_height,
                                                 s.repose, s.theta, s.wedge_mass};

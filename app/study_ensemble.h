@@ -65,7 +65,9 @@ BinStats MeanAndStandardError(const std::vector<double>& values);
 int TravelBin(double x, double travel, int bins);
 
 // One run's mean of each quantity in each bin, [quantity][bin]; NaN where it has no value.
-// Forces from the rows of the moving plate (time >= 0), as summary.json averages them.
+// Forces from the rows of the moving plate (time >= 0) within the travel, as summary.json
+// averages them; snapshot measures with a snapshot a step past the travel (the last one) in
+// the last bin.
 std::array<std::vector<double>, kEnsembleQuantities> RunBinMeans(const EnsembleRun& run,
                                                                  double travel, int bins);
 

@@ -123,6 +123,16 @@ TEST(StudyEnsembleTest, TheEnsembleIsTheMeanAndErrorOfTheRunsBinMeans) {
   EXPECT_TRUE(std::isnan(e.stats[kPileHeight][0].mean));
 }
 
+TEST(StudyEnsembleTest, TheSnapshotAtTheEndOfTheTravelIsInTheLastBin) {
+  // Taken after the last step, a little past the travel; the force row there is not averaged
+  // (summary.json's rule), the snapshot is.
+  EnsembleRun run = SyntheticRun(100.0);
+  run.snapshots = {{0.010008, 0.05, 30.0, 45.0, 2.0}};
+  const auto means = RunBinMeans(run, 0.01, 5);
+  EXPECT_EQ(means[kPileHeight][4], 0.05);
+  EXPECT_EQ(means[kDrag][4], 140.0);
+}
+
 TEST(StudyEnsembleTest, ARunWithoutAForceLogCountsInNoBin) {
   std::vector<EnsembleRun> runs = {SyntheticRun(100.0), EnsembleRun{}, SyntheticRun(104.0)};
   const BinnedEnsemble e = ComputeBinnedEnsemble(runs, 0.01, 5);

@@ -181,9 +181,14 @@ class StudyRunner {
     if (failures.size() > kFailuresListed) {
       std::cerr << "  and " << failures.size() - kFailuresListed << " more (study.h5 /runs)\n";
     }
-    if (InterruptRequested() || unfinished > 0) {
+    if (InterruptRequested()) {
       std::cerr << "furrow: the study was interrupted; the same command resumes it (finished "
                    "runs are kept)\n";
+      return kExitStopped;
+    }
+    if (unfinished > 0) {
+      std::cerr << "furrow: " << unfinished
+                << " run(s) did not finish; the same command runs them again\n";
       return kExitStopped;
     }
     if (shard_.count > 1) {

@@ -290,9 +290,9 @@ std::optional<Shard> ParseShard(const std::string& text, std::string* error) {
 }
 
 std::pair<size_t, size_t> ShardRange(size_t runs, Shard shard) {
+  // floor(k R / N); k R stays far below 2^64 for any study (R <= 1e5 seeds x the cases).
   const auto cut = [&](int k) {
-    return static_cast<size_t>(static_cast<unsigned __int128>(runs) * static_cast<unsigned>(k) /
-                               static_cast<unsigned>(shard.count));
+    return runs * static_cast<size_t>(k) / static_cast<size_t>(shard.count);
   };
   return {cut(shard.index), cut(shard.index + 1)};
 }

@@ -1,15 +1,22 @@
 #include "app/bed_cache.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <map>
 #include <system_error>
+#include <thread>
 
+#include "app/interrupt.h"
 #include "app/run_file.h"
 #include "app/scene_schema.h"
 #include "engine/fnv1a.h"
@@ -161,9 +168,50 @@ bool SaveCachedBed(const std::string& dir, const std::string& key, const Snapsho
   }
 }
 
+std::string BedCacheLockPath(const std::string& dir, const std::string& key) {
+  return (std::filesystem::path(dir) / ("bed-" + key + ".lock")).string();
+}
+
+BedCacheLock::BedCacheLock(const std::string& dir, const std::string& key, std::ostream& warnings) {
+  if (dir.empty()) return;
+  const std::string path = BedCacheLockPath(dir, key);
+  std::error_code error;
+  std::filesystem::create_directories(dir, error);
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+  if (fd < 0) {
+    warnings << "furrow: warning: cannot open the bed lock " << path << ": " << std::strerror(errno)
+             << "; settling without it\n";
+    return;
+  }
+  // Polled rather than blocking, so that Ctrl-C stops a process waiting for another's bed.
+  constexpr auto kPoll = std::chrono::milliseconds(20);
+  while (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    if (errno != EWOULDBLOCK && errno != EINTR) {
+      warnings << "furrow: warning: cannot lock " << path << ": " << std::strerror(errno)
+               << "; settling without the lock\n";
+      ::close(fd);
+      return;
+    }
+    if (InterruptRequested()) {
+      ::close(fd);
+      return;
+    }
+    std::this_thread::sleep_for(kPoll);
+  }
+  fd_ = fd;
+}
+
+BedCacheLock::~BedCacheLock() {
+  // Closing the only descriptor releases the flock.
+  if (fd_ >= 0) ::close(fd_);
+}
+
 PreparedBed ObtainBed(const Scene& scene, const Model& model, const SettleProgress& progress) {
   const std::string dir = model.bed.cache ? BedCacheDir(model) : "";
   const std::string key = BedCacheKey(scene);
+  // Of several processes that need this bed at once, one settles it, the others wait, then read.
+  std::optional<BedCacheLock> lock;
+  if (!dir.empty()) lock.emplace(dir, key);
   if (!dir.empty()) {
     if (std::optional<Snapshot> cached = LoadCachedBed(dir, key)) {
       PreparedBed bed;

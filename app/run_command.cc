@@ -9,6 +9,7 @@
 #include <iostream>
 
 #include "app/bed_cache.h"
+#include "app/bed_file.h"
 #include "app/figures.h"
 #include "app/force_csv.h"
 #include "app/frame_recorder.h"
@@ -50,6 +51,7 @@ ProgressOptions ProgressMode(bool show) {
 }  // namespace
 
 PreparedBed ObtainBed(const Scene& scene, bool show_progress) {
+  if (!scene.bed.file.empty()) return LoadBedFile(scene);  // neither settled nor cached
   const std::string dir = scene.bed.cache ? BedCacheDir(scene) : "";
   const std::string key = BedCacheKey(scene);
   if (!dir.empty()) {

@@ -110,6 +110,13 @@ std::vector<TableSpec> BuildSchema() {
        .meaning = "reuse a prepared bed with the same parameters and seed"},
       {.name = "cache_dir", .field = FURROW_FIELD(std::string, bed.cache_dir),
        .meaning = "folder of prepared beds; \"\" = $XDG_CACHE_HOME/furrow or ~/.cache/furrow"},
+      {.name = "file", .field = FURROW_FIELD(std::string, bed.file),
+       .meaning = "read the bed from this file (relative to the working folder) instead of "
+                  "preparing it (not settled, not "
+                  "cached; the free surface is measured on it): a CSV with a header naming x, "
+                  "y, radius [, vx, vy, omega] (SI units), a LAMMPS data file (atom_style "
+                  "sphere, type-1 atoms; density = grains.density) or a furrow snapshot "
+                  "(a bed-cache .h5, or run.h5:N for snapshot N); \"\" = prepare the bed"},
   }});
 
   schema.push_back(TableSpec{"plate", "the plate (the plow)", {

@@ -42,6 +42,7 @@ struct BedSpec {
   double settle_kinetic_energy = 1e-7;  // J per grain: settled below this
   bool cache = true;               // reuse a prepared bed with the same parameters and seed
   std::string cache_dir = "";      // "" = $XDG_CACHE_HOME/furrow or ~/.cache/furrow
+  std::string file = "";           // a packing to read instead (app/bed_file.h); "" = prepare
 };
 
 struct PlateSpec {

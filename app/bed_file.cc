@@ -101,7 +101,7 @@ struct RawGrain {
 void CheckGrains(const std::vector<RawGrain>& grains, const Scene& scene,
                  const BedFileOptions& options, Problems& problems) {
   const double width = scene.container.width, height = scene.container.height;
-  const double f = options.max_overlap;
+  const double f = options.max_overlap > 0.0 ? options.max_overlap : scene.watchdog.max_overlap;
   double r_max = 0.0;
   for (const RawGrain& g : grains) {
     if (!std::isfinite(g.x) || !std::isfinite(g.y) || !std::isfinite(g.radius) ||

@@ -14,7 +14,8 @@
 //                  must be the scene's grains.density: the engine gives every grain that one.
 //
 // Every grain is checked: finite values, radius > 0, inside the container, and no two grains
-// (nor a grain and a wall) overlapping by more than max_overlap of the smaller radius. A file
+// (nor a grain and a wall) overlapping by more than max_overlap of the smaller radius (default:
+// the scene's watchdog.max_overlap). A file
 // that fails is refused with "file:line: what is wrong" (the first few problems, all counted).
 #pragma once
 
@@ -33,9 +34,10 @@ class BedFileError : public std::runtime_error {
 };
 
 struct BedFileOptions {
-  // Largest overlap allowed, as a fraction of the smaller radius: a settled bed under its own
-  // weight overlaps by ~1e-3 r; 0.1 r means the file is not a packing of these grains.
-  double max_overlap = 0.1;
+  // Largest overlap allowed, as a fraction of the smaller radius; 0 = the scene's
+  // watchdog.max_overlap (the run would stop at once above it). The paper's soft grains
+  // (K_n = 1e5 N/m) overlap the floor by ~0.14 r under a 0.2 m bed.
+  double max_overlap = 0.0;
 };
 
 // Reads the packing (dispatching on the file name as above), fills id, x, y, radius, mass

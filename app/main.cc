@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "app/bench_command.h"
+#include "app/lammps_commands.h"
 #include "app/replay_commands.h"
 #include "app/run_command.h"
 
@@ -89,6 +90,28 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   model_cmd->add_flag("--printed", model.printed, "Eq. 6 as printed instead of the derived form");
 
+  ExportLammpsOptions export_lammps;
+  std::optional<int64_t> export_seed;
+  CLI::App* export_cmd =
+      app.add_subcommand("export-lammps", "write a scene and its bed as a LAMMPS input deck");
+  export_cmd->add_option("scene", export_lammps.scene_path, "scene file (TOML)")->required();
+  export_cmd->add_option("-o,--out", export_lammps.out_dir, "output folder")->required();
+  export_cmd->add_option("--seed", export_seed, "random seed (overrides the scene's)")
+      ->check(CLI::NonNegativeNumber);
+  export_cmd->add_option("--set", export_lammps.overrides, "override a scene value: key=value");
+  export_cmd->add_option("--disc-spacing", export_lammps.disc_spacing,
+                         "plate disk spacing, m (default plate.thickness / 4)")
+      ->check(CLI::PositiveNumber);
+  export_cmd->add_flag("-q,--quiet", export_lammps.quiet, "no progress output");
+
+  ImportLammpsOptions import_lammps;
+  CLI::App* import_cmd = app.add_subcommand(
+      "import-lammps", "a LAMMPS run of an exported deck as a furrow run folder");
+  import_cmd->add_option("lammps_dir", import_lammps.lammps_dir, "folder the deck ran in")
+      ->required();
+  import_cmd->add_option("-o,--out", import_lammps.out_dir, "run folder to write")->required();
+  import_cmd->add_flag("-q,--quiet", import_lammps.quiet, "no summary line");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -119,6 +142,11 @@ int main(int argc, char** argv) {
       return FitCommand(fit);
     }
     if (*model_cmd) return ModelCommand(model);
+    if (*export_cmd) {
+      if (export_seed) export_lammps.seed = uint64_t(*export_seed);
+      return ExportLammpsCommand(export_lammps);
+    }
+    if (*import_cmd) return ImportLammpsCommand(import_lammps);
   } catch (const std::exception& e) {
     std::cerr << "furrow: " << e.what() << "\n";
     return kExitStopped;

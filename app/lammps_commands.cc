@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <stdexcept>
 
 #include "app/force_csv.h"
 #include "app/lammps_deck.h"
@@ -28,7 +29,14 @@ int ExportLammpsCommand(const ExportLammpsOptions& options) {
   }
   LammpsExportOptions export_options;
   export_options.disc_spacing = options.disc_spacing;
-  const LammpsExport exported = MakeLammpsExport(*scene, bed, overrides, export_options);
+  LammpsExport exported;
+  try {
+    exported = MakeLammpsExport(*scene, bed, overrides, export_options);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "furrow: cannot export " << options.scene_path << " to LAMMPS: " << e.what()
+              << "\n";
+    return kExitBadInput;
+  }
   WriteLammpsExport(options.out_dir, exported);
   if (!options.quiet) {
     std::fprintf(stderr,

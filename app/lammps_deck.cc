@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "app/run_file.h"  // IoError
 #include "engine/contact_law.h"
@@ -25,6 +26,12 @@ double LammpsTsujiEta(double e) {
 
 double LammpsTsujiCoefficientFor(double eta) {
   // eta(e) falls from 1.2728 at e = 0 to ~3e-4 at e = 1: bisection to the last bit.
+  if (!(eta <= LammpsTsujiEta(0.0) && eta >= LammpsTsujiEta(1.0))) {
+    throw std::invalid_argument(
+        "a normal damping 2 beta = " + std::to_string(eta) +
+        " is outside what LAMMPS's damping tsuji gives (" + std::to_string(LammpsTsujiEta(1.0)) +
+        " to 1.2728, contact.restitution from ~0.09 to 1)");
+  }
   double lo = 0.0, hi = 1.0;
   for (int k = 0; k < 200 && hi - lo > 0.0; ++k) {
     const double mid = 0.5 * (lo + hi);
@@ -96,8 +103,10 @@ LammpsExport MakeLammpsExport(const Scene& scene, const PreparedBed& bed,
   };
 
   // Contact law: per-pair damping eta sqrt(m_eff k) with eta = 2 beta (see LammpsTsujiEta).
+  // Elastic grains (e = 1) have no dashpot: `damping velocity` with a zero coefficient.
   const double eta = 2.0 * model.beta;
-  const double tsuji = LammpsTsujiCoefficientFor(eta);
+  const bool elastic = eta == 0.0;
+  const double tsuji = elastic ? 0.0 : LammpsTsujiCoefficientFor(eta);
   const std::string kn = param("grain K_n", model.kn, "N/m", "contact.stiffness");
   const std::string ks = param("grain K_s", model.ks, "N/m",
                                "contact.stiffness * contact.tangential_stiffness_ratio");
@@ -200,7 +209,7 @@ LammpsExport MakeLammpsExport(const Scene& scene, const PreparedBed& bed,
   // in.furrow
   std::string& D = out.deck;
   auto line = [&D](const std::string& text) { D += text + "\n"; };
-  const std::string law_tail = " damping tsuji";
+  const std::string law_tail = elastic ? " damping velocity" : " damping tsuji";
   const std::string grain_law = "hooke " + kn + " " + tsuji_text + " tangential linear_history " +
                                 ks + " " + xgt + " " + mu + law_tail;
   const std::string plate_law = "hooke " + plate_kn + " " + tsuji_text +

@@ -79,7 +79,10 @@ LammpsExportInfo ParseLammpsExportInfo(const std::string& text, const std::strin
     info.seed = j.at("seed").get<uint64_t>();
     info.dt = j.at("dt").get<double>();
     info.free_surface = j.at("free_surface").get<double>();
-    info.packing_fraction = j.value("packing_fraction", 0.0);
+    // NaN (a bed too small for a bulk window) is written as null.
+    info.packing_fraction = j.contains("packing_fraction") && j["packing_fraction"].is_number()
+                                ? j["packing_fraction"].get<double>()
+                                : std::numeric_limits<double>::quiet_NaN();
     info.bed_grains = j.at("bed_grains").get<int64_t>();
     info.bed_note = j.value("bed_note", "");
     info.relax_steps = j.at("relax_steps").get<int64_t>();

@@ -4,7 +4,7 @@ BUILD ?= build
 JOBS ?= 2
 DEMO_OUT ?= out/demo
 
-.PHONY: deps build test demo bench update-golden clean
+.PHONY: deps build test demo bench update-golden validate-lammps clean
 
 deps:
 	@./scripts/install-deps
@@ -24,6 +24,13 @@ demo: build
 
 bench: build
 	./$(BUILD)/furrow bench scenes/paper/A60_V0.10.toml
+
+# furrow against LAMMPS on identical beds (docs/VALIDATION.md): installs Debian's lammps when
+# it is missing, runs three paper cases on several seeds with both engines, prints the table.
+# Not part of `make test`. SEEDS=N for more or fewer beds.
+SEEDS ?= 6
+validate-lammps: build
+	./scripts/validate-lammps --seeds $(SEEDS)
 
 # Regenerates media/golden/*.png from the current renderer. Never run by CI.
 update-golden: build

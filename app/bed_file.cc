@@ -36,8 +36,8 @@ class Problems {
     if (count_ == 0) return;
     std::string message = text_;
     if (count_ > kShownProblems) {
-      message += "\n" + name_ + ": ... and " + std::to_string(count_ - kShownProblems) +
-                 " more problems";
+      message +=
+          "\n" + name_ + ": ... and " + std::to_string(count_ - kShownProblems) + " more problems";
     }
     throw BedFileError(message);
   }
@@ -121,8 +121,8 @@ void CheckGrains(const std::vector<RawGrain>& grains, const Scene& scene,
     } else if (g.x - g.radius < -f * g.radius || g.x + g.radius > width + f * g.radius ||
                g.y - g.radius < -f * g.radius) {
       problems.Add(g.line, "grain at (" + Format(g.x) + ", " + Format(g.y) + ") m, radius " +
-                               Format(g.radius) + " m, cuts into a wall by more than " +
-                               Format(f) + " of its radius");
+                               Format(g.radius) + " m, cuts into a wall by more than " + Format(f) +
+                               " of its radius");
     }
   }
   if (grains.empty()) problems.Add(0, "no grains");
@@ -236,8 +236,8 @@ Snapshot ParseBedCsv(const std::string& text, const std::string& name, const Sce
       if (it == column.end()) continue;
       const std::optional<double> v = ParseNumber(fields[it->second]);
       if (!v) {
-        problems.Add(number, std::string(kNames[k]) + ": '" + fields[it->second] +
-                                 "' is not a number");
+        problems.Add(number,
+                     std::string(kNames[k]) + ": '" + fields[it->second] + "' is not a number");
         ok = false;
         break;
       }
@@ -313,9 +313,11 @@ Snapshot ParseLammpsDataBed(const std::string& text, const std::string& name, co
       }
       if (v[1] != 1.0) continue;  // not a grain (the plate, other bodies)
       if (v[3] != scene.grains.density) {
-        problems.Add(number, "density " + Format(v[3]) + " kg/m^3 is not the scene's "
-                             "grains.density " + Format(scene.grains.density) +
-                             " (furrow gives every grain the scene's density)");
+        problems.Add(number, "density " + Format(v[3]) +
+                                 " kg/m^3 is not the scene's "
+                                 "grains.density " +
+                                 Format(scene.grains.density) +
+                                 " (furrow gives every grain the scene's density)");
         continue;
       }
       RawGrain g;
@@ -381,14 +383,17 @@ Snapshot ReadBedFile(const std::string& path, const Scene& scene, const BedFileO
         }
       }
     } catch (const std::exception& e) {
-      throw BedFileError(path + ": not a furrow snapshot (a bed-cache file or run.h5[:N]): " +
-                         e.what());
+      throw BedFileError(path +
+                         ": not a furrow snapshot (a bed-cache file or run.h5[:N]): " + e.what());
     }
     std::vector<RawGrain> grains(s.x.size());
     for (size_t k = 0; k < grains.size(); ++k) {
-      auto at = [&](const std::vector<double>& v) { return v.size() == grains.size() ? v[k] : 0.0; };
-      grains[k] = {int(k + 1), s.x[k], s.y[k], s.radius[k], at(s.vx), at(s.vy), at(s.omega),
-                   s.id.size() == grains.size() ? s.id[k] : uint32_t(k)};
+      auto at = [&](const std::vector<double>& v) {
+        return v.size() == grains.size() ? v[k] : 0.0;
+      };
+      grains[k] = {
+          int(k + 1), s.x[k],   s.y[k],      s.radius[k],
+          at(s.vx),   at(s.vy), at(s.omega), s.id.size() == grains.size() ? s.id[k] : uint32_t(k)};
     }
     // Lines are grain numbers here (1 = the first grain of the snapshot).
     Problems problems(path + " (grain)");

@@ -43,7 +43,8 @@ struct BedFileOptions {
 // Reads the packing (dispatching on the file name as above), fills id, x, y, radius, mass
 // (scene density), velocities and spins (zero when the file has none), container size and the
 // free surface (FreeSurfaceHeight). Throws BedFileError.
-Snapshot ReadBedFile(const std::string& path, const Scene& scene, const BedFileOptions& options = {});
+Snapshot ReadBedFile(const std::string& path, const Scene& scene,
+                     const BedFileOptions& options = {});
 
 // The parsers on text in memory; `name` is the file name used in messages.
 Snapshot ParseBedCsv(const std::string& text, const std::string& name, const Scene& scene,

@@ -66,17 +66,19 @@ int ImportLammpsCommand(const ImportLammpsOptions& options) {
   const bool complete = run.snapshots.size() == run.info.snapshot_steps.size() &&
                         !run.rows.empty() &&
                         run.rows.back().time >= run.info.plow_steps * run.info.dt * (1 - 1e-9);
-  const std::string engine = "LAMMPS " + (run.timing.version.empty() ? std::string("(no log)")
-                                                                     : run.timing.version);
+  const std::string engine =
+      "LAMMPS " + (run.timing.version.empty() ? std::string("(no log)") : run.timing.version);
   RunMeta meta = MakeRunMeta(scene, Version(), run.info.dt, run.grains_plowed);
   meta.settings.push_back({"engine", engine});
   meta.settings.push_back({"imported_from", options.lammps_dir});
   RunFile h5 = RunFile::Create(options.out_dir + "/run.h5", meta);
-  ForceCsv csv = ForceCsv::Create(
-      options.out_dir + "/forces.csv",
-      {scene.name, scene.seed, Version(),
-       {"computed by " + engine + " from a furrow export (" + options.lammps_dir +
-        "); max_overlap_ratio and contacts are not logged by LAMMPS (nan, -1)"}});
+  ForceCsv csv =
+      ForceCsv::Create(options.out_dir + "/forces.csv",
+                       {scene.name,
+                        scene.seed,
+                        Version(),
+                        {"computed by " + engine + " from a furrow export (" + options.lammps_dir +
+                         "); max_overlap_ratio and contacts are not logged by LAMMPS (nan, -1)"}});
   for (const ForceLogRow& row : run.rows) {
     h5.Append(row);
     csv.Append(row);
@@ -104,8 +106,8 @@ int ImportLammpsCommand(const ImportLammpsOptions& options) {
   summary.steps = run.rows.back().step;
   summary.wall_time = run.timing.plow_seconds;
   summary.particle_steps_per_second = run.grain_steps_per_second;
-  summary.forces = ComputeTravelWindows(run.rows, scene.plate.travel, scene.output.windows,
-                                        scene.plate.angle);
+  summary.forces =
+      ComputeTravelWindows(run.rows, scene.plate.travel, scene.output.windows, scene.plate.angle);
   summary.extra["engine"] = {{"name", "LAMMPS"},
                              {"version", run.timing.version},
                              {"procs", run.timing.procs},

@@ -17,7 +17,7 @@ struct ExportLammpsOptions {
   std::string out_dir;
   std::vector<std::string> overrides;  // --set key=value
   std::optional<uint64_t> seed;
-  double disc_spacing = 0.0;           // m; 0 = plate.thickness / 4
+  double disc_spacing = 0.0;  // m; 0 = plate.thickness / 4
   bool quiet = false;
 };
 int ExportLammpsCommand(const ExportLammpsOptions& options);

@@ -27,10 +27,10 @@ double LammpsTsujiEta(double e) {
 double LammpsTsujiCoefficientFor(double eta) {
   // eta(e) falls from 1.2728 at e = 0 to ~3e-4 at e = 1: bisection to the last bit.
   if (!(eta <= LammpsTsujiEta(0.0) && eta >= LammpsTsujiEta(1.0))) {
-    throw std::invalid_argument(
-        "a normal damping 2 beta = " + std::to_string(eta) +
-        " is outside what LAMMPS's damping tsuji gives (" + std::to_string(LammpsTsujiEta(1.0)) +
-        " to 1.2728, contact.restitution from ~0.09 to 1)");
+    throw std::invalid_argument("a normal damping 2 beta = " + std::to_string(eta) +
+                                " is outside what LAMMPS's damping tsuji gives (" +
+                                std::to_string(LammpsTsujiEta(1.0)) +
+                                " to 1.2728, contact.restitution from ~0.09 to 1)");
   }
   double lo = 0.0, hi = 1.0;
   for (int k = 0; k < 200 && hi - lo > 0.0; ++k) {
@@ -108,30 +108,31 @@ LammpsExport MakeLammpsExport(const Scene& scene, const PreparedBed& bed,
   const bool elastic = eta == 0.0;
   const double tsuji = elastic ? 0.0 : LammpsTsujiCoefficientFor(eta);
   const std::string kn = param("grain K_n", model.kn, "N/m", "contact.stiffness");
-  const std::string ks = param("grain K_s", model.ks, "N/m",
-                               "contact.stiffness * contact.tangential_stiffness_ratio");
+  const std::string ks =
+      param("grain K_s", model.ks, "N/m", "contact.stiffness * contact.tangential_stiffness_ratio");
   param("beta", model.beta, "-", "-ln e / sqrt(pi^2 + ln^2 e), e = contact.restitution");
-  const std::string tsuji_text = param(
-      "tsuji damping coefficient", tsuji, "-",
-      "solves LAMMPS's tsuji polynomial eta(c) = 2 beta = " + G(eta) + " (eta(c) - 2 beta = " +
-          G(LammpsTsujiEta(tsuji) - eta) + "), so c_n = 2 beta sqrt(m_eff K_n) per pair");
-  const std::string xgt = param("x_gamma_t (c_t / c_n)", model.tangential_damping, "-",
-                                "contact.tangential_damping");
+  const std::string tsuji_text =
+      param("tsuji damping coefficient", tsuji, "-",
+            "solves LAMMPS's tsuji polynomial eta(c) = 2 beta = " + G(eta) +
+                " (eta(c) - 2 beta = " + G(LammpsTsujiEta(tsuji) - eta) +
+                "), so c_n = 2 beta sqrt(m_eff K_n) per pair");
+  const std::string xgt =
+      param("x_gamma_t (c_t / c_n)", model.tangential_damping, "-", "contact.tangential_damping");
   const std::string mu = param("grain mu", scene.contact.friction, "-", "contact.friction");
-  const std::string plate_kn = param("plate K_n", model.plate_kn, "N/m",
-                                     "contact.stiffness * plate.stiffness_factor");
-  const std::string plate_ks = param("plate K_s", model.plate_ks, "N/m",
-                                     "grain K_s * plate.stiffness_factor");
+  const std::string plate_kn =
+      param("plate K_n", model.plate_kn, "N/m", "contact.stiffness * plate.stiffness_factor");
+  const std::string plate_ks =
+      param("plate K_s", model.plate_ks, "N/m", "grain K_s * plate.stiffness_factor");
   const std::string plate_mu = param("plate mu", model.plate_friction, "-", "plate.friction");
   const std::string rho = param("grain density", scene.grains.density, "kg/m^3",
                                 "grains.density (disks 1 m long: m = rho pi r^2, I = m r^2 / 2)");
-  const std::string dt = param("timestep", sched.dt, "s", scene.time.dt > 0.0
-                                                              ? "time.dt"
-                                                              : "time.dt_fraction * t_c");
+  const std::string dt =
+      param("timestep", sched.dt, "s", scene.time.dt > 0.0 ? "time.dt" : "time.dt_fraction * t_c");
   const std::string width = param("right wall x", scene.container.width, "m", "container.width");
   param("container height", scene.container.height, "m", "container.height (box top)");
   const std::string gravity = param("gravity", kGravity, "m/s^2", "furrow's g, along -y");
-  const std::string skin = param("neighbour skin", model.skin, "m", "0.35 grains.radius (furrow's)");
+  const std::string skin =
+      param("neighbour skin", model.skin, "m", "0.35 grains.radius (furrow's)");
   const std::string drag = param("pour drag gamma", kPourDamping, "1/s",
                                  "kPourDamping (engine/bed.h): -gamma m v while re-seating and "
                                  "relaxing");
@@ -197,9 +198,8 @@ LammpsExport MakeLammpsExport(const Scene& scene, const PreparedBed& bed,
     }
   }
   // plate.lmp: the disks on the centre line, both ends included (their caps are the capsule's).
-  out.plate_atoms = "# The plate: " + std::to_string(out.plate_discs) +
-                    " frozen disks of radius " + G(a) + " m on its centre line (" + kWrittenBy +
-                    ")\n";
+  out.plate_atoms = "# The plate: " + std::to_string(out.plate_discs) + " frozen disks of radius " +
+                    G(a) + " m on its centre line (" + kWrittenBy + ")\n";
   for (int k = 0; k <= segments; ++k) {
     const double s = p.length * k / segments;
     out.plate_atoms += "create_atoms 2 single " + G(p.x0 + s * p.ux) + " " + G(p.y0 + s * p.uy) +
@@ -215,8 +215,9 @@ LammpsExport MakeLammpsExport(const Scene& scene, const PreparedBed& bed,
   const std::string plate_law = "hooke " + plate_kn + " " + tsuji_text +
                                 " tangential linear_history " + plate_ks + " " + xgt + " " +
                                 plate_mu + law_tail;
-  const std::string row = "\"$(v_t:%.17g) $(v_px:%.17g) $(v_drag:%.17g) $(v_lift:%.17g) "
-                          "$(c_ke:%.17g) $(step)\"";
+  const std::string row =
+      "\"$(v_t:%.17g) $(v_px:%.17g) $(v_drag:%.17g) $(v_lift:%.17g) "
+      "$(c_ke:%.17g) $(step)\"";
   line("# in.furrow: scene '" + scene.name + "' (seed " + std::to_string(scene.seed) + "), " +
        kWrittenBy + " " + Version() + ".");
   line("# Run in this folder: lmp -in in.furrow   (LAMMPS with GRANULAR; tested with 29 Sep 2021");
@@ -336,7 +337,8 @@ LammpsExport MakeLammpsExport(const Scene& scene, const PreparedBed& bed,
     snapshot();
   }
   if (sched.plow_steps > done) line("run             " + std::to_string(sched.plow_steps - done));
-  if (sched.plow_steps % sched.log_every != 0) line("print           " + row + " append rows.txt screen no");
+  if (sched.plow_steps % sched.log_every != 0)
+    line("print           " + row + " append rows.txt screen no");
   line("print           \"furrow: phase done\"");
 
   // scene.toml, export.json, README
@@ -387,9 +389,8 @@ void WriteLammpsExport(const std::string& dir, const LammpsExport& e) {
   std::filesystem::create_directories(dir, ec);
   if (ec) throw IoError(dir + ": cannot create the folder: " + ec.message());
   const std::pair<const char*, const std::string*> files[] = {
-      {"in.furrow", &e.deck},          {"bed.data", &e.bed_data},
-      {"plate.lmp", &e.plate_atoms},   {"scene.toml", &e.scene_text},
-      {"export.json", &e.export_json}, {"README", &e.readme}};
+      {"in.furrow", &e.deck},        {"bed.data", &e.bed_data},       {"plate.lmp", &e.plate_atoms},
+      {"scene.toml", &e.scene_text}, {"export.json", &e.export_json}, {"README", &e.readme}};
   for (const auto& [name, text] : files) {
     const std::string path = (std::filesystem::path(dir) / name).string();
     std::ofstream out(path, std::ios::binary | std::ios::trunc);

@@ -37,13 +37,13 @@ double LammpsTsujiCoefficientFor(double eta);
 
 // When the run writes what: the same steps as `furrow run` (app/run_command.cc).
 struct LammpsSchedule {
-  double dt = 0.0;                  // s
-  int64_t reseat_chunk = 500;       // steps between the re-seat's kinetic-energy checks
-  int64_t reseat_chunks = 0;        // at most this many (1 s of simulated time)
+  double dt = 0.0;                       // s
+  int64_t reseat_chunk = 500;            // steps between the re-seat's kinetic-energy checks
+  int64_t reseat_chunks = 0;             // at most this many (1 s of simulated time)
   double reseat_kinetic_energy = 1e-12;  // J a grain: at rest below this
   int64_t relax_steps = 0;
   int64_t plow_steps = 0;
-  int64_t log_every = 1;            // steps between force-log rows
+  int64_t log_every = 1;                // steps between force-log rows
   std::vector<int64_t> snapshot_steps;  // plow steps (from the start of plowing) of snapshots
 };
 LammpsSchedule MakeLammpsSchedule(const Scene& scene);
@@ -64,7 +64,7 @@ struct LammpsExport {
   std::string export_json;  // export.json
   std::string readme;       // README
   std::vector<LammpsParameter> parameters;
-  Plate plate;              // where the plate starts
+  Plate plate;  // where the plate starts
   int plate_discs = 0;
 };
 

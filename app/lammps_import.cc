@@ -107,8 +107,9 @@ std::vector<ForceLogRow> ParseLammpsRows(const std::string& text, const std::str
     const std::vector<std::string> w = Words(line);
     if (w.empty() || w[0][0] == '#') continue;
     if (w.size() != 6) {
-      Fail(name, number, std::to_string(w.size()) +
-                             " fields; a row has 6 (time plate_x drag lift kinetic_energy step)");
+      Fail(name, number,
+           std::to_string(w.size()) +
+               " fields; a row has 6 (time plate_x drag lift kinetic_energy step)");
     }
     ForceLogRow row;
     row.time = Number(w[0], name, number, "time");
@@ -120,8 +121,9 @@ std::vector<ForceLogRow> ParseLammpsRows(const std::string& text, const std::str
     row.max_overlap_ratio = std::numeric_limits<double>::quiet_NaN();
     row.contacts = -1;
     if (!rows.empty() && row.step < rows.back().step) {
-      Fail(name, number, "step " + std::to_string(row.step) + " comes after step " +
-                             std::to_string(rows.back().step));
+      Fail(name, number,
+           "step " + std::to_string(row.step) + " comes after step " +
+               std::to_string(rows.back().step));
     }
     rows.push_back(row);
   }
@@ -135,7 +137,10 @@ Snapshot ParseLammpsDump(const std::string& text, const std::string& name, int64
   int number = 0;
   int64_t atoms = -1;
   std::map<std::string, size_t> column;
-  struct Grain { int64_t id; double x, y, vx, vy, omega, radius, mass; };
+  struct Grain {
+    int64_t id;
+    double x, y, vx, vy, omega, radius, mass;
+  };
   std::vector<Grain> grains;
   std::string item;
   while (std::getline(in, line)) {
@@ -147,8 +152,9 @@ Snapshot ParseLammpsDump(const std::string& text, const std::string& name, int64
         for (size_t k = 1; k < w.size(); ++k) column[w[k]] = k - 1;
         for (const char* c : {"id", "x", "y", "vx", "vy", "omegaz", "radius", "mass"}) {
           if (!column.count(c)) {
-            Fail(name, number, std::string("no column '") + c +
-                                   "' (the dump needs id x y vx vy omegaz radius mass)");
+            Fail(name, number,
+                 std::string("no column '") + c +
+                     "' (the dump needs id x y vx vy omegaz radius mass)");
           }
         }
         item = "ATOMS";
@@ -163,12 +169,19 @@ Snapshot ParseLammpsDump(const std::string& text, const std::string& name, int64
       atoms = Integer(w[0], name, number, "number of atoms");
     } else if (item == "ATOMS") {
       if (w.size() != column.size()) {
-        Fail(name, number, std::to_string(w.size()) + " fields; the ITEM: ATOMS line names " +
-                               std::to_string(column.size()));
+        Fail(name, number,
+             std::to_string(w.size()) + " fields; the ITEM: ATOMS line names " +
+                 std::to_string(column.size()));
       }
       auto v = [&](const char* c) { return Number(w[column[c]], name, number, c); };
-      Grain g{Integer(w[column["id"]], name, number, "id"), v("x"), v("y"), v("vx"), v("vy"),
-              v("omegaz"), v("radius"), v("mass")};
+      Grain g{Integer(w[column["id"]], name, number, "id"),
+              v("x"),
+              v("y"),
+              v("vx"),
+              v("vy"),
+              v("omegaz"),
+              v("radius"),
+              v("mass")};
       if (g.id < 1) Fail(name, number, "atom id " + std::to_string(g.id) + " is not >= 1");
       if (!(g.radius > 0.0)) Fail(name, number, "radius is not > 0");
       grains.push_back(g);
@@ -176,10 +189,11 @@ Snapshot ParseLammpsDump(const std::string& text, const std::string& name, int64
   }
   if (atoms < 0 || column.empty()) Fail(name, 0, "not a LAMMPS custom dump (no ITEM: ATOMS)");
   if (int64_t(grains.size()) != atoms) {
-    Fail(name, number, std::to_string(grains.size()) + " atoms listed; the header says " +
-                           std::to_string(atoms));
+    Fail(name, number,
+         std::to_string(grains.size()) + " atoms listed; the header says " + std::to_string(atoms));
   }
-  std::sort(grains.begin(), grains.end(), [](const Grain& a, const Grain& b) { return a.id < b.id; });
+  std::sort(grains.begin(), grains.end(),
+            [](const Grain& a, const Grain& b) { return a.id < b.id; });
   Snapshot s;
   for (const Grain& g : grains) {
     s.id.push_back(uint32_t(g.id - 1));
@@ -205,8 +219,8 @@ LammpsTiming ParseLammpsLog(const std::string& text, const std::string& name) {
   while (std::getline(in, line)) {
     ++number;
     if (t.version.empty() && line.rfind("LAMMPS (", 0) == 0) {
-      t.version = line.substr(8, line.find(')') == std::string::npos ? std::string::npos
-                                                                     : line.find(')') - 8);
+      t.version = line.substr(
+          8, line.find(')') == std::string::npos ? std::string::npos : line.find(')') - 8);
     }
     if (line == "furrow: phase plow") plow = true;
     if (line == "furrow: phase done") plow = false;
@@ -231,8 +245,8 @@ LammpsRun ReadLammpsRun(const std::string& dir) {
   LammpsRun run;
   const std::string info_path = (fs::path(dir) / "export.json").string();
   run.info = ParseLammpsExportInfo(ReadText(info_path), info_path);
-  SceneLoad load = ParseSceneText(run.info.scene_text, info_path + ":scene_text",
-                                  run.info.overrides);
+  SceneLoad load =
+      ParseSceneText(run.info.scene_text, info_path + ":scene_text", run.info.overrides);
   if (!load.scene) {
     std::string message = "the exported scene does not load:";
     for (const SceneIssue& e : load.errors) message += "\n  " + e.Format();
@@ -267,8 +281,9 @@ LammpsRun ReadLammpsRun(const std::string& dir) {
     Snapshot s = ParseLammpsDump(ReadText(path), path, &step);
     const int64_t k = step - plow0;
     if (k != run.info.snapshot_steps[i]) {
-      Fail(path, 0, "taken at plow step " + std::to_string(k) + "; export.json expects " +
-                        std::to_string(run.info.snapshot_steps[i]));
+      Fail(path, 0,
+           "taken at plow step " + std::to_string(k) + "; export.json expects " +
+               std::to_string(run.info.snapshot_steps[i]));
     }
     s.time = double(k) * run.info.dt;
     s.plate_displacement = displacement[size_t(k)];

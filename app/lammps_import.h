@@ -50,7 +50,7 @@ Snapshot ParseLammpsDump(const std::string& text, const std::string& name, int64
 // From log.lammps: the version line and the plow's loop times ("Loop time of T on P procs for
 // N steps with M atoms" after the line "furrow: phase plow").
 struct LammpsTiming {
-  std::string version;       // e.g. "29 Sep 2021 - Update 2"
+  std::string version;        // e.g. "29 Sep 2021 - Update 2"
   double plow_seconds = 0.0;  // summed loop times of the plow's runs
   int64_t plow_steps = 0;
   double plow_atom_steps = 0.0;  // sum of N M (plate disks included)
@@ -61,11 +61,11 @@ LammpsTiming ParseLammpsLog(const std::string& text, const std::string& name);
 // A whole LAMMPS run in furrow's terms.
 struct LammpsRun {
   LammpsExportInfo info;
-  Scene scene;                       // parsed from the exported text and overrides
+  Scene scene;  // parsed from the exported text and overrides
   std::vector<ForceLogRow> rows;
-  std::vector<Snapshot> snapshots;   // completed: time, displacement, forces, plate, dx, dy
+  std::vector<Snapshot> snapshots;  // completed: time, displacement, forces, plate, dx, dy
   LammpsTiming timing;
-  int64_t grains_plowed = 0;         // grains after the plate went in
+  int64_t grains_plowed = 0;            // grains after the plate went in
   double grain_steps_per_second = 0.0;  // plow phase, from the loop times
 };
 

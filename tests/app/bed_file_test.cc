@@ -71,8 +71,10 @@ TEST(BedFileCsv, BadFilesAreRefusedWithTheirLine) {
   EXPECT_THAT(ErrorOf("x,y,radius\n0.1,0.1,0.005\n0.2,abc,0.005\n"),
               HasSubstr("bed.csv:3: y: 'abc' is not a number"));
   EXPECT_THAT(ErrorOf("x,y,radius\n0.1,0.1\n"), HasSubstr("bed.csv:2: 2 fields; the header has 3"));
-  EXPECT_THAT(ErrorOf("x,y,radius\n0.1,nan,0.005\n"), HasSubstr("bed.csv:2: a value is not finite"));
-  EXPECT_THAT(ErrorOf("x,y,radius\n# c\n0.1,0.1,0\n"), HasSubstr("bed.csv:3: radius 0 m is not > 0"));
+  EXPECT_THAT(ErrorOf("x,y,radius\n0.1,nan,0.005\n"),
+              HasSubstr("bed.csv:2: a value is not finite"));
+  EXPECT_THAT(ErrorOf("x,y,radius\n# c\n0.1,0.1,0\n"),
+              HasSubstr("bed.csv:3: radius 0 m is not > 0"));
   EXPECT_THAT(ErrorOf("x,y,radius\n0.1,0.1,-0.005\n"), HasSubstr("is not > 0"));
   EXPECT_THAT(ErrorOf("x,y,radius\n0.7,0.1,0.005\n"),
               HasSubstr("bed.csv:2: grain at (0.7, 0.1) m is outside the container"));

@@ -118,8 +118,7 @@ TEST(LammpsContactLaw, ProbeForcesAreFurrowsLaw) {
     const double slip = (-dvx * ny + dvy * nx) - (a.omega * a.radius + b.omega * b.radius);
     const double overlap = a.radius + b.radius - dist;
     double xi = 0.0, s = 0.0;
-    const double fn =
-        LinearContactForce(law, c, overlap, -(dvx * nx + dvy * ny), slip, 0.0, xi, s);
+    const double fn = LinearContactForce(law, c, overlap, -(dvx * nx + dvy * ny), slip, 0.0, xi, s);
     const Force fa = {-fn * nx - s * ny, -fn * ny + s * nx, a.radius * s, overlap};
     ExpectSame(a, fa, "grain 1 of the pair", true);
     ExpectSame(b, {-fa.fx, -fa.fy, b.radius * s, fa.overlap}, "grain 2 of the pair", true);
@@ -127,21 +126,24 @@ TEST(LammpsContactLaw, ProbeForcesAreFurrowsLaw) {
   // Grains 3, 4, 5 on the left wall, the right wall and the floor.
   {
     const Atom& g = atoms.at(3);
-    ExpectSame(g, Boundary(law, NormalDamping(model.beta, g.mass, model.kn), g, -1, 0,
-                           g.radius - g.x, 0, 0),
-               "left wall");
+    ExpectSame(
+        g,
+        Boundary(law, NormalDamping(model.beta, g.mass, model.kn), g, -1, 0, g.radius - g.x, 0, 0),
+        "left wall");
   }
   {
     const Atom& g = atoms.at(4);
-    ExpectSame(g, Boundary(law, NormalDamping(model.beta, g.mass, model.kn), g, 1, 0,
-                           g.radius - (scene.container.width - g.x), 0, 0),
+    ExpectSame(g,
+               Boundary(law, NormalDamping(model.beta, g.mass, model.kn), g, 1, 0,
+                        g.radius - (scene.container.width - g.x), 0, 0),
                "right wall");
   }
   {
     const Atom& g = atoms.at(5);
-    ExpectSame(g, Boundary(law, NormalDamping(model.beta, g.mass, model.kn), g, 0, -1,
-                           g.radius - g.y, 0, 0),
-               "floor");
+    ExpectSame(
+        g,
+        Boundary(law, NormalDamping(model.beta, g.mass, model.kn), g, 0, -1, g.radius - g.y, 0, 0),
+        "floor");
   }
   // Grain 6 right above one frozen plate disk moving at 0.1 m/s: the plate's stiffness,
   // m_eff = the grain's mass (fix freeze), frictionless.
@@ -150,8 +152,9 @@ TEST(LammpsContactLaw, ProbeForcesAreFurrowsLaw) {
     const Atom& disk = atoms.at(7);
     const double a = 0.5 * scene.plate.thickness;
     EXPECT_EQ(disk.radius, a);
-    ExpectSame(g, Boundary(plate_law, NormalDamping(model.beta, g.mass, model.plate_kn), g, 0,
-                           -1, g.radius + a - (g.y - disk.y), disk.vx, disk.vy),
+    ExpectSame(g,
+               Boundary(plate_law, NormalDamping(model.beta, g.mass, model.plate_kn), g, 0, -1,
+                        g.radius + a - (g.y - disk.y), disk.vx, disk.vy),
                "plate");
     EXPECT_EQ(g.fx, 0.0);  // frictionless, although the plate slides under the grain
   }

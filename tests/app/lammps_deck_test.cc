@@ -6,11 +6,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <stdexcept>
 #include <map>
 #include <regex>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "app/bed_file.h"
 #include "app/scene_file.h"
@@ -218,10 +218,12 @@ TEST(LammpsDeck, EveryNumberIsTracedFromTheScene) {
 
   // Every command is one LAMMPS knows.
   const std::set<std::string> known = {
-      "units", "dimension", "boundary", "atom_style", "atom_modify", "comm_modify", "newton",
-      "read_data", "set", "group", "timestep", "neighbor", "neigh_modify", "pair_style",
-      "pair_coeff", "fix", "unfix", "compute", "variable", "thermo_style", "thermo", "print",
-      "label", "run", "if", "next", "jump", "delete_atoms", "include", "velocity", "write_dump"};
+      "units",        "dimension",    "boundary",   "atom_style",   "atom_modify", "comm_modify",
+      "newton",       "read_data",    "set",        "group",        "timestep",    "neighbor",
+      "neigh_modify", "pair_style",   "pair_coeff", "fix",          "unfix",       "compute",
+      "variable",     "thermo_style", "thermo",     "print",        "label",       "run",
+      "if",           "next",         "jump",       "delete_atoms", "include",     "velocity",
+      "write_dump"};
   for (const auto& c : deck.commands) EXPECT_TRUE(known.count(c[0])) << c[0];
 }
 
@@ -254,10 +256,10 @@ TEST(LammpsDeck, ThePlateIsTheCapsuleCentreLine) {
 }
 
 TEST(LammpsDeck, ChangesFollowTheScene) {
-  const Scene scene = PaperScene({"contact.friction=0.3", "contact.restitution=0.8",
-                                  "contact.tangential_damping=0", "plate.speed=0.2",
-                                  "plate.friction=0.1", "plate.stiffness_factor=4",
-                                  "time.dt=3e-5", "contact.tangential_stiffness_ratio=0.5"});
+  const Scene scene =
+      PaperScene({"contact.friction=0.3", "contact.restitution=0.8", "contact.tangential_damping=0",
+                  "plate.speed=0.2", "plate.friction=0.1", "plate.stiffness_factor=4",
+                  "time.dt=3e-5", "contact.tangential_stiffness_ratio=0.5"});
   const LammpsExport e = MakeLammpsExport(scene, SmallBed(), {});
   const Deck deck(e.deck);
   ExpectLaw(deck.One({"pair_coeff", "1", "1"}), 1e5, 5e4, 0.3, scene);

@@ -16,6 +16,7 @@
 #include <system_error>
 #include <thread>
 
+#include "app/bed_file.h"
 #include "app/interrupt.h"
 #include "app/run_file.h"
 #include "app/scene_schema.h"
@@ -207,6 +208,7 @@ BedCacheLock::~BedCacheLock() {
 }
 
 PreparedBed ObtainBed(const Scene& scene, const Model& model, const SettleProgress& progress) {
+  if (!model.bed.file.empty()) return LoadBedFile(scene);  // neither settled nor cached
   const std::string dir = model.bed.cache ? BedCacheDir(model) : "";
   const std::string key = BedCacheKey(scene);
   // Of several processes that need this bed at once, one settles it, the others wait, then read.

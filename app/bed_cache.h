@@ -71,8 +71,9 @@ class BedCacheLock {
   int fd_ = -1;
 };
 
-// The prepared bed of a scene: from the cache when one with the same parameters and
-// seed exists (and bed.cache is on), else settled now (and cached when it settled).
+// The prepared bed of a scene: read from bed.file when it names one; else from the cache
+// when one with the same parameters and seed exists (and bed.cache is on), else settled
+// now (and cached when it settled).
 PreparedBed ObtainBed(const Scene& scene, const Model& model, const SettleProgress& progress = {});
 
 // ObtainBed as the pipeline's bed phase (engine/pipeline.h).

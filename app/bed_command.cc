@@ -25,8 +25,9 @@ int BedCommand(const BedOptions& options) {
   const std::string dir = model.bed.cache ? BedCacheDir(model) : "";
   if (dir.empty()) {
     throw InputError(options.scene_path +
-                     (model.bed.cache ? ": no cache folder (set bed.cache_dir, XDG_CACHE_HOME or HOME)"
-                                      : ": bed.cache is false") +
+                     (model.bed.cache
+                          ? ": no cache folder (set bed.cache_dir, XDG_CACHE_HOME or HOME)"
+                          : ": bed.cache is false") +
                      "; furrow bed prepares beds for the cache only");
   }
   const std::string key = BedCacheKey(scene);

@@ -1,9 +1,9 @@
-#include "app/exit_codes.h"
 #include "app/merge_command.h"
 
 #include <filesystem>
 #include <iostream>
 
+#include "app/exit_codes.h"
 #include "app/run_command.h"  // exit codes
 #include "app/run_file.h"     // IoError
 #include "app/study_folder.h"

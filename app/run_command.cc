@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "app/bed_cache.h"
+#include "app/bed_file.h"
 #include "app/exit_codes.h"
 #include "app/interrupt.h"
 #include "app/render_model.h"
@@ -83,12 +84,18 @@ int RunCommand(const RunOptions& options) {
       LoadSceneForCommand(options.scene_path, options.overrides, options.seed, options.threads);
   const Model model = CompileModel(scene);
   const RenderModel render = CompileRender(scene);
+  // A bed from a file is read, and refused when bad, before anything is written.
+  std::optional<PreparedBed> file_bed;
+  if (!model.bed.file.empty()) file_bed = LoadBedFile(scene);
+  const BedSource beds =
+      file_bed ? BedSource([&](const Model&, const SettleProgress&) { return *file_bed; })
+               : CachedBedSource(scene);
   const std::string dir = MakeOutputFolder(options, scene);
   omp_set_num_threads(model.threads);
 
   // The bed, re-seated, the plate in: nothing is written before this.
   ProgressObserver progress(!options.quiet);
-  Pipeline pipeline(model, CachedBedSource(scene), InterruptRequested);
+  Pipeline pipeline(model, beds, InterruptRequested);
   pipeline.Observe(&progress);
   if (pipeline.Run(Phase::kInsert).status != RunStatus::kComplete) {
     WriteStoppedSummary(model, pipeline.outcome(), dir);

@@ -1,4 +1,3 @@
-#include "app/exit_codes.h"
 #include "app/study_command.h"
 
 #include <cstring>
@@ -7,6 +6,7 @@
 #include <iostream>
 #include <map>
 
+#include "app/exit_codes.h"
 #include "app/interrupt.h"
 #include "app/process_pool.h"
 #include "app/run_command.h"  // exit codes

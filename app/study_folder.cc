@@ -12,9 +12,9 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "engine/fnv1a.h"
-#include "app/run_file.h"   // IoError
+#include "app/run_file.h"  // IoError
 #include "app/summary_json.h"
+#include "engine/fnv1a.h"
 
 namespace furrow {
 namespace {

@@ -10,9 +10,9 @@
 #include <tuple>
 
 #include "app/bed_cache.h"
+#include "app/scene_schema.h"
 #include "engine/fnv1a.h"
 #include "engine/model.h"
-#include "app/scene_schema.h"
 
 namespace furrow {
 namespace {
@@ -255,7 +255,8 @@ StudyPlanResult PlanStudy(const StudySpec& spec) {
         continue;
       }
       run.scene_hash = Hex(Fnv1a64(run.scene_text));
-      const std::string cache = generated.scene->bed.cache ? BedCacheDir(CompileModel(*generated.scene)) : "";
+      const std::string cache =
+          generated.scene->bed.cache ? BedCacheDir(CompileModel(*generated.scene)) : "";
       if (!cache.empty()) {
         run.bed_key = BedCacheKey(*generated.scene);
         run.bed_path = BedCachePath(cache, run.bed_key);

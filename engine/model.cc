@@ -87,7 +87,8 @@ Model CompileModel(const Scene& scene) {
            b.settle_time_max,
            b.settle_kinetic_energy,
            b.cache,
-           b.cache_dir};
+           b.cache_dir,
+           b.file};
 
   m.plan.settle_steps_max = int64_t(b.settle_time_max / m.bed.dt);
   m.plan.settle_steps_min = int64_t(kSettleTimeMin / m.bed.dt);

@@ -69,6 +69,7 @@ struct BedModel {
   double settle_kinetic_energy = 0.0;  // J per grain
   bool cache = true;
   std::string cache_dir;  // "" = the default folder (app/bed_cache.h)
+  std::string file;       // a packing to read instead of settling (app/bed_file.h)
   bool operator==(const BedModel&) const = default;
 };
 

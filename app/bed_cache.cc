@@ -26,7 +26,9 @@ namespace furrow {
 namespace {
 
 // Bumped whenever the saved layout or the meaning of a cached bed changes.
-constexpr const char* kBedCacheFormat = "furrow bed v2";
+// v3: the bed keeps every contact's spring (PreparedBed::history), seated under the run's
+// friction; v2 beds (positions only) are prepared again.
+constexpr const char* kBedCacheFormat = "furrow bed v3";
 
 void Line(std::string& out, const char* name, double value) {
   char text[64];
@@ -107,15 +109,17 @@ std::string BedCachePath(const std::string& dir, const std::string& key) {
   return (std::filesystem::path(dir) / ("bed-" + key + ".h5")).string();
 }
 
-std::optional<Snapshot> LoadCachedBed(const std::string& dir, const std::string& key,
-                                      std::ostream& warnings) {
+std::optional<PreparedBed> LoadCachedBed(const std::string& dir, const std::string& key,
+                                         std::ostream& warnings) {
   if (dir.empty()) return std::nullopt;
   const std::string path = BedCachePath(dir, key);
   std::error_code error;
   if (!std::filesystem::exists(path, error)) return std::nullopt;
   try {
     std::map<std::string, std::string> attributes;
-    Snapshot bed = ReadSnapshotFile(path, &attributes);
+    PreparedBed prepared;
+    prepared.grains = ReadSnapshotFile(path, &attributes, &prepared.history);
+    const Snapshot& bed = prepared.grains;
     if (attributes["format"] != kBedCacheFormat) {
       warnings << "furrow: warning: ignoring the cached bed " << path << ": format '"
                << attributes["format"] << "', expected '" << kBedCacheFormat
@@ -132,7 +136,12 @@ std::optional<Snapshot> LoadCachedBed(const std::string& dir, const std::string&
                << "; the bed is rebuilt\n";
       return std::nullopt;
     }
-    return bed;
+    prepared.free_surface = bed.free_surface;
+    prepared.settled = true;
+    prepared.from_cache = true;
+    prepared.settle_time = std::strtod(attributes["settle_time_s"].c_str(), nullptr);
+    prepared.note = "prepared bed from the cache " + path + " (" + attributes["note"] + ")";
+    return prepared;
   } catch (const std::exception& e) {
     warnings << "furrow: warning: ignoring the unreadable cached bed (" << e.what()
              << "); the bed is rebuilt\n";
@@ -140,8 +149,8 @@ std::optional<Snapshot> LoadCachedBed(const std::string& dir, const std::string&
   }
 }
 
-bool SaveCachedBed(const std::string& dir, const std::string& key, const Snapshot& bed,
-                   std::ostream& warnings) {
+bool SaveCachedBed(const std::string& dir, const std::string& key, const PreparedBed& bed,
+                   const std::string& settings, std::ostream& warnings) {
   if (dir.empty()) {
     warnings << "furrow: warning: no cache directory (set bed.cache_dir, XDG_CACHE_HOME or "
                 "HOME); the prepared bed is not cached\n";
@@ -155,8 +164,16 @@ bool SaveCachedBed(const std::string& dir, const std::string& key, const Snapsho
     std::error_code error;
     std::filesystem::create_directories(dir, error);
     if (error) throw IoError(dir + ": cannot create the cache directory: " + error.message());
-    WriteSnapshotFile(temporary, bed,
-                      {{"format", kBedCacheFormat}, {"key", key}, {"version", FURROW_VERSION}});
+    char settle_time[32];
+    std::snprintf(settle_time, sizeof settle_time, "%.17g", bed.settle_time);
+    WriteSnapshotFile(temporary, bed.grains,
+                      {{"format", kBedCacheFormat},
+                       {"key", key},
+                       {"version", FURROW_VERSION},
+                       {"settings", settings},
+                       {"settle_time_s", settle_time},
+                       {"note", bed.note}},
+                      &bed.history);
     // rename() is atomic on one file system: readers see the old file or the whole new one.
     std::filesystem::rename(temporary, path, error);
     if (error) throw IoError(path + ": cannot rename the cache file: " + error.message());
@@ -215,19 +232,14 @@ PreparedBed ObtainBed(const Scene& scene, const Model& model, const SettleProgre
   std::optional<BedCacheLock> lock;
   if (!dir.empty()) lock.emplace(dir, key);
   if (!dir.empty()) {
-    if (std::optional<Snapshot> cached = LoadCachedBed(dir, key)) {
-      PreparedBed bed;
-      bed.grains = std::move(*cached);
-      bed.free_surface = bed.grains.free_surface;
-      bed.packing_fraction =
-          BulkPackingFraction(bed.grains, model.width, model.grains.mean_radius, bed.free_surface);
-      bed.settled = true;
-      bed.note = "prepared bed from the cache " + BedCachePath(dir, key);
-      return bed;
+    if (std::optional<PreparedBed> cached = LoadCachedBed(dir, key)) {
+      cached->packing_fraction = BulkPackingFraction(
+          cached->grains, model.width, model.grains.mean_radius, cached->free_surface);
+      return std::move(*cached);
     }
   }
   PreparedBed bed = PrepareBed(model, progress);
-  if (!dir.empty() && bed.settled) SaveCachedBed(dir, key, bed.grains);
+  if (!dir.empty() && bed.settled) SaveCachedBed(dir, key, bed, BedCacheCanonicalText(scene));
   return bed;
 }
 

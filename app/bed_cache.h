@@ -1,6 +1,7 @@
-// The prepared-bed cache: a settled bed (a Snapshot of the grains, before the plate goes in)
-// saved in HDF5 under a key that hashes every parameter the bed depends on, so the nine paper
-// cases that share a seed settle their bed once.
+// The prepared-bed cache: a settled bed, whole (the grains with their velocities and spins,
+// every contact's tangential spring, and the settings it was prepared with), saved in HDF5
+// under a key that hashes every parameter the bed depends on, so the nine paper cases that
+// share a seed settle their bed once, and a run starts from it as from a checkpoint.
 //
 // Several processes (a study's runs, a Slurm array) may need the same bed at once: ObtainBed
 // holds a BedCacheLock around "load it, else settle and save it", so one settles it and the
@@ -36,16 +37,18 @@ std::string BedCacheDir(const Model& model);
 // dir/bed-<key>.h5
 std::string BedCachePath(const std::string& dir, const std::string& key);
 
-// The cached bed, or nullopt when there is none. A file that cannot be read, is not a consistent
-// snapshot or was written under another key is ignored with a warning (the bed is rebuilt).
-std::optional<Snapshot> LoadCachedBed(const std::string& dir, const std::string& key,
-                                      std::ostream& warnings = std::cerr);
+// The cached bed (its packing fraction left to the caller), or nullopt when there is none.
+// A file that cannot be read, is not a consistent snapshot or was written under another
+// key or format is ignored with a warning (the bed is rebuilt).
+std::optional<PreparedBed> LoadCachedBed(const std::string& dir, const std::string& key,
+                                         std::ostream& warnings = std::cerr);
 
 // Saves the bed: written to a temporary file in dir, then renamed into place, so a parallel run
 // never reads half a file. Creates dir. A failure is a warning (the run goes on without a
 // cache); returns whether the bed was saved.
-bool SaveCachedBed(const std::string& dir, const std::string& key, const Snapshot& bed,
-                   std::ostream& warnings = std::cerr);
+// `settings`: the canonical text the key hashes (BedCacheCanonicalText), kept with the bed.
+bool SaveCachedBed(const std::string& dir, const std::string& key, const PreparedBed& bed,
+                   const std::string& settings, std::ostream& warnings = std::cerr);
 
 // dir/bed-<key>.lock
 std::string BedCacheLockPath(const std::string& dir, const std::string& key);

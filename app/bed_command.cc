@@ -32,6 +32,8 @@ int BedCommand(const BedOptions& options) {
   }
   const std::string key = BedCacheKey(scene);
   omp_set_num_threads(model.threads);  // as `furrow run`: the scene's, not every core
+  const std::string path = BedCachePath(dir, key);
+  std::error_code error;
   // The run's own bed phase (engine/pipeline.h).
   ProgressObserver progress(!options.quiet);
   Pipeline pipeline(model, CachedBedSource(scene), InterruptRequested);
@@ -48,8 +50,6 @@ int BedCommand(const BedOptions& options) {
               << "); it is not cached\n";
     return kExitStopped;
   }
-  const std::string path = BedCachePath(dir, key);
-  std::error_code error;
   if (!std::filesystem::exists(path, error)) {
     std::cerr << "furrow: the bed " << key << " settled but could not be cached in " << dir << "\n";
     return kExitStopped;
@@ -58,7 +58,7 @@ int BedCommand(const BedOptions& options) {
     // ObtainBed simulates nothing for a bed it found in the cache.
     std::fprintf(stderr, "bed %s: %zu grains, packing fraction %.3f, %s: %s\n", key.c_str(),
                  bed.grains.x.size(), bed.packing_fraction,
-                 bed.settle_time > 0.0 ? "settled now" : "from the cache", path.c_str());
+                 bed.from_cache ? "from the cache" : "settled now", path.c_str());
   }
   return kExitOk;
 }

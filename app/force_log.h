@@ -18,6 +18,16 @@ struct ForceLogRow {
   double max_overlap_ratio = 0.0;  // largest overlap / radius over all contacts
   int64_t contacts = 0;            // number of active contacts
   int64_t step = 0;                // integration step index
+  // (Members below were added later: a brace list of the first eight still fills those.)
+  double edge_drag = 0.0;  // N/m, the part of drag and lift on the plate's two ...
+  double edge_lift = 0.0;  // ... rounded edges (the rest is on its flat faces)
+  // The energy budget since the relaxation began (engine/diagnostics.h), J/m.
+  double plate_work = 0.0;
+  double potential_energy = 0.0;  // change of the grains' gravitational energy
+  double elastic_energy = 0.0;    // stored in the contact springs now
+  double dissipated_normal = 0.0, dissipated_tangential = 0.0, dissipated_sliding = 0.0;
+  double dissipated_drag = 0.0;
+  double balance_error = 0.0;  // what the budget leaves over
 };
 
 // What the signs and units of the forces mean, in every file that holds them.

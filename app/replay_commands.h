@@ -12,11 +12,11 @@ namespace furrow {
 
 struct RenderOptions {
   std::string run_dir;
-  std::string out_dir;                        // "" = RUN_DIR/render
+  std::string out_dir;  // "" = RUN_DIR/render
   std::optional<std::vector<std::string>> layers;
-  std::optional<std::string> size;            // "WxH"
+  std::optional<std::string> size;  // "WxH"
   std::optional<bool> video;
-  std::string frame_json;                     // also write the last frame's data here
+  std::string frame_json;  // also write the last frame's data here
 };
 int RenderCommand(const RenderOptions& options);
 

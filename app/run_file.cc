@@ -191,6 +191,14 @@ const H5::PredType& NativeType() {
   if constexpr (std::is_same_v<T, int32_t>) return H5::PredType::NATIVE_INT32;
 }
 
+H5::CompType HistoryType() {
+  H5::CompType type(sizeof(ContactHistory));
+  type.insertMember("a", HOFFSET(ContactHistory, a), H5::PredType::NATIVE_UINT32);
+  type.insertMember("b", HOFFSET(ContactHistory, b), H5::PredType::NATIVE_UINT32);
+  type.insertMember("xi", HOFFSET(ContactHistory, xi), H5::PredType::NATIVE_DOUBLE);
+  return type;
+}
+
 H5::CompType ContactType() {
   H5::CompType type(sizeof(ContactForce));
   type.insertMember("i", HOFFSET(ContactForce, i), H5::PredType::NATIVE_INT32);
@@ -737,19 +745,29 @@ std::optional<AttributeValue> RunFile::ReadMetaAttribute(const std::string& path
 }
 
 void WriteSnapshotFile(const std::string& path, const Snapshot& snapshot,
-                       const std::map<std::string, std::string>& attributes) {
+                       const std::map<std::string, std::string>& attributes,
+                       const std::vector<ContactHistory>* history) {
   Guarded(path, "cannot write the snapshot file", [&] {
     H5::H5File file = OpenFile(path, H5F_ACC_TRUNC);
     H5::Group root = file.openGroup("/");
     for (const auto& [key, value] : attributes) WriteStringAttribute(root, key, value);
     H5::Group group = file.createGroup("/snapshot");
     WriteSnapshotGroup(group, snapshot);
+    if (history) {
+      H5::CompType type = HistoryType();
+      H5::DataSet dataset = CreateArray(
+          group, "history", type, history->size(), "a, b: 1; xi: m",
+          "tangential spring elongation of each loaded contact: a, b the grain ids, or b a "
+          "wall's key id 0xFFFFFFF0 + k (k = 1 left, 2 right, 3 bottom)");
+      if (!history->empty()) dataset.write(history->data(), type);
+    }
     file.flush(H5F_SCOPE_GLOBAL);
     file.close();
   });
 }
 
-Snapshot ReadSnapshotFile(const std::string& path, std::map<std::string, std::string>* attributes) {
+Snapshot ReadSnapshotFile(const std::string& path, std::map<std::string, std::string>* attributes,
+                          std::vector<ContactHistory>* history) {
   return Guarded(path, "cannot read the snapshot file", [&] {
     if (H5Fis_hdf5(path.c_str()) <= 0) throw IoError(path + ": not an HDF5 file");
     H5::H5File file = OpenFile(path, H5F_ACC_RDONLY);
@@ -765,7 +783,16 @@ Snapshot ReadSnapshotFile(const std::string& path, std::map<std::string, std::st
         (*attributes)[attribute.getName()] = value;
       }
     }
-    return ReadSnapshotGroup(file.openGroup("/snapshot"));
+    const H5::Group group = file.openGroup("/snapshot");
+    if (history) {
+      history->clear();
+      if (LinkExists(group.getId(), "history")) {
+        H5::DataSet dataset = group.openDataSet("history");
+        history->resize(DatasetLength(dataset));
+        if (!history->empty()) dataset.read(history->data(), HistoryType());
+      }
+    }
+    return ReadSnapshotGroup(group);
   });
 }
 

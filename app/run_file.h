@@ -29,6 +29,7 @@
 
 #include "app/force_log.h"
 #include "engine/analysis/field_grid.h"
+#include "engine/bed.h"
 #include "engine/errors.h"
 #include "engine/scene.h"
 #include "engine/snapshot.h"
@@ -133,9 +134,13 @@ class RunFile {
 // A snapshot as a self-contained HDF5 file (group /snapshot) with extra text attributes on the
 // root group: the bed cache's format. Write throws IoError; Read throws IoError when the file
 // cannot be read or does not hold a consistent snapshot.
+// With `history`, the contacts' springs go in a dataset /snapshot/history (a, b, xi) and
+// come back from it (empty when the file has none).
 void WriteSnapshotFile(const std::string& path, const Snapshot& snapshot,
-                       const std::map<std::string, std::string>& attributes);
-Snapshot ReadSnapshotFile(const std::string& path, std::map<std::string, std::string>* attributes);
+                       const std::map<std::string, std::string>& attributes,
+                       const std::vector<ContactHistory>* history = nullptr);
+Snapshot ReadSnapshotFile(const std::string& path, std::map<std::string, std::string>* attributes,
+                          std::vector<ContactHistory>* history = nullptr);
 
 // The name of snapshot group `index` ("00042").
 std::string SnapshotGroupName(int index);

@@ -100,6 +100,7 @@ RunSummary RunOutputs::Finish(const Pipeline& pipeline, double wall_seconds, boo
   const std::vector<ForceLogRow>& rows = log_->rows();
   s.forces = ComputeTravelWindows(rows, model_.plate.travel, model_.output.windows,
                                   model_.plate.shape.angle);
+  s.energy = SummariseEnergy(rows);
   if (analysis_) {
     const AnalysisSummary analysis = analysis_->Summarise(rows);
     s.extra["analysis"] = ToJson(analysis);

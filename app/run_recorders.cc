@@ -16,16 +16,30 @@ bool Plowing(const PhaseTick& tick) { return tick.phase == Phase::kPlow; }
 
 }  // namespace
 
-ForceLogRow MakeForceLogRow(const Simulation& sim, double time) {
+ForceLogRow MakeForceLogRow(const Simulation& sim, double time, const EnergyMark& mark) {
   const Diagnostics d = sim.Diagnose();
-  return {time,
-          sim.state().plate.displacement,
-          sim.drag(),
-          sim.lift(),
-          d.kinetic_energy,
-          d.max_overlap_ratio,
-          d.contacts,
-          sim.state().step};
+  const State& s = sim.state();
+  const EnergyBudget e = BudgetSince(mark, d, s);
+  ForceLogRow row;
+  row.time = time;
+  row.plate_x = s.plate.displacement;
+  row.drag = sim.drag();
+  row.lift = sim.lift();
+  row.edge_drag = -s.plate.edge_fx;
+  row.edge_lift = s.plate.edge_fy;
+  row.kinetic_energy = d.kinetic_energy;
+  row.max_overlap_ratio = d.max_overlap_ratio;
+  row.contacts = d.contacts;
+  row.step = s.step;
+  row.plate_work = e.plate_work;
+  row.potential_energy = e.potential;
+  row.elastic_energy = d.elastic_energy;
+  row.dissipated_normal = e.normal_damping;
+  row.dissipated_tangential = e.tangential_damping;
+  row.dissipated_sliding = e.sliding;
+  row.dissipated_drag = e.drag;
+  row.balance_error = e.balance_error();
+  return row;
 }
 
 ProgressObserver::ProgressObserver(bool show) : reporter_(stderr, Mode(show)) {}
@@ -64,13 +78,14 @@ ForceLogRecorder::ForceLogRecorder(const Model& model, RunFile* file, ForceCsv* 
     : log_every_(model.plan.log_every), file_(file), csv_(csv) {}
 
 void ForceLogRecorder::Append(const Simulation& sim, double time) {
-  const ForceLogRow row = MakeForceLogRow(sim, time);
+  const ForceLogRow row = MakeForceLogRow(sim, time, mark_);
   rows_.push_back(row);
   if (file_) file_->Append(row);
   if (csv_) csv_->Append(row);
 }
 
 void ForceLogRecorder::PhaseStarted(Phase phase, const Simulation& sim) {
+  if (phase == Phase::kRelax) mark_ = MarkEnergy(sim.Diagnose(), sim.state());
   if (phase == Phase::kPlow) Append(sim, 0.0);
 }
 

@@ -48,6 +48,7 @@ class ForceLogRecorder : public RunObserver {
  private:
   void Append(const Simulation& sim, double time);
   int64_t log_every_;
+  EnergyMark mark_;  // the budget counts from the relaxation's start
   RunFile* file_;
   ForceCsv* csv_;
   std::vector<ForceLogRow> rows_;
@@ -106,7 +107,8 @@ class FrameObserver : public RunObserver {
   const RunAnalysis* analysis_;
 };
 
-// A force-log row of the simulation now, at `time` (s from the plate's start).
-ForceLogRow MakeForceLogRow(const Simulation& sim, double time);
+// A force-log row of the simulation now, at `time` (s from the plate's start), its
+// energy budget since `mark`.
+ForceLogRow MakeForceLogRow(const Simulation& sim, double time, const EnergyMark& mark);
 
 }  // namespace furrow

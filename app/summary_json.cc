@@ -20,8 +20,15 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Sums of one window, turned into means at the end.
 struct WindowSums {
-  double drag = 0.0, lift = 0.0;
+  double drag = 0.0, lift = 0.0, edge_drag = 0.0, edge_lift = 0.0;
   int64_t samples = 0;
+  void Add(const ForceLogRow& row) {
+    drag += row.drag;
+    lift += row.lift;
+    edge_drag += row.edge_drag;
+    edge_lift += row.edge_lift;
+    ++samples;
+  }
 };
 
 TravelWindow Finish(const WindowSums& sums, double x_begin, double x_end, double angle) {
@@ -31,11 +38,17 @@ TravelWindow Finish(const WindowSums& sums, double x_begin, double x_end, double
   w.samples = sums.samples;
   w.tan_angle = std::tan(angle);
   if (sums.samples > 0) {
-    w.mean_drag = sums.drag / static_cast<double>(sums.samples);
-    w.mean_lift = sums.lift / static_cast<double>(sums.samples);
+    const double n = static_cast<double>(sums.samples);
+    w.mean_drag = sums.drag / n;
+    w.mean_lift = sums.lift / n;
     w.drag_over_lift = w.mean_lift != 0.0 ? w.mean_drag / w.mean_lift : kNaN;
+    w.mean_edge_drag = sums.edge_drag / n;
+    w.mean_edge_lift = sums.edge_lift / n;
+    const double total = std::hypot(w.mean_drag, w.mean_lift);
+    w.edge_share = total > 0.0 ? std::hypot(w.mean_edge_drag, w.mean_edge_lift) / total : kNaN;
   } else {
     w.mean_drag = w.mean_lift = w.drag_over_lift = kNaN;
+    w.mean_edge_drag = w.mean_edge_lift = w.edge_share = kNaN;
   }
   return w;
 }
@@ -64,12 +77,8 @@ TravelAverages ComputeTravelWindows(const std::vector<ForceLogRow>& rows, double
     // Guard against rounding: x just below k * width must not land in window k.
     while (k > 0 && row.plate_x < k * width) --k;
     while (k + 1 < windows && row.plate_x >= (k + 1) * width) ++k;
-    sums[k].drag += row.drag;
-    sums[k].lift += row.lift;
-    ++sums[k].samples;
-    whole.drag += row.drag;
-    whole.lift += row.lift;
-    ++whole.samples;
+    sums[k].Add(row);
+    whole.Add(row);
   }
   TravelAverages result;
   for (int k = 0; k < windows; ++k) {
@@ -80,6 +89,31 @@ TravelAverages ComputeTravelWindows(const std::vector<ForceLogRow>& rows, double
   return result;
 }
 
+EnergySummary SummariseEnergy(const std::vector<ForceLogRow>& rows) {
+  EnergySummary e;
+  const ForceLogRow* start = nullptr;
+  for (const ForceLogRow& row : rows) {
+    if (row.time >= 0.0 && !start) start = &row;
+  }
+  if (!start) {
+    e.plate_work = e.balance_error = e.relative_balance_error = kNaN;
+    return e;
+  }
+  const ForceLogRow& end = rows.back();
+  // The kinetic energy is logged as it is; the others count from the relaxation's start.
+  e.plate_work = end.plate_work - start->plate_work;
+  e.kinetic = end.kinetic_energy - start->kinetic_energy;
+  e.potential = end.potential_energy - start->potential_energy;
+  e.elastic = end.elastic_energy - start->elastic_energy;
+  e.dissipated_normal = end.dissipated_normal - start->dissipated_normal;
+  e.dissipated_tangential = end.dissipated_tangential - start->dissipated_tangential;
+  e.dissipated_sliding = end.dissipated_sliding - start->dissipated_sliding;
+  e.dissipated_drag = end.dissipated_drag - start->dissipated_drag;
+  e.balance_error = end.balance_error - start->balance_error;
+  e.relative_balance_error = e.plate_work > 0.0 ? e.balance_error / e.plate_work : kNaN;
+  return e;
+}
+
 nlohmann::json ToJson(const TravelWindow& w) {
   return nlohmann::json{{"x_begin_m", w.x_begin},
                         {"x_end_m", w.x_end},
@@ -87,6 +121,9 @@ nlohmann::json ToJson(const TravelWindow& w) {
                         {"mean_lift_N_per_m", Number(w.mean_lift)},
                         {"drag_over_lift", Number(w.drag_over_lift)},
                         {"tan_A", Number(w.tan_angle)},
+                        {"mean_edge_drag_N_per_m", Number(w.mean_edge_drag)},
+                        {"mean_edge_lift_N_per_m", Number(w.mean_edge_lift)},
+                        {"edge_share", Number(w.edge_share)},
                         {"samples", w.samples}};
 }
 
@@ -113,6 +150,21 @@ nlohmann::json ToJson(const RunSummary& s) {
       {"particle_steps_per_second", Number(s.particle_steps_per_second)},
       {"travel_windows", windows},
       {"whole_travel", ToJson(s.forces.whole)},
+      {"energy",
+       {{"what",
+         "the energy budget over the plow, J per m of cylinder: the plate's work, the "
+         "changes of the grains' energies, what each channel dissipated, and the "
+         "balance error left over (relative: divided by the plate's work)"},
+        {"plate_work_J_per_m", Number(s.energy.plate_work)},
+        {"kinetic_change_J_per_m", Number(s.energy.kinetic)},
+        {"potential_change_J_per_m", Number(s.energy.potential)},
+        {"elastic_change_J_per_m", Number(s.energy.elastic)},
+        {"dissipated_normal_J_per_m", Number(s.energy.dissipated_normal)},
+        {"dissipated_tangential_J_per_m", Number(s.energy.dissipated_tangential)},
+        {"dissipated_sliding_J_per_m", Number(s.energy.dissipated_sliding)},
+        {"dissipated_drag_J_per_m", Number(s.energy.dissipated_drag)},
+        {"balance_error_J_per_m", Number(s.energy.balance_error)},
+        {"relative_balance_error", Number(s.energy.relative_balance_error)}}},
       {"extra", s.extra},
   };
 }

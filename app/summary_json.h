@@ -20,8 +20,12 @@ struct TravelWindow {
   double x_end = 0.0;           // m
   double mean_drag = 0.0;       // N/m
   double mean_lift = 0.0;       // N/m
-  double drag_over_lift = 0.0;  // mean_drag / mean_lift
-  double tan_angle = 0.0;       // tan A: what drag/lift is for a frictionless plate (Eqs. 7, 8)
+  double drag_over_lift = 0.0;  // mean_drag / mean_lift: measured, from the contacts
+  double tan_angle = 0.0;       // tan A: what drag / lift is for a force along the face normal
+                                // (Eqs. 7, 8), to hold the measured ratio against
+  double mean_edge_drag = 0.0;  // N/m, the part of the mean drag and lift on the plate's ...
+  double mean_edge_lift = 0.0;  // ... rounded edges
+  double edge_share = 0.0;      // |mean edge force| / |mean force|
   int64_t samples = 0;
 };
 
@@ -36,6 +40,18 @@ struct TravelAverages {
 // Throws std::invalid_argument if travel <= 0 or windows < 1.
 TravelAverages ComputeTravelWindows(const std::vector<ForceLogRow>& rows, double travel,
                                     int windows, double angle);
+
+// The energy budget over the plow (the force log's budget, from its row at t = 0 to its
+// last): what the plate put in, where it went, and what is left over.
+struct EnergySummary {
+  double plate_work = 0.0;                               // J/m
+  double kinetic = 0.0, potential = 0.0, elastic = 0.0;  // changes, J/m
+  double dissipated_normal = 0.0, dissipated_tangential = 0.0, dissipated_sliding = 0.0;
+  double dissipated_drag = 0.0;
+  double balance_error = 0.0;           // J/m
+  double relative_balance_error = 0.0;  // balance_error / plate_work
+};
+EnergySummary SummariseEnergy(const std::vector<ForceLogRow>& rows);
 
 struct RunSummary {
   std::string scene_name;
@@ -54,6 +70,7 @@ struct RunSummary {
   double wall_time = 0.0;  // s
   double particle_steps_per_second = 0.0;
   TravelAverages forces;
+  EnergySummary energy;
   nlohmann::json extra = nlohmann::json::object();
 };
 

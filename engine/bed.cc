@@ -92,8 +92,19 @@ PreparedBed PrepareBed(const Model& model, const SettleProgress& progress) {
       break;
     }
   }
+  if (bed.settled) {
+    // Seated under the run's friction: the stuck contacts carry their load as the run
+    // will see it, so the run needs no re-seat (settling used another friction).
+    ReseatBed(sim);
+    if (sim.instability()) {
+      bed.settled = false;
+      bed.unstable = sim.instability()->Message();
+      bed.note = "seating stopped: " + bed.unstable;
+    }
+  }
   bed.settle_time = sim.state().time;
   bed.grains = sim.TakeSnapshot(false);
+  bed.history = sim.ContactHistories();
   bed.free_surface = FreeSurfaceHeight(bed.grains, model.width, model.grains.mean_radius);
   bed.grains.free_surface = bed.free_surface;
   bed.packing_fraction =
@@ -101,8 +112,8 @@ PreparedBed PrepareBed(const Model& model, const SettleProgress& progress) {
   if (bed.note.empty()) {
     char buf[256];
     std::snprintf(buf, sizeof buf,
-                  "settled with mu_p = %g for %.3g s (then mu_p = %g for the run)%s",
-                  model.bed.settle_friction, bed.settle_time, model.contact.friction,
+                  "settled with mu_p = %g, then seated with the run's mu_p = %g: %.3g s%s",
+                  model.bed.settle_friction, model.contact.friction, bed.settle_time,
                   bed.settled ? "" : "; kinetic energy still above bed.settle_kinetic_energy");
     bed.note = buf;
   }

@@ -4,6 +4,7 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "engine/model.h"
 #include "engine/scene.h"
@@ -33,29 +34,43 @@ double EstimatedGrainCount(const Scene& scene);
 // velocities; the first step of PrepareBed.
 Snapshot LooseGrains(const Model& model);
 
+// A contact's tangential spring elongation, keyed by its bodies' ids: two grain ids, or a
+// grain's id and a wall's BoundaryKeyId (engine/neighbor_list.h). A bed keeps these so
+// that a run starts from it with every stuck contact loaded as it was.
+struct ContactHistory {
+  uint32_t a = 0, b = 0;
+  double xi = 0.0;  // m
+};
+
 struct PreparedBed {
-  Snapshot grains;                // settled grains (velocities of the last step)
-  double packing_fraction = 0.0;  // in the bulk, see BulkPackingFraction
-  double free_surface = 0.0;      // m
-  double settle_time = 0.0;       // s of simulated time it took
-  bool settled = false;           // false: settle_time_max ran out first, or it went unstable
-  std::string unstable;           // the watchdog's message when settling went unstable
-  std::string note;               // how it was settled (for logs and summary.json)
+  Snapshot grains;                      // settled grains (velocities of the last step)
+  std::vector<ContactHistory> history;  // every loaded contact's spring (empty: unknown, a
+                                        // bed read from a file; the run re-seats it)
+  double packing_fraction = 0.0;        // in the bulk, see BulkPackingFraction
+  double free_surface = 0.0;            // m
+  double settle_time = 0.0;             // s of simulated time it took
+  bool settled = false;                 // false: settle_time_max ran out first, or it went unstable
+  std::string unstable;                 // the watchdog's message when settling went unstable
+  std::string note;                     // how it was settled (for logs and summary.json)
+  bool from_cache = false;              // read from a store of prepared beds, not settled now
 };
 
 // Called every few hundred steps with the fraction of the settling budget used and the
 // kinetic energy per grain; returning false stops early (an interrupt).
 using SettleProgress = std::function<bool(double fraction, double kinetic_per_grain)>;
 
+// Pours and settles the grains with bed.settle_friction, then seats them under the run's
+// friction (ReseatBed) and keeps every contact's history: a run starts from the bed as
+// from a checkpoint, at rest under its own friction, with nothing to re-seat.
 PreparedBed PrepareBed(const Model& model, const SettleProgress& progress = {});
 
 class Simulation;
 
-// A bed restarted from stored positions (the cache, or PrepareBed's result) has no
-// contact history: every stuck contact starts unloaded, so the bed slips and creeps for
-// about a second (the inertial number stays ~1e-4 in the bulk). This re-seats it under
-// the run's friction, with the pour's air-like drag, until it is at rest (kinetic energy
-// below 1e-12 J a grain, or 1 s of simulated time). Returns the simulated time it took.
+// Brings a bed to rest under the run's friction, with the pour's air-like drag, until
+// its kinetic energy is below 1e-12 J a grain (or 1 s of simulated time); returns the
+// simulated time it took. The end of PrepareBed; and the run's seat phase for a bed
+// without contact history (one read from a file), whose stuck contacts all start
+// unloaded and would otherwise slip and creep for a second (I ~ 1e-4 in the bulk).
 double ReseatBed(Simulation& sim);
 
 // The drag of the pour and of the re-seating, 1/s (terminal speed g / gamma = 0.5 m/s).

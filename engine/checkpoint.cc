@@ -14,6 +14,7 @@
 
 #include "engine/errors.h"
 #include "engine/fnv1a.h"
+#include "engine/forces.h"
 #include "engine/model.h"
 #include "engine/state.h"
 
@@ -191,6 +192,7 @@ void Validate(const Reader& r, const State& s) {
   };
   check_list(s.walls, false, "the wall list");
   check_list(s.plate_contacts, true, "the plate list");
+  same(s.plate_contacts.at_edge.size(), s.plate_contacts.grain.size(), "the plate list's edges");
 }
 
 std::string ReadFile(const std::string& path) {
@@ -228,19 +230,22 @@ void SaveCheckpoint(const std::string& path, const Simulation& sim) {
   w.PutVector(p.gather_sign);
   PutBoundary(w, s.walls);
   PutBoundary(w, s.plate_contacts);
+  w.PutVector(s.plate_contacts.at_edge);
 
   const Plate& pl = s.plate;
   const PlatePose& pose = pl.pose;
   w.Put(uint32_t(pl.present ? 1 : 0));
-  for (double v :
-       {pose.angle, pose.lower_x, pose.lower_y, pose.upper_x, pose.upper_y, pose.ux, pose.uy,
-        pose.length, pose.half_thickness, pl.vx, pl.displacement, pl.fx, pl.fy, pl.x_at_build}) {
+  for (double v : {pose.angle, pose.lower_x, pose.lower_y, pose.upper_x, pose.upper_y, pose.ux,
+                   pose.uy, pose.length, pose.half_thickness, pl.vx, pl.displacement, pl.fx, pl.fy,
+                   pl.edge_fx, pl.edge_fy, pl.x_at_build}) {
     w.Put(v);
   }
   w.Put(s.time);
   w.Put(s.plate_start_time);
   w.Put(s.step);
-  w.Put(s.work_in);
+  const EnergyLedger& e = s.energy;
+  for (double v : {e.plate_work, e.normal_damping, e.tangential_damping, e.sliding, e.drag})
+    w.Put(v);
   w.Put(s.friction);
   w.Put(s.background_damping);
   w.PutVector(s.x_build);
@@ -337,19 +342,23 @@ Simulation LoadCheckpoint(const std::string& path, const Model& model) {
   p.gather_sign = r.GetVector<double>("pairs.gather_sign");
   s.walls = GetBoundary(r);
   s.plate_contacts = GetBoundary(r);
+  s.plate_contacts.at_edge = r.GetVector<uint8_t>("plate contacts at_edge");
 
   Plate& pl = s.plate;
   PlatePose& pose = pl.pose;
   pl.present = r.Get<uint32_t>("plate.present") != 0;
   for (double* v : {&pose.angle, &pose.lower_x, &pose.lower_y, &pose.upper_x, &pose.upper_y,
                     &pose.ux, &pose.uy, &pose.length, &pose.half_thickness, &pl.vx,
-                    &pl.displacement, &pl.fx, &pl.fy, &pl.x_at_build}) {
+                    &pl.displacement, &pl.fx, &pl.fy, &pl.edge_fx, &pl.edge_fy, &pl.x_at_build}) {
     *v = r.Get<double>("plate");
   }
   s.time = r.Get<double>("time");
   s.plate_start_time = r.Get<double>("plate_start_time");
   s.step = r.Get<int64_t>("step");
-  s.work_in = r.Get<double>("work_in");
+  for (double* v : {&s.energy.plate_work, &s.energy.normal_damping, &s.energy.tangential_damping,
+                    &s.energy.sliding, &s.energy.drag}) {
+    *v = r.Get<double>("energy ledger");
+  }
   s.friction = r.Get<double>("friction");
   s.background_damping = r.Get<double>("background_damping");
   s.x_build = r.GetVector<double>("x_build");
@@ -357,7 +366,13 @@ Simulation LoadCheckpoint(const std::string& path, const Model& model) {
   s.rebuilds = r.Get<int64_t>("rebuilds");
   if (!r.AtEnd()) fail("unexpected bytes after the last field");
   Validate(r, s);
-
+  // What a step writes and its own end reads, sized for the lists (not saved: the next
+  // step writes it before anything reads it).
+  s.drag_dissipated.assign(s.grains.size(), 0.0);
+  s.walls.dissipated.assign(s.walls.grain.size(), StepDissipation{});
+  s.walls.at_edge.assign(s.walls.grain.size(), 0);
+  s.plate_contacts.dissipated.assign(s.plate_contacts.grain.size(), StepDissipation{});
+  PrepareForceBuffers(s);
   sim.RestoreState(std::move(s));
   return sim;
 }

@@ -25,15 +25,14 @@ inline double NormalDamping(double beta, double effective_mass, double stiffness
 }
 
 struct ContactLawParams {
-  double kn = 0.0;      // N/m
-  double ks = 0.0;      // N/m
-  double inv_ks = 0.0;  // m/N (saves a division per contact)
-  double mu = 0.0;      // Coulomb cap on |F_s| / F_n
+  double kn = 0.0;                  // N/m
+  double ks = 0.0;                  // N/m
+  double inv_ks = 0.0;              // m/N (saves a division per contact)
+  double mu = 0.0;                  // Coulomb cap on |F_s| / F_n
   double tangential_damping = 0.0;  // c_t / c_n (the paper has no tangential dashpot)
 };
 
-inline ContactLawParams MakeContactLaw(double kn, double ks, double mu,
-                                       double tangential_damping) {
+inline ContactLawParams MakeContactLaw(double kn, double ks, double mu, double tangential_damping) {
   return {kn, ks, 1.0 / ks, mu, tangential_damping};
 }
 
@@ -52,8 +51,8 @@ inline ContactLawParams MakeContactLaw(double kn, double ks, double mu,
 // dashpot leaves (as LAMMPS's linear_history does), so sliding is exact Coulomb, and the
 // spring alone never holds more than the cap (zero when mu = 0).
 inline double LinearContactForce(const ContactLawParams& law, double damping, double overlap,
-                                 double overlap_rate, double slip_velocity, double dt,
-                                 double& xi, double& fs) {
+                                 double overlap_rate, double slip_velocity, double dt, double& xi,
+                                 double& fs) {
   const double touching = overlap > 0.0 ? 1.0 : 0.0;
   const double fn = touching * (law.kn * overlap + damping * overlap_rate);
   const double cap = law.mu * std::max(fn, 0.0);
@@ -63,6 +62,30 @@ inline double LinearContactForce(const ContactLawParams& law, double damping, do
   const double xi_cap = cap * law.inv_ks;
   xi = std::min(std::max((fs - dashpot) * law.inv_ks, -xi_cap), xi_cap);
   return fn;
+}
+
+// The energy a contact dissipated over one step (J per m of cylinder), by channel:
+//   normal      the normal dashpot: c_n rate^2 dt;
+//   tangential  the tangential dashpot's share of F_s: (F_s - K_s xi) slip dt;
+//   sliding     Coulomb sliding: the spring's force times the slip it did not store,
+//               K_s xi (slip dt - (xi - xi_before)); and when the contact opens, the
+//               spring's energy K_s xi_before^2 / 2, which the law lets go (xi resets). With the
+//               springs' energy (K_n delta^2 / 2 + K_s xi^2 / 2) they balance
+// the work of the contact's forces on its two bodies to O(dt^2) a step: the balance
+// error of a run (engine/diagnostics.h) measures that and the integrator's error.
+struct StepDissipation {
+  double normal = 0.0, tangential = 0.0, sliding = 0.0;
+};
+
+inline StepDissipation ContactDissipation(const ContactLawParams& law, double damping,
+                                          double overlap, double overlap_rate, double slip_velocity,
+                                          double dt, double xi_before, double xi, double fs) {
+  const double touching = overlap > 0.0 ? 1.0 : 0.0;
+  const double spring = law.ks * xi;
+  return {touching * damping * overlap_rate * overlap_rate * dt,
+          touching * (fs - spring) * slip_velocity * dt,
+          touching * spring * (slip_velocity * dt - (xi - xi_before)) +
+              (1.0 - touching) * 0.5 * law.ks * xi_before * xi_before};
 }
 
 }  // namespace furrow

@@ -25,7 +25,8 @@ Diagnostics Diagnose(const Model& model, const State& state) {
   auto spring = [&](double kn, double ks, double overlap, double xi, double rmin) {
     if (overlap <= 0.0) return;
     ++d.contacts;
-    d.elastic_energy += 0.5 * kn * overlap * overlap + 0.5 * ks * xi * xi;
+    d.elastic_normal += 0.5 * kn * overlap * overlap;
+    d.elastic_tangential += 0.5 * ks * xi * xi;
     d.max_overlap_ratio = std::max(d.max_overlap_ratio, overlap / rmin);
   };
   const PairList& pairs = state.pairs;
@@ -62,7 +63,27 @@ Diagnostics Diagnose(const Model& model, const State& state) {
     spring(model.plate.kn, model.plate.ks, g.radius[k] + pose.half_thickness - dist, plate.xi[c],
            g.radius[k]);
   }
+  d.elastic_energy = d.elastic_normal + d.elastic_tangential;
   return d;
+}
+
+EnergyMark MarkEnergy(const Diagnostics& d, const State& state) {
+  return {d.kinetic_energy, d.potential_energy, d.elastic_energy, state.energy};
+}
+
+EnergyBudget BudgetSince(const EnergyMark& mark, const Diagnostics& d, const State& state) {
+  const EnergyLedger& now = state.energy;
+  const EnergyLedger& then = mark.ledger;
+  EnergyBudget b;
+  b.plate_work = now.plate_work - then.plate_work;
+  b.kinetic = d.kinetic_energy - mark.kinetic;
+  b.potential = d.potential_energy - mark.potential;
+  b.elastic = d.elastic_energy - mark.elastic;
+  b.normal_damping = now.normal_damping - then.normal_damping;
+  b.tangential_damping = now.tangential_damping - then.tangential_damping;
+  b.sliding = now.sliding - then.sliding;
+  b.drag = now.drag - then.drag;
+  return b;
 }
 
 }  // namespace furrow

@@ -1,6 +1,7 @@
 // Whole-state measures for the log and the watchdog: energies, the largest overlap,
-// the number of contacts. A separate pass, run every few steps, so that the force loop
-// carries no reductions.
+// the number of contacts; and the energy budget since a reference instant. A separate
+// pass, run every few steps, so that the force loop carries no reductions (the
+// dissipation the steps add up is in State::energy).
 #pragma once
 
 #include <cstdint>
@@ -11,15 +12,37 @@
 namespace furrow {
 
 struct Diagnostics {
-  double kinetic_energy = 0.0;    // J (per m of cylinder), translation + rotation
-  double potential_energy = 0.0;  // J, gravity, from y = 0
-  double elastic_energy = 0.0;    // J, stored in the contact springs
-  double max_overlap_ratio = 0.0; // largest overlap / smaller radius of the contact
-  int64_t contacts = 0;           // touching grain-grain, grain-wall and grain-plate
-  bool finite = true;             // no NaN or infinity in positions or velocities
-  int32_t first_bad_grain = -1;   // a grain with non-finite state
+  double kinetic_energy = 0.0;      // J (per m of cylinder), translation + rotation
+  double potential_energy = 0.0;    // J, gravity, from y = 0
+  double elastic_energy = 0.0;      // J, stored in the contact springs: the normal ...
+  double elastic_normal = 0.0;      // J, K_n delta^2 / 2 ...
+  double elastic_tangential = 0.0;  // J, ... and tangential, K_s xi^2 / 2
+  double max_overlap_ratio = 0.0;   // largest overlap / smaller radius of the contact
+  int64_t contacts = 0;             // touching grain-grain, grain-wall and grain-plate
+  bool finite = true;               // no NaN or infinity in positions or velocities
+  int32_t first_bad_grain = -1;     // a grain with non-finite state
 };
 
 Diagnostics Diagnose(const Model& model, const State& state);
+
+// The grains' energy and the ledger at one instant, to measure the budget from.
+struct EnergyMark {
+  double kinetic = 0.0, potential = 0.0, elastic = 0.0;  // J
+  EnergyLedger ledger;
+};
+EnergyMark MarkEnergy(const Diagnostics& d, const State& state);
+
+// Since a mark: the plate's work, the change of each energy, what each channel
+// dissipated, and what is left over, all J per m. The balance error is the integrator's
+// and the ledger's error (ContactDissipation balances to O(dt^2) a step); divided by the
+// plate's work it is the run's accuracy number.
+struct EnergyBudget {
+  double plate_work = 0.0;
+  double kinetic = 0.0, potential = 0.0, elastic = 0.0;  // changes
+  double normal_damping = 0.0, tangential_damping = 0.0, sliding = 0.0, drag = 0.0;
+  double dissipated() const { return normal_damping + tangential_damping + sliding + drag; }
+  double balance_error() const { return kinetic + potential + elastic + dissipated() - plate_work; }
+};
+EnergyBudget BudgetSince(const EnergyMark& mark, const Diagnostics& d, const State& state);
 
 }  // namespace furrow

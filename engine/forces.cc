@@ -10,17 +10,17 @@ namespace furrow {
 
 namespace {
 
-// Pairs are processed in blocks: a scalar pass gathers each pair's relative position
-// and velocity from the two grains into contiguous arrays, then a pass the compiler
-// vectorises does the square roots, divisions and the contact law. sqrt and division
-// share one unit, so running them two or four wide is where the time goes.
-constexpr int kPairBlock = 256;
-
+// Pairs are processed in blocks (kPairBlock, forces.h): a scalar pass gathers each pair's
+// relative position and velocity from the two grains into contiguous arrays, then a pass
+// the compiler vectorises does the square roots, divisions and the contact law. sqrt and
+// division share one unit, so running them two or four wide is where the time goes. The
+// block's dissipation goes to its own three slots: sums in a fixed order whatever the
+// thread count.
 void PairBlock(const ContactLawParams& law, double dt, int64_t begin, int64_t end,
                const int32_t* __restrict pi, const int32_t* __restrict pj,
                const GrainKinematics* __restrict kin, const double* __restrict rsum,
                const double* __restrict damping, double* __restrict xi, double* __restrict fx,
-               double* __restrict fy, double* __restrict fs) {
+               double* __restrict fy, double* __restrict fs, double* __restrict dissipated) {
   alignas(64) double bdx[kPairBlock], bdy[kPairBlock], bdvx[kPairBlock], bdvy[kPairBlock],
       bspin[kPairBlock];
   const int count = int(end - begin);
@@ -39,7 +39,8 @@ void PairBlock(const ContactLawParams& law, double dt, int64_t begin, int64_t en
   double* __restrict ox = fx + begin;
   double* __restrict oy = fy + begin;
   double* __restrict os = fs + begin;
-#pragma omp simd
+  double normal = 0.0, tangential = 0.0, sliding = 0.0;
+#pragma omp simd reduction(+ : normal, tangential, sliding)
   for (int q = 0; q < count; ++q) {
     const double dist = std::sqrt(bdx[q] * bdx[q] + bdy[q] * bdy[q]);
     // Normal n from a to b, tangent t = n rotated by +90 degrees.
@@ -49,20 +50,35 @@ void PairBlock(const ContactLawParams& law, double dt, int64_t begin, int64_t en
     const double approach = -(bdvx[q] * nx + bdvy[q] * ny);
     // Surface velocity of b relative to a at the contact point, along t.
     const double slip = (-bdvx[q] * ny + bdvy[q] * nx) - bspin[q];
-    double s, history = hist[q];
+    const double before = hist[q];
+    double s, history = before;
     const double fn = LinearContactForce(law, cn[q], overlap, approach, slip, dt, history, s);
     hist[q] = history;
     // Force on a: pushed away from b (-n), dragged along by the tangential spring (+t).
     ox[q] = -fn * nx - s * ny;
     oy[q] = -fn * ny + s * nx;
     os[q] = s;
+    const StepDissipation d =
+        ContactDissipation(law, cn[q], overlap, approach, slip, dt, before, history, s);
+    normal += d.normal;
+    tangential += d.tangential;
+    sliding += d.sliding;
   }
+  dissipated[0] = normal;
+  dissipated[1] = tangential;
+  dissipated[2] = sliding;
 }
 
 }  // namespace
 
-void ComputePairForces(const Model& model, State& state) {
+void PrepareForceBuffers(State& state) {
+  const size_t blocks = (state.pairs.size() + kPairBlock - 1) / kPairBlock;
+  for (auto& buffer : state.pairs.block_dissipation) buffer.assign(3 * blocks, 0.0);
+}
+
+void ComputePairForces(const Model& model, State& state, int buffer) {
   PairList& pairs = state.pairs;
+  double* dissipated = pairs.block_dissipation[buffer].data();
   const ContactLawParams law = MakeContactLaw(model.contact.kn, model.contact.ks, state.friction,
                                               model.contact.tangential_damping);
   const int64_t m = int64_t(pairs.size());
@@ -72,7 +88,7 @@ void ComputePairForces(const Model& model, State& state) {
     const int64_t begin = block * kPairBlock, end = std::min(m, begin + kPairBlock);
     PairBlock(law, model.dt, begin, end, pairs.i.data(), pairs.j.data(), state.kinematics.data(),
               pairs.radius_sum.data(), pairs.damping.data(), pairs.xi.data(), pairs.fx.data(),
-              pairs.fy.data(), pairs.fs.data());
+              pairs.fy.data(), pairs.fs.data(), dissipated + 3 * block);
   }
 }
 
@@ -92,6 +108,8 @@ void GatherForces(const Model& model, State& state) {
 
 void GatherForces(const Model& model, State& state, Range slice) {
   Grains& g = state.grains;
+  double* __restrict drag_dissipated = state.drag_dissipated.data();
+  const double dt = model.dt;
   const PairList& pairs = state.pairs;
   const int32_t* start = pairs.gather_start.data();
   const int32_t* pair = pairs.gather_pair.data();
@@ -115,28 +133,36 @@ void GatherForces(const Model& model, State& state, Range slice) {
     g.fy[k] = fy - mass * (gravity + gamma * g.vy[k]);
     // Both grains of a pair feel the same-signed torque r F_s (see ComputePairForces).
     g.torque[k] = g.radius[k] * fs;
+    // The drag's work on the velocities it acts on (the pour and the relaxation only).
+    if (gamma > 0.0) {
+      drag_dissipated[k] = gamma * mass * (g.vx[k] * g.vx[k] + g.vy[k] * g.vy[k]) * dt;
+    }
   }
 }
 
 namespace {
 
-// A contact of grain k with a flat or curved boundary at point (cx, cy) whose surface
+// Contact c of a boundary list: grain k against a flat or curved boundary whose surface
 // moves with velocity (bvx, bvy); n points from the grain's centre to the contact.
 // Same law as a grain pair with the other body's radius and mass taken to infinity.
 void BoundaryContact(const ContactLawParams& law, double stiffness_for_damping, double beta,
                      double dt, Grains& g, int32_t k, double nx, double ny, double overlap,
-                     double bvx, double bvy, double& xi, double& fx_out, double& fy_out) {
+                     double bvx, double bvy, BoundaryList& list, size_t c) {
   const double dvx = bvx - g.vx[k], dvy = bvy - g.vy[k];
   const double approach = -(dvx * nx + dvy * ny);
   const double slip = (-dvx * ny + dvy * nx) - g.omega[k] * g.radius[k];
   const double damping = NormalDamping(beta, g.Mass(k), stiffness_for_damping);
+  const double before = list.xi[c];
   double s;
-  const double fn = LinearContactForce(law, damping, overlap, approach, slip, dt, xi, s);
-  fx_out = -fn * nx - s * ny;
-  fy_out = -fn * ny + s * nx;
-  g.fx[k] += fx_out;
-  g.fy[k] += fy_out;
+  const double fn = LinearContactForce(law, damping, overlap, approach, slip, dt, list.xi[c], s);
+  list.fx[c] = -fn * nx - s * ny;
+  list.fy[c] = -fn * ny + s * nx;
+  g.fx[k] += list.fx[c];
+  g.fy[k] += list.fy[c];
   g.torque[k] += g.radius[k] * s;
+  const StepDissipation d =
+      ContactDissipation(law, damping, overlap, approach, slip, dt, before, list.xi[c], s);
+  list.dissipated[c] = d;
 }
 
 }  // namespace
@@ -180,7 +206,7 @@ void AddBoundaryForces(const Model& model, State& state, Range slice, const Plat
         break;
     }
     BoundaryContact(wall_law, contact.kn, contact.beta, model.dt, g, k, nx, ny, overlap, 0.0, 0.0,
-                    walls.xi[c], walls.fx[c], walls.fy[c]);
+                    walls, c);
     walls.cx[c] = g.x[k] + g.radius[k] * nx;
     walls.cy[c] = g.y[k] + g.radius[k] * ny;
   }
@@ -194,33 +220,50 @@ void AddBoundaryForces(const Model& model, State& state, Range slice, const Plat
   for (size_t c = plate_begin; c < plate_end; ++c) {
     const int32_t k = list.grain[c];
     double cx, cy;
-    const double dist = pose.DistanceToCentreLine(g.x[k], g.y[k], cx, cy);
+    bool at_edge = false;
+    const double dist = pose.DistanceToCentreLine(g.x[k], g.y[k], cx, cy, &at_edge);
     const double overlap = g.radius[k] + pose.half_thickness - dist;
     list.cx[c] = cx;
     list.cy[c] = cy;
+    list.at_edge[c] = at_edge;
     if (overlap <= 0.0) {
+      // Apart: a stretched spring lets its energy go (ContactDissipation).
+      list.dissipated[c] = {0.0, 0.0, 0.5 * plate_law.ks * list.xi[c] * list.xi[c]};
       list.xi[c] = list.fx[c] = list.fy[c] = 0.0;
       continue;
     }
-    // A thin frictionless plate pushes along its face normal only, at its rounded edges
-    // too (the edge has no area to push along): the overlap is measured to the capsule
-    // so the force stays continuous around the edge, its direction is the face normal.
-    const double face_nx = pose.normal_x(), face_ny = pose.normal_y();
-    const double side = (g.x[k] - cx) * face_nx + (g.y[k] - cy) * face_ny >= 0.0 ? 1.0 : -1.0;
-    const double nx = -side * face_nx, ny = -side * face_ny;
+    // The plate is a capsule: a grain facing its flat face is pushed along the face
+    // normal, one at a rounded edge along the line from the edge's centre to its own.
+    // (Both are the line from the closest point of the centre line; on the face its
+    // direction is the face normal exactly, not to round-off.) So drag / lift is what the
+    // contacts give: tan A from the faces, something else from the edges.
+    double nx, ny;
+    if (at_edge) {
+      nx = (cx - g.x[k]) / dist;
+      ny = (cy - g.y[k]) / dist;
+    } else {
+      const double face_nx = pose.normal_x(), face_ny = pose.normal_y();
+      const double side = (g.x[k] - cx) * face_nx + (g.y[k] - cy) * face_ny >= 0.0 ? 1.0 : -1.0;
+      nx = -side * face_nx;
+      ny = -side * face_ny;
+    }
     BoundaryContact(plate_law, model.plate.kn, contact.beta, model.dt, g, k, nx, ny, overlap,
-                    plate.vx, 0.0, list.xi[c], list.fx[c], list.fy[c]);
+                    plate.vx, 0.0, list, c);
   }
 }
 
 // The plate's reaction: minus the sum of its contacts' forces on the grains, in list order.
 void SumPlateReaction(State& state) {
   Plate& plate = state.plate;
-  plate.fx = plate.fy = 0.0;
+  plate.fx = plate.fy = plate.edge_fx = plate.edge_fy = 0.0;
   const BoundaryList& list = state.plate_contacts;
   for (size_t c = 0; c < list.grain.size(); ++c) {
     plate.fx -= list.fx[c];
     plate.fy -= list.fy[c];
+    if (list.at_edge[c]) {
+      plate.edge_fx -= list.fx[c];
+      plate.edge_fy -= list.fy[c];
+    }
   }
 }
 

@@ -12,11 +12,20 @@
 
 namespace furrow {
 
+// Pairs per block of the pair loop: a block is a unit of work and of the dissipation sums.
+inline constexpr int kPairBlock = 256;
+
 // Copies positions and velocities into State::kinematics for the pair loop.
 void SyncKinematics(State& state);
 
-// Grain-grain contacts over the half list; writes PairList::fx, fy, fs and updates xi.
-void ComputePairForces(const Model& model, State& state);
+// Sizes what the force stages write per block, after the lists change (BuildNeighborLists
+// calls it).
+void PrepareForceBuffers(State& state);
+
+// Grain-grain contacts over the half list; writes PairList::fx, fy, fs, updates xi, and
+// writes each block's dissipation into block_dissipation[buffer] (two buffers, so that
+// the serial end of a step can read one while the next step writes the other).
+void ComputePairForces(const Model& model, State& state, int buffer = 0);
 
 // Sets each grain's force and torque: gravity plus its pairs' forces (the grains of
 // `slice`, or all of them).

@@ -5,6 +5,7 @@
 #include <unordered_map>
 
 #include "engine/contact_law.h"
+#include "engine/forces.h"
 
 namespace furrow {
 
@@ -122,6 +123,7 @@ void BuildPairs(const Model& model, State& state) {
   pairs.fx.assign(m, 0.0);
   pairs.fy.assign(m, 0.0);
   pairs.fs.assign(m, 0.0);
+  PrepareForceBuffers(state);
 
   // Gather lists: for each grain the pairs it belongs to, in pair order.
   pairs.gather_start.assign(n + 1, 0);
@@ -145,6 +147,8 @@ void BuildPairs(const Model& model, State& state) {
 
 void ResizeForces(BoundaryList& list) {
   for (auto* v : {&list.fx, &list.fy, &list.cx, &list.cy}) v->assign(list.grain.size(), 0.0);
+  list.dissipated.assign(list.grain.size(), StepDissipation{});
+  list.at_edge.assign(list.grain.size(), 0);
 }
 
 void BuildWallList(const Model& model, State& state) {

@@ -84,13 +84,15 @@ void Pipeline::RunPhase(Phase phase) {
         return;
       }
       if (Stopped()) return;
-      sim_ = std::make_unique<Simulation>(model_, bed_.grains);
+      sim_ = std::make_unique<Simulation>(model_, bed_.grains, bed_.history);
       return;
     }
     case Phase::kSeat: {
       Notify([&](RunObserver& o) { o.PhaseStarted(phase, *sim_); });
       const int64_t before = sim_->state().step;
-      seat_time_ = ReseatBed(*sim_);
+      // A prepared bed is seated already and keeps its contacts; one without contact
+      // history (read from a file) is seated now.
+      if (bed_.history.empty()) seat_time_ = ReseatBed(*sim_);
       const PhaseTick tick{phase, sim_->state().step - before, sim_->state().step - before};
       outcome_.phases[int(phase)].steps = tick.steps;
       Notify([&](RunObserver& o) { o.PhaseEnded(tick, *sim_); });

@@ -1,7 +1,8 @@
 // A run as one list of named phases, the same for `furrow run`, `furrow bench`, the
 // tests and the studies:
 //   bed     the prepared bed (settled now, or from a BedSource such as the app's cache)
-//   seat    re-seat the restarted bed under the run's friction (engine/bed.h, ReseatBed)
+//   seat    seat a bed without contact history (read from a file) under the run's
+//           friction (engine/bed.h, ReseatBed); a prepared bed is seated already
 //   insert  place the plate (PlacePlate) and remove the grains it overlaps
 //   relax   the plate at rest for plan.relax_steps, under the pour's drag
 //   plow    the plate moving at V over its travel

@@ -56,6 +56,8 @@ void CompactBoundary(BoundaryList& list, const std::vector<int32_t>& new_index) 
   Compact(list.grain, drop);
   Compact(list.wall, drop);
   for (auto* v : {&list.xi, &list.fx, &list.fy, &list.cx, &list.cy}) Compact(*v, drop);
+  Compact(list.dissipated, drop);
+  Compact(list.at_edge, drop);
 }
 
 // Remaps a boundary list's grains and sorts it by grain again (the force loop takes
@@ -69,14 +71,16 @@ void RemapBoundary(BoundaryList& list, const std::vector<int32_t>& new_index) {
   Permute(list.grain, order);
   Permute(list.wall, order);
   for (auto* v : {&list.xi, &list.fx, &list.fy, &list.cx, &list.cy}) Permute(*v, order);
+  Permute(list.dissipated, order);
+  Permute(list.at_edge, order);
 }
 
 template <typename F>
 void ForEachGrainArray(State& state, F&& f) {
   Grains& g = state.grains;
-  for (auto* v :
-       {&g.x, &g.y, &g.vx, &g.vy, &g.omega, &g.fx, &g.fy, &g.torque, &g.radius, &g.inv_mass,
-        &g.inv_inertia, &g.x_ref, &g.y_ref, &state.x_build, &state.y_build}) {
+  for (auto* v : {&g.x, &g.y, &g.vx, &g.vy, &g.omega, &g.fx, &g.fy, &g.torque, &g.radius,
+                  &g.inv_mass, &g.inv_inertia, &g.x_ref, &g.y_ref, &state.x_build, &state.y_build,
+                  &state.drag_dissipated}) {
     f(*v);
   }
 }

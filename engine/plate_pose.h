@@ -36,9 +36,14 @@ struct PlatePose {
     return p;
   }
 
-  // Distance from (px, py) to the centre line; (cx, cy) is the closest point on it.
-  double DistanceToCentreLine(double px, double py, double& cx, double& cy) const {
-    const double s = std::clamp((px - lower_x) * ux + (py - lower_y) * uy, 0.0, length);
+  // Distance from (px, py) to the centre line; (cx, cy) is the closest point on it, and
+  // *at_edge says whether that is one of its two ends (the point faces a rounded edge,
+  // not the flat face).
+  double DistanceToCentreLine(double px, double py, double& cx, double& cy,
+                              bool* at_edge = nullptr) const {
+    const double along = (px - lower_x) * ux + (py - lower_y) * uy;
+    if (at_edge) *at_edge = !(along > 0.0 && along < length);
+    const double s = std::clamp(along, 0.0, length);
     cx = lower_x + s * ux;
     cy = lower_y + s * uy;
     return std::sqrt((px - cx) * (px - cx) + (py - cy) * (py - cy));

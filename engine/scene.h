@@ -42,9 +42,9 @@ struct BedSpec {
                                    // to 0.832-0.842 (seeds 1-6); the paper's 0.46 to 0.838-0.853
   double settle_time_max = 3.0;    // s of simulated time before settling gives up
   double settle_kinetic_energy = 1e-7;  // J per grain: settled below this
-  bool cache = true;               // reuse a prepared bed with the same parameters and seed
-  std::string cache_dir = "";      // "" = $XDG_CACHE_HOME/furrow or ~/.cache/furrow
-  std::string file = "";           // a packing to read instead (app/bed_file.h); "" = prepare
+  bool cache = true;                    // reuse a prepared bed with the same parameters and seed
+  std::string cache_dir = "";           // "" = $XDG_CACHE_HOME/furrow or ~/.cache/furrow
+  std::string file = "";                // a packing to read instead (app/bed_file.h); "" = prepare
 };
 
 struct PlateSpec {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <unordered_map>
 #include <utility>
 
 #include "engine/forces.h"
@@ -35,7 +36,9 @@ const char* StageName(Stage stage) {
   return "?";
 }
 
-Simulation::Simulation(const Model& model, const Snapshot& bed) : model_(model), watchdog_(model_) {
+Simulation::Simulation(const Model& model, const Snapshot& bed,
+                       const std::vector<ContactHistory>& history)
+    : model_(model), watchdog_(model_) {
   Grains& g = state_.grains;
   const size_t n = bed.x.size();
   auto or_zero = [n](const std::vector<double>& v) {
@@ -62,18 +65,66 @@ Simulation::Simulation(const Model& model, const Snapshot& bed) : model_(model),
   g.torque.assign(n, 0.0);
   g.x_ref = g.x;
   g.y_ref = g.y;
+  state_.drag_dissipated.assign(n, 0.0);
   state_.friction = model_.contact.friction;
+  BuildNeighborLists(model_, state_);
+  RestoreHistory(history);
   Rebuild();
+}
+
+// The springs by their bodies' ids onto the lists just built (a contact the lists do not
+// hold is one beyond the skin: not touching, so no spring).
+void Simulation::RestoreHistory(const std::vector<ContactHistory>& history) {
+  if (history.empty()) return;
+  std::unordered_map<uint64_t, double> xi;
+  xi.reserve(history.size());
+  for (const ContactHistory& h : history) xi[PairKey(h.a, h.b)] = h.xi;
+  const Grains& g = state_.grains;
+  auto find = [&](uint64_t key) {
+    const auto it = xi.find(key);
+    return it == xi.end() ? 0.0 : it->second;
+  };
+  PairList& pairs = state_.pairs;
+  for (size_t p = 0; p < pairs.size(); ++p) {
+    pairs.xi[p] = find(PairKey(g.id[pairs.i[p]], g.id[pairs.j[p]]));
+  }
+  BoundaryList& walls = state_.walls;
+  for (size_t c = 0; c < walls.grain.size(); ++c) {
+    walls.xi[c] = find(PairKey(g.id[walls.grain[c]], BoundaryKeyId(walls.wall[c])));
+  }
+}
+
+std::vector<ContactHistory> Simulation::ContactHistories() const {
+  std::vector<ContactHistory> out;
+  const Grains& g = state_.grains;
+  const PairList& pairs = state_.pairs;
+  for (size_t p = 0; p < pairs.size(); ++p) {
+    if (pairs.xi[p] != 0.0) out.push_back({g.id[pairs.i[p]], g.id[pairs.j[p]], pairs.xi[p]});
+  }
+  const BoundaryList& walls = state_.walls;
+  for (size_t c = 0; c < walls.grain.size(); ++c) {
+    if (walls.xi[c] != 0.0) {
+      out.push_back({g.id[walls.grain[c]], BoundaryKeyId(walls.wall[c]), walls.xi[c]});
+    }
+  }
+  return out;
 }
 
 // Lists, then the forces of the current positions (the next half kick uses them), then
 // the watchdog's energy reference: after construction and after grains are removed.
+// The force pass only looks: the tangential springs keep the elongation they had, so that
+// the next step advances them once, as every step does.
 void Simulation::Rebuild() {
   BuildNeighborLists(model_, state_);
   SyncKinematics(state_);
+  const std::vector<double> pair_xi = state_.pairs.xi, wall_xi = state_.walls.xi,
+                            plate_xi = state_.plate_contacts.xi;
   ComputePairForces(model_, state_);
   GatherForces(model_, state_);
   AddBoundaryForces(model_, state_);
+  state_.pairs.xi = pair_xi;
+  state_.walls.xi = wall_xi;
+  state_.plate_contacts.xi = plate_xi;
   watchdog_.Arm(state_, Diagnose());
 }
 
@@ -127,7 +178,9 @@ void Simulation::Advance(int64_t steps) {
 #pragma omp barrier
       }
       if (master) lap(Stage::kNeighbors);
-      ComputePairForces(model_, state_);  // shared by pairs; ends with a barrier
+      // Shared by pairs; ends with a barrier. The dissipation goes to the buffer of this
+      // step's parity: the serial end of the step before reads the other one meanwhile.
+      ComputePairForces(model_, state_, int((first_step + s + 1) & 1));
       if (master) lap(Stage::kPairForces);
       GatherForces(model_, state_, slice);
       if (master) lap(Stage::kGather);
@@ -153,11 +206,30 @@ void Simulation::Advance(int64_t steps) {
   lap(Stage::kIntegrate);
 }
 
-// The serial end of a step: the plate's reaction, the clock, the watchdog.
+// The serial end of a step: the plate's reaction, the energy ledger, the clock, the
+// watchdog. Sums run in a fixed order (blocks, then list entries, then grains), so the
+// ledger is the same whatever the thread count.
 void Simulation::FinishStep() {
   SumPlateReaction(state_);
+  EnergyLedger& e = state_.energy;
   // Work done on the grains by the plate this step: their force from it times its speed.
-  state_.work_in += -state_.plate.fx * state_.plate.vx * model_.dt;
+  e.plate_work += -state_.plate.fx * state_.plate.vx * model_.dt;
+  const std::vector<double>& blocks = state_.pairs.block_dissipation[(state_.step + 1) & 1];
+  for (size_t b = 0; b < blocks.size(); b += 3) {
+    e.normal_damping += blocks[b];
+    e.tangential_damping += blocks[b + 1];
+    e.sliding += blocks[b + 2];
+  }
+  for (const BoundaryList* list : {&state_.walls, &state_.plate_contacts}) {
+    for (const StepDissipation& d : list->dissipated) {
+      e.normal_damping += d.normal;
+      e.tangential_damping += d.tangential;
+      e.sliding += d.sliding;
+    }
+  }
+  if (state_.background_damping > 0.0) {
+    for (double d : state_.drag_dissipated) e.drag += d;
+  }
   state_.time += model_.dt;
   ++state_.step;
   ++times_.steps;

@@ -6,6 +6,7 @@
 #include <optional>
 #include <vector>
 
+#include "engine/bed.h"
 #include "engine/diagnostics.h"
 #include "engine/model.h"
 #include "engine/snapshot.h"
@@ -29,8 +30,10 @@ inline constexpr int kCheckInterval = 16;
 
 class Simulation {
  public:
-  // Grains from a bed or any set of disks (Snapshot's x, y, radius; velocities if given).
-  Simulation(const Model& model, const Snapshot& grains);
+  // Grains from a bed or any set of disks (Snapshot's x, y, radius; velocities if given),
+  // with the tangential springs of their contacts when known (engine/bed.h).
+  Simulation(const Model& model, const Snapshot& grains,
+             const std::vector<ContactHistory>& history = {});
 
   void Step();
   // `steps` steps in one parallel region (cheaper than as many Step() calls on several
@@ -59,6 +62,8 @@ class Simulation {
   double plate_time() const;                        // s since the plate started (< 0 before)
 
   Snapshot TakeSnapshot(bool with_contacts) const;
+  // Every grain-grain and grain-wall contact's spring that is not zero, by ids.
+  std::vector<ContactHistory> ContactHistories() const;
 
   // Replaces the whole state (a checkpoint being loaded, engine/checkpoint.h) and re-arms
   // the watchdog on it. The state must belong to this model.
@@ -72,6 +77,7 @@ class Simulation {
 
  private:
   void Rebuild();
+  void RestoreHistory(const std::vector<ContactHistory>& history);
   void FinishStep();
 
   Model model_;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "engine/boundary.h"
+#include "engine/contact_law.h"
 #include "engine/plate_pose.h"
 
 namespace furrow {
@@ -52,6 +53,9 @@ struct PairList {
   std::vector<int32_t> gather_start;
   std::vector<int32_t> gather_pair;
   std::vector<double> gather_sign;
+  // J, per block of the pair loop (engine/forces.h): normal, tangential, sliding; two
+  // buffers, by the parity of the step that wrote them.
+  std::vector<double> block_dissipation[2];
 
   size_t size() const { return i.size(); }
 };
@@ -59,19 +63,34 @@ struct PairList {
 // Grains close to one of the container walls or to the plate.
 struct BoundaryList {
   std::vector<int32_t> grain;
-  std::vector<int32_t> wall;   // BoundaryId (engine/boundary.h): a wall, or kPlate
-  std::vector<double> xi;      // m, tangential history
-  std::vector<double> fx, fy;  // N, force on the grain this step (0 when apart)
-  std::vector<double> cx, cy;  // m, contact point this step
+  std::vector<int32_t> wall;                // BoundaryId (engine/boundary.h): a wall, or kPlate
+  std::vector<double> xi;                   // m, tangential history
+  std::vector<double> fx, fy;               // N, force on the grain this step (0 when apart)
+  std::vector<double> cx, cy;               // m, contact point this step
+  std::vector<StepDissipation> dissipated;  // J, this step
+  std::vector<uint8_t> at_edge;  // the plate list: the grain faces a rounded edge (1) or the
+                                 // flat face (0) this step
 };
 
 struct Plate {
   bool present = false;
   PlatePose pose;
-  double vx = 0.0;            // m/s, imposed horizontal velocity
-  double displacement = 0.0;  // m since it started moving
-  double fx = 0.0, fy = 0.0;  // N, force of the grains on the plate (this step)
-  double x_at_build = 0.0;    // m, pose.lower_x when the plate list was built
+  double vx = 0.0;                      // m/s, imposed horizontal velocity
+  double displacement = 0.0;            // m since it started moving
+  double fx = 0.0, fy = 0.0;            // N, force of the grains on the plate (this step)
+  double edge_fx = 0.0, edge_fy = 0.0;  // N, the part of it on the two rounded edges
+  double x_at_build = 0.0;              // m, pose.lower_x when the plate list was built
+};
+
+// Where the energy went, J per m of cylinder, summed step by step since the simulation
+// began (engine/diagnostics.h turns it and the state's energies into the budget).
+struct EnergyLedger {
+  double plate_work = 0.0;          // work done on the grains by the moving plate
+  double normal_damping = 0.0;      // dissipated by the normal dashpots
+  double tangential_damping = 0.0;  // by the tangential dashpots
+  double sliding = 0.0;             // by Coulomb sliding (and springs let go at separation)
+  double drag = 0.0;                // by the background drag (the pour and the relaxation)
+  double dissipated() const { return normal_damping + tangential_damping + sliding + drag; }
 };
 
 struct State {
@@ -84,11 +103,12 @@ struct State {
   double time = 0.0;               // s since the simulation began
   double plate_start_time = -1.0;  // s; < 0 until the plate moves
   int64_t step = 0;
-  double work_in = 0.0;             // J, work done on the grains by the moving plate
+  EnergyLedger energy;
   double friction = 0.0;            // grain-grain and grain-wall mu now (settling may lower it)
   double background_damping = 0.0;  // 1/s, drag -gamma m v on every grain (bed
                                     // preparation and relaxation only: see engine/bed.h)
   std::vector<double> x_build, y_build;  // positions when the lists were built
+  std::vector<double> drag_dissipated;   // J, per grain this step (when there is a drag)
   int64_t rebuilds = 0;
 };
 

@@ -31,7 +31,7 @@ Watchdog::Watchdog(const Model& model)
 
 void Watchdog::Arm(const State& state, const Diagnostics& d) {
   reference_energy_ = d.kinetic_energy + d.potential_energy + d.elastic_energy;
-  reference_work_ = state.work_in;
+  reference_work_ = state.energy.plate_work;
   // Energy of lifting every grain by one mean radius: a scale that is never zero.
   const Grains& g = state.grains;
   double mass = 0.0, top = 0.0, mean_r = 0.0;
@@ -77,7 +77,7 @@ std::optional<Instability> Watchdog::Check(const State& state, const Diagnostics
     }
   }
   const double energy = d.kinetic_energy + d.potential_energy + d.elastic_energy;
-  const double work = state.work_in - reference_work_;
+  const double work = state.energy.plate_work - reference_work_;
   const double excess = energy - reference_energy_ - work;
   const double bound = energy_tolerance_ * (energy_scale_ + std::abs(work));
   if (excess > bound) {

@@ -33,8 +33,9 @@ class BedCacheTest : public ::testing::Test {
   std::filesystem::path dir_;
 };
 
-Snapshot TestBed(int n) {
-  Snapshot bed;
+PreparedBed TestBed(int n) {
+  PreparedBed prepared;
+  Snapshot& bed = prepared.grains;
   bed.container_width = 0.6;
   bed.container_height = 0.3;
   bed.free_surface = 0.2;
@@ -50,11 +51,25 @@ Snapshot TestBed(int n) {
     bed.mass.push_back(2550.0 * M_PI * bed.radius.back() * bed.radius.back());
     bed.dx.push_back(0.0);
     bed.dy.push_back(0.0);
+    // A loaded contact with the next grain and, for the first row, with the floor.
+    if (k + 1 < n) prepared.history.push_back({uint32_t(k), uint32_t(k + 1), 1e-7 * (k % 7)});
+    if (k < 60) prepared.history.push_back({uint32_t(k), 0xFFFFFFF3u, -2e-7});
   }
-  return bed;
+  prepared.settle_time = 1.25;
+  prepared.note = "test bed";
+  return prepared;
 }
 
-void ExpectSameBed(const Snapshot& a, const Snapshot& b) {
+void ExpectSameBed(const PreparedBed& pa, const PreparedBed& pb) {
+  const Snapshot& a = pa.grains;
+  const Snapshot& b = pb.grains;
+  ASSERT_EQ(pa.history.size(), pb.history.size());
+  for (size_t k = 0; k < pa.history.size(); ++k) {
+    EXPECT_EQ(pa.history[k].a, pb.history[k].a);
+    EXPECT_EQ(pa.history[k].b, pb.history[k].b);
+    EXPECT_EQ(pa.history[k].xi, pb.history[k].xi);
+  }
+  EXPECT_EQ(pa.settle_time, pb.settle_time);
   EXPECT_EQ(a.id, b.id);
   EXPECT_EQ(a.x, b.x);
   EXPECT_EQ(a.y, b.y);
@@ -128,13 +143,13 @@ TEST(BedCacheKey, IgnoresWhatComesAfterTheBed) {
 }
 
 TEST_F(BedCacheTest, SaveThenLoadGivesTheSameBed) {
-  const Snapshot bed = TestBed(3000);
+  const PreparedBed bed = TestBed(3000);
   const std::string key = BedCacheKey(Scene{});
   std::ostringstream warnings;
   EXPECT_FALSE(LoadCachedBed(Dir(), key, warnings).has_value()) << "nothing cached yet";
   EXPECT_EQ(warnings.str(), "") << "a missing cache is not worth a warning";
-  ASSERT_TRUE(SaveCachedBed(Dir(), key, bed, warnings)) << warnings.str();
-  std::optional<Snapshot> loaded = LoadCachedBed(Dir(), key, warnings);
+  ASSERT_TRUE(SaveCachedBed(Dir(), key, bed, "settings", warnings)) << warnings.str();
+  std::optional<PreparedBed> loaded = LoadCachedBed(Dir(), key, warnings);
   ASSERT_TRUE(loaded.has_value()) << warnings.str();
   ExpectSameBed(*loaded, bed);
   EXPECT_EQ(warnings.str(), "");
@@ -160,13 +175,13 @@ TEST_F(BedCacheTest, CorruptFileIsIgnoredWithAWarning) {
   EXPECT_THAT(warnings.str(), HasSubstr(BedCachePath(Dir(), key)));
   EXPECT_THAT(warnings.str(), HasSubstr("rebuilt"));
   // Rebuilding replaces it.
-  ASSERT_TRUE(SaveCachedBed(Dir(), key, TestBed(10), warnings));
+  ASSERT_TRUE(SaveCachedBed(Dir(), key, TestBed(10), "settings", warnings));
   EXPECT_TRUE(LoadCachedBed(Dir(), key, warnings).has_value());
 }
 
 TEST_F(BedCacheTest, TruncatedFileIsIgnoredWithAWarning) {
   const std::string key = "0000000000000abc";
-  ASSERT_TRUE(SaveCachedBed(Dir(), key, TestBed(3000), std::cerr));
+  ASSERT_TRUE(SaveCachedBed(Dir(), key, TestBed(3000), "settings", std::cerr));
   const std::string path = BedCachePath(Dir(), key);
   // Cut the file at several lengths: every one must be refused (or read consistently), none
   // may crash.
@@ -182,14 +197,14 @@ TEST_F(BedCacheTest, TruncatedFileIsIgnoredWithAWarning) {
       out.write(bytes.data(), static_cast<std::streamsize>(size * fraction));
     }
     std::ostringstream warnings;
-    std::optional<Snapshot> loaded = LoadCachedBed(Dir(), key, warnings);
+    std::optional<PreparedBed> loaded = LoadCachedBed(Dir(), key, warnings);
     EXPECT_FALSE(loaded.has_value()) << "fraction " << fraction;
     EXPECT_THAT(warnings.str(), HasSubstr("ignoring")) << "fraction " << fraction;
   }
 }
 
 TEST_F(BedCacheTest, FileUnderAnotherKeyIsIgnored) {
-  ASSERT_TRUE(SaveCachedBed(Dir(), "1111111111111111", TestBed(10), std::cerr));
+  ASSERT_TRUE(SaveCachedBed(Dir(), "1111111111111111", TestBed(10), "settings", std::cerr));
   std::filesystem::rename(BedCachePath(Dir(), "1111111111111111"),
                           BedCachePath(Dir(), "2222222222222222"));
   std::ostringstream warnings;
@@ -198,9 +213,9 @@ TEST_F(BedCacheTest, FileUnderAnotherKeyIsIgnored) {
 }
 
 TEST_F(BedCacheTest, InconsistentBedIsIgnored) {
-  Snapshot bed = TestBed(10);
-  bed.radius[3] = 0.0;
-  ASSERT_TRUE(SaveCachedBed(Dir(), "3333333333333333", bed, std::cerr));
+  PreparedBed bed = TestBed(10);
+  bed.grains.radius[3] = 0.0;
+  ASSERT_TRUE(SaveCachedBed(Dir(), "3333333333333333", bed, "settings", std::cerr));
   std::ostringstream warnings;
   EXPECT_FALSE(LoadCachedBed(Dir(), "3333333333333333", warnings).has_value());
   EXPECT_THAT(warnings.str(), HasSubstr("grain 3"));
@@ -211,15 +226,15 @@ TEST_F(BedCacheTest, UnwritableDirectoryIsAWarningNotAnError) {
   std::filesystem::create_directories(dir_);
   { std::ofstream out(dir_ / "file"); }
   std::ostringstream warnings;
-  EXPECT_FALSE(
-      SaveCachedBed((dir_ / "file" / "cache").string(), "4444444444444444", TestBed(5), warnings));
+  EXPECT_FALSE(SaveCachedBed((dir_ / "file" / "cache").string(), "4444444444444444", TestBed(5),
+                             "settings", warnings));
   EXPECT_THAT(warnings.str(), HasSubstr("not cached"));
 }
 
 TEST_F(BedCacheTest, ParallelWritersNeverExposeAHalfWrittenFile) {
   const std::string key = "5555555555555555";
-  const Snapshot bed = TestBed(5000);
-  ASSERT_TRUE(SaveCachedBed(Dir(), key, bed, std::cerr));
+  const PreparedBed bed = TestBed(5000);
+  ASSERT_TRUE(SaveCachedBed(Dir(), key, bed, "settings", std::cerr));
   // Two other processes rewrite the same entry while this one keeps reading it.
   pid_t writers[2];
   for (pid_t& writer : writers) {
@@ -227,7 +242,7 @@ TEST_F(BedCacheTest, ParallelWritersNeverExposeAHalfWrittenFile) {
     ASSERT_GE(writer, 0);
     if (writer == 0) {
       bool ok = true;
-      for (int k = 0; k < 15; ++k) ok = SaveCachedBed(Dir(), key, bed, std::cerr) && ok;
+      for (int k = 0; k < 15; ++k) ok = SaveCachedBed(Dir(), key, bed, "settings", std::cerr) && ok;
       _exit(ok ? 0 : 1);
     }
   }
@@ -235,10 +250,10 @@ TEST_F(BedCacheTest, ParallelWritersNeverExposeAHalfWrittenFile) {
   int running = 2;
   while (running > 0) {
     std::ostringstream warnings;
-    std::optional<Snapshot> loaded = LoadCachedBed(Dir(), key, warnings);
+    std::optional<PreparedBed> loaded = LoadCachedBed(Dir(), key, warnings);
     ASSERT_TRUE(loaded.has_value()) << warnings.str();
-    ASSERT_EQ(loaded->x.size(), bed.x.size());
-    ASSERT_EQ(loaded->x, bed.x);
+    ASSERT_EQ(loaded->grains.x.size(), bed.grains.x.size());
+    ASSERT_EQ(loaded->grains.x, bed.grains.x);
     ++reads;
     running = 0;
     for (pid_t writer : writers) {

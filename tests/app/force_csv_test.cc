@@ -51,12 +51,17 @@ ForceCsvHeader TestHeader() {
 
 // Doubles whose shortest text is long or unusual.
 std::vector<ForceLogRow> TrickyRows() {
-  return {
+  std::vector<ForceLogRow> rows = {
       {-0.1, 0.0, 0.1, -0.2, 1.0 / 3.0, 0.0, 0, 0},
       {0.0, 1e-310, 12.345678901234567, 2.0 / 3.0, 1e300, 0.05, 123, 4567},
       {6.2e-5, -0.0, std::numeric_limits<double>::max(), std::numeric_limits<double>::min(), 5e-324,
        0.25, int64_t{1} << 40, int64_t{1} << 50},
   };
+  rows[0].edge_drag = 0.1 / 3.0;
+  rows[0].balance_error = -2e-17;
+  rows[2].edge_lift = -1e-310;
+  rows[2].balance_error = -1e-300;
+  return rows;
 }
 
 TEST_F(ForceCsvTest, HeaderCommentsGiveUnitsSignsAndProvenance) {
@@ -69,8 +74,11 @@ TEST_F(ForceCsvTest, HeaderCommentsGiveUnitsSignsAndProvenance) {
   while (header_index < lines.size() && lines[header_index].rfind('#', 0) == 0) ++header_index;
   ASSERT_LT(header_index, lines.size());
   EXPECT_EQ(lines[header_index],
-            "time_s,plate_x_m,drag_N_per_m,lift_N_per_m,kinetic_energy_J_per_m,"
-            "max_overlap_ratio,contacts,step");
+            "time_s,plate_x_m,drag_N_per_m,lift_N_per_m,edge_drag_N_per_m,edge_lift_N_per_m,"
+            "kinetic_energy_J_per_m,max_overlap_ratio,contacts,step,plate_work_J_per_m,"
+            "potential_energy_J_per_m,elastic_energy_J_per_m,dissipated_normal_J_per_m,"
+            "dissipated_tangential_J_per_m,dissipated_sliding_J_per_m,dissipated_drag_J_per_m,"
+            "balance_error_J_per_m");
   EXPECT_EQ(header_index + 1, lines.size()) << "no rows yet";
   std::string comments;
   for (size_t k = 0; k < header_index; ++k) comments += lines[k] + "\n";
@@ -108,6 +116,8 @@ TEST_F(ForceCsvTest, ValuesParseBackToTheSameBits) {
     EXPECT_EQ(back[k].max_overlap_ratio, rows[k].max_overlap_ratio);
     EXPECT_EQ(back[k].contacts, rows[k].contacts);
     EXPECT_EQ(back[k].step, rows[k].step);
+    EXPECT_EQ(back[k].edge_drag, rows[k].edge_drag);
+    EXPECT_EQ(back[k].balance_error, rows[k].balance_error);
   }
   // An independent reader (strtod, as a spreadsheet or numpy would), on the last data line.
   std::vector<std::string> lines = Lines(path);
@@ -115,11 +125,12 @@ TEST_F(ForceCsvTest, ValuesParseBackToTheSameBits) {
   std::vector<double> values;
   for (std::string cell; std::getline(last, cell, ',');)
     values.push_back(std::strtod(cell.c_str(), nullptr));
-  ASSERT_EQ(values.size(), 8u);
+  ASSERT_EQ(values.size(), ForceLogColumns().size());
   EXPECT_EQ(values[2], std::numeric_limits<double>::max());
   EXPECT_EQ(values[3], std::numeric_limits<double>::min());
-  EXPECT_EQ(values[4], 5e-324);
-  EXPECT_EQ(values[7], static_cast<double>(int64_t{1} << 50));
+  EXPECT_EQ(values[6], 5e-324);                                 // kinetic_energy_J_per_m
+  EXPECT_EQ(values[9], static_cast<double>(int64_t{1} << 50));  // step
+  EXPECT_EQ(values[17], -1e-300);                               // balance_error_J_per_m
 }
 
 TEST_F(ForceCsvTest, RowsReachTheFileBeforeClose) {
@@ -129,14 +140,19 @@ TEST_F(ForceCsvTest, RowsReachTheFileBeforeClose) {
   // Still open: a run killed now must not lose the row.
   std::vector<std::string> lines = Lines(path);
   EXPECT_EQ(lines.back(), FormatForceCsvRow(TrickyRows()[1]));
-  EXPECT_EQ(lines.back(), "0,1e-310,12.345678901234567,0.6666666666666666,1e+300,0.05,123,4567");
+  EXPECT_EQ(lines.back(),
+            "0,1e-310,12.345678901234567,0.6666666666666666,0,0,1e+300,0.05,123,4567,"
+            "0,0,0,0,0,0,0,0");
 }
 
 TEST_F(ForceCsvTest, MalformedRowNamesTheLine) {
   const std::string path = Path("forces.csv");
   {
     std::ofstream out(path);
-    out << "# comment\n" << ForceCsvHeaderRow() << "\n0,0,1,2,3,4,5,6\n0,0,1,x,3,4,5,6\n";
+    const std::string good = FormatForceCsvRow(ForceLogRow{});
+    std::string bad = good;
+    bad[2] = 'x';
+    out << "# comment\n" << ForceCsvHeaderRow() << "\n" << good << "\n" << bad << "\n";
   }
   try {
     ForceCsv::Read(path);
@@ -146,7 +162,7 @@ TEST_F(ForceCsvTest, MalformedRowNamesTheLine) {
   }
   {
     std::ofstream out(path);
-    out << ForceCsvHeaderRow() << "\n0,0,1,2,3,4,5,6,\n";
+    out << ForceCsvHeaderRow() << "\n" << FormatForceCsvRow(ForceLogRow{}) << ",\n";
   }
   EXPECT_THROW(ForceCsv::Read(path), IoError) << "a trailing ninth field";
 }

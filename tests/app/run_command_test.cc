@@ -76,8 +76,17 @@ TEST_F(RunCommandTest, ARunWritesItsFiles) {
   const nlohmann::json s = Summary();
   EXPECT_EQ(s["status"]["state"], "complete");
   EXPECT_EQ(s["scene"], "tiny");
-  // The frictionless plate: drag / lift = tan 60 deg (Eqs. 7, 8).
-  EXPECT_NEAR(s["travel_windows"][0]["drag_over_lift"].get<double>(), std::sqrt(3.0), 1e-9);
+  // The frictionless plate: the force on its flat faces lies along their normal, so drag /
+  // lift without the rounded edges' share is tan 60 deg (Eqs. 7, 8); the total is
+  // measured, with the edges' share reported.
+  const nlohmann::json& w = s["travel_windows"][0];
+  const double face_drag =
+      w["mean_drag_N_per_m"].get<double>() - w["mean_edge_drag_N_per_m"].get<double>();
+  const double face_lift =
+      w["mean_lift_N_per_m"].get<double>() - w["mean_edge_lift_N_per_m"].get<double>();
+  EXPECT_NEAR(face_drag / face_lift, std::sqrt(3.0), 1e-9);
+  EXPECT_GE(w["edge_share"].get<double>(), 0.0);
+  EXPECT_TRUE(s["energy"]["relative_balance_error"].is_number());
   // The force log is in both files, row for row.
   const std::vector<ForceLogRow> csv = ForceCsv::Read(Out() + "/forces.csv");
   const std::vector<ForceLogRow> h5 = RunFile::ReadSeries(Out() + "/run.h5");

@@ -99,9 +99,9 @@ TEST_F(StudyBedLockTest, ConcurrentProcessesSettleTheBedOnceAndReadIt) {
   SceneLoad load = LoadSceneFile(tiny, {"seed=11", "bed.cache_dir=\"" + cache + "\""});
   ASSERT_TRUE(load.scene);
   std::ostringstream warnings;
-  const std::optional<Snapshot> bed = LoadCachedBed(cache, BedCacheKey(*load.scene), warnings);
+  const std::optional<PreparedBed> bed = LoadCachedBed(cache, BedCacheKey(*load.scene), warnings);
   ASSERT_TRUE(bed.has_value()) << warnings.str();
-  EXPECT_GT(bed->x.size(), 100u);
+  EXPECT_GT(bed->grains.x.size(), 100u);
   EXPECT_EQ(warnings.str(), "");
 }
 

@@ -75,7 +75,7 @@ void ExpectSameState(const State& a, const State& b) {
   EXPECT_EQ(a.plate.fy, b.plate.fy);
   EXPECT_EQ(a.time, b.time);
   EXPECT_EQ(a.step, b.step);
-  EXPECT_EQ(a.work_in, b.work_in);
+  EXPECT_EQ(a.energy.plate_work, b.energy.plate_work);
   EXPECT_EQ(a.friction, b.friction);
   EXPECT_EQ(a.x_build, b.x_build);
   EXPECT_EQ(a.rebuilds, b.rebuilds);

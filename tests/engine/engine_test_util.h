@@ -105,7 +105,7 @@ inline uint64_t HashState(const State& s) {
   h.Add(s.plate.pose.lower_x);
   h.Add(s.plate.fx);
   h.Add(s.plate.fy);
-  h.Add(s.work_in);
+  h.Add(s.energy.plate_work);
   h.Add(s.time);
   return h.value();
 }

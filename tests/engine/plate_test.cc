@@ -11,7 +11,10 @@
 #include <utility>
 
 #include "engine/bed.h"
+#include "engine/forces.h"
 #include "engine/model.h"
+#include "engine/neighbor_list.h"
+#include "engine/pipeline.h"
 #include "engine/simulation.h"
 #include "engine/units.h"
 #include "tests/engine/engine_test_util.h"
@@ -103,66 +106,122 @@ TEST(Plate, RemovingGrainsKeepsTheOthersHistory) {
   EXPECT_GT(stretched, 10u);
 }
 
-struct PlateRun {
-  double mean_drag = 0.0, mean_lift = 0.0;
-  double worst_step_ratio_error = 0.0;  // |drag / lift - tan A| / tan A over the steps
+// One grain at rest touching the plate (gravity off, no damping: a static overlap).
+struct PlateContact {
+  double fx = 0.0, fy = 0.0;  // N, force of the plate on the grain
+  bool at_edge = false;
 };
 
-PlateRun DragPlate(const Scene& scene, const PreparedBed& bed) {
-  Simulation sim(CompileModel(scene), bed.grains);
-  sim.InsertPlate(bed.free_surface);
-  for (int step = 0; step < scene.plate.relax_steps; ++step) sim.Step();
-  sim.StartPlate();
-  PlateRun run;
-  const double tan_a = std::tan(scene.plate.angle);
-  int steps = 0;
-  while (sim.state().plate.displacement < scene.plate.travel) {
-    sim.Step();
-    run.mean_drag += sim.drag();
-    run.mean_lift += sim.lift();
-    if (std::abs(sim.lift()) > 1e-3) {
-      run.worst_step_ratio_error =
-          std::max(run.worst_step_ratio_error, std::abs(sim.drag() / sim.lift() / tan_a - 1.0));
-    }
-    ++steps;
-  }
-  EXPECT_FALSE(sim.instability()) << sim.instability()->Message();
-  run.mean_drag /= steps;
-  run.mean_lift /= steps;
-  return run;
+// The plate of the default scene at angle A over a surface at 0.2 m.
+PlatePose PoseAt(double degrees) {
+  Scene scene;
+  scene.plate.angle = Radians(degrees);
+  return PlacePlate(CompileModel(scene).plate.shape, 0.2);
 }
 
-// One test for the three angles so that the bed is prepared once (each TEST is its
-// own process under CTest).
-TEST(Plate, FrictionlessPlatePushesAlongItsNormal) {
+PlateContact TouchPlate(double degrees, double gx, double gy, double radius) {
+  Scene scene;
+  scene.plate.angle = Radians(degrees);
+  Model model = testing::Weightless(scene);
+  Simulation sim(model, testing::MakeDisks({{gx, gy, radius}}));
+  State& state = sim.mutable_state();
+  state.plate.present = true;
+  state.plate.pose = PoseAt(degrees);
+  BuildNeighborLists(model, state);
+  GatherForces(model, state);
+  AddBoundaryForces(model, state);
+  PlateContact c;
+  c.fx = state.plate_contacts.fx.at(0);
+  c.fy = state.plate_contacts.fy.at(0);
+  c.at_edge = state.plate_contacts.at_edge.at(0) != 0;
+  return c;
+}
+
+// A grain facing the flat face is pushed exactly along the face normal, by K delta.
+TEST(Plate, AGrainOnTheFaceIsPushedAlongTheFaceNormal) {
+  for (double degrees : {30.0, 60.0, 90.0, 135.0}) {
+    SCOPED_TRACE(degrees);
+    const PlatePose pose = PoseAt(degrees);
+    const double r = 0.005, overlap = 2e-4;
+    // Halfway up the face, on its pushing side, overlap 0.2 mm.
+    const double s = 0.5 * pose.length, d = r + pose.half_thickness - overlap;
+    const double gx = pose.lower_x + s * pose.ux + d * pose.normal_x();
+    const double gy = pose.lower_y + s * pose.uy + d * pose.normal_y();
+    const PlateContact c = TouchPlate(degrees, gx, gy, r);
+    EXPECT_FALSE(c.at_edge);
+    const double k_plate = 10.0 * 1e5;
+    EXPECT_NEAR(c.fx, k_plate * overlap * pose.normal_x(), 1e-9 * k_plate * overlap);
+    EXPECT_NEAR(c.fy, k_plate * overlap * pose.normal_y(), 1e-9 * k_plate * overlap);
+    // Along the normal to round-off: the force has no component along the face.
+    EXPECT_LT(std::abs(c.fx * pose.ux + c.fy * pose.uy), 1e-15 * std::hypot(c.fx, c.fy));
+  }
+}
+
+// A grain at a rounded edge is pushed along the line from the edge's centre to its own,
+// by K delta: not along the face normal.
+TEST(Plate, AGrainAtTheEdgeIsPushedRadially) {
+  for (double beyond : {0.3, 1.0, 2.0}) {  // rad past the face normal, around the lower edge
+    SCOPED_TRACE(beyond);
+    const PlatePose pose = PoseAt(60.0);
+    const double r = 0.005, overlap = 3e-4, d = r + pose.half_thickness - overlap;
+    // Rotate the face normal towards -u (below the lower edge) by `beyond`.
+    const double c = std::cos(beyond), sn = std::sin(beyond);
+    const double ex = c * pose.normal_x() - sn * pose.ux;
+    const double ey = c * pose.normal_y() - sn * pose.uy;
+    const PlateContact contact = TouchPlate(60.0, pose.lower_x + d * ex, pose.lower_y + d * ey, r);
+    EXPECT_TRUE(contact.at_edge);
+    const double k_plate = 10.0 * 1e5;
+    EXPECT_NEAR(contact.fx, k_plate * overlap * ex, 1e-9 * k_plate * overlap);
+    EXPECT_NEAR(contact.fy, k_plate * overlap * ey, 1e-9 * k_plate * overlap);
+  }
+}
+
+// In a real plow the face's share of the force is along the face normal, so its ratio is
+// tan A to round-off, while the edges' share pushes the total off it: drag / lift is a
+// measurement. A plate with friction breaks the face's share too (the control).
+TEST(Plate, TheFacesForceHasTheRatioTanAAndTheEdgesMoveTheTotalOffIt) {
   Scene scene = testing::SmallBedScene();
   const PreparedBed bed = PrepareBed(CompileModel(scene));
   ASSERT_TRUE(bed.settled) << bed.note;
-  for (double degrees : {30.0, 45.0, 60.0}) {
-    SCOPED_TRACE(degrees);
-    scene.plate.angle = degrees * kDegree;
-    const PlateRun run = DragPlate(scene, bed);
+  for (double friction : {0.0, 0.3}) {
+    SCOPED_TRACE(friction);
+    scene.plate.angle = Radians(60.0);
+    scene.plate.friction = friction;
+    Pipeline pipeline(CompileModel(scene),
+                      [&bed](const Model&, const SettleProgress&) { return bed; });
+    ASSERT_EQ(pipeline.Run(Phase::kRelax).status, RunStatus::kComplete);
+    Simulation& sim = pipeline.simulation();
+    sim.StartPlate();
+    double drag = 0, lift = 0, edge_drag = 0, edge_lift = 0, worst_face = 0;
     const double tan_a = std::tan(scene.plate.angle);
-    // The plate resists: drag and lift both positive.
-    EXPECT_GT(run.mean_drag, 0.0);
-    EXPECT_GT(run.mean_lift, 0.0);
-    // With mu = 0 every contact force on the plate lies along its face normal
-    // (sin A, -cos A), so drag / lift = tan A at every step, not only on average: the
-    // only error is the round-off of the sums (1e-9 is ~1e7 ulps).
-    EXPECT_NEAR(run.mean_drag / run.mean_lift, tan_a, 1e-9 * tan_a);
-    EXPECT_LT(run.worst_step_ratio_error, 1e-9);
-    RecordProperty("drag_" + std::to_string(int(degrees)), testing::Sci(run.mean_drag));
-    RecordProperty("worst_" + std::to_string(int(degrees)),
-                   testing::Sci(run.worst_step_ratio_error));
+    for (int step = 0; step < 3000; ++step) {
+      sim.Step();
+      const Plate& p = sim.state().plate;
+      drag += -p.fx;
+      lift += p.fy;
+      edge_drag += -p.edge_fx;
+      edge_lift += p.edge_fy;
+      const double face_drag = -(p.fx - p.edge_fx), face_lift = p.fy - p.edge_fy;
+      if (face_lift > 1e-3) {
+        worst_face = std::max(worst_face, std::abs(face_drag / face_lift / tan_a - 1.0));
+      }
+    }
+    ASSERT_FALSE(sim.instability());
+    EXPECT_GT(drag, 0.0);
+    EXPECT_GT(lift, 0.0);
+    RecordProperty("ratio_over_tan_a_mu_" + std::to_string(int(10 * friction)),
+                   testing::Sci(drag / lift / tan_a));
+    RecordProperty("edge_share_mu_" + std::to_string(int(10 * friction)),
+                   testing::Sci(std::hypot(edge_drag, edge_lift) / std::hypot(drag, lift)));
+    if (friction == 0.0) {
+      EXPECT_LT(worst_face, 1e-9);  // round-off of the sums
+      EXPECT_GT(std::hypot(edge_drag, edge_lift), 0.01 * std::hypot(drag, lift))
+          << "the edge carries load";
+      EXPECT_GT(std::abs(drag / lift / tan_a - 1.0), 1e-4) << "the edge moves the ratio";
+    } else {
+      EXPECT_GT(worst_face, 0.01);
+    }
   }
-  // Control: a plate with friction is pushed off its normal; the same comparisons fail
-  // by far more than their tolerance (1 % on the mean, per step much more).
-  scene.plate.angle = 45.0 * kDegree;
-  scene.plate.friction = 0.3;
-  const PlateRun rough = DragPlate(scene, bed);
-  EXPECT_GT(std::abs(rough.mean_drag / rough.mean_lift - 1.0), 0.01);
-  EXPECT_GT(rough.worst_step_ratio_error, 0.05);
-  RecordProperty("rough_ratio", testing::Sci(rough.mean_drag / rough.mean_lift));
 }
 
 }  // namespace

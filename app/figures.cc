@@ -41,11 +41,9 @@ RenderModel FigureRender(const RenderModel& render, LayerMask layers) {
 
 }  // namespace
 
-double Figure8Displacement(const Model& model) { return 12.0 * model.grains.mean_radius; }
-
 std::string WriteFigure8(const Model& model, const RenderModel& render, FrameRecorder& recorder,
                          const Snapshot& snapshot, const SnapshotAnalysis& analysis,
-                         const std::string& dir) {
+                         const InertialNumberCensus& census, const std::string& dir) {
   if (!analysis.fields || !analysis.fields->Has(kFieldInertialNumber)) {
     std::cerr << "furrow: no Fig. 8: the inertial number was not computed\n";
     return "";
@@ -54,6 +52,13 @@ std::string WriteFigure8(const Model& model, const RenderModel& render, FrameRec
                                                  kLayerShearBand | kLayerText | kLayerScaleBar);
   Frame frame = BuildFrame(model, r, snapshot, {}, OverlaysOf(analysis));
   frame.title = "Inertial number at x = 6 d (cf. paper Fig. 8): " + frame.title;
+  char line[200];
+  std::snprintf(line, sizeof line,
+                "I < 10⁻³ in %.0f %% of the bed (%.0f %% of it more than 10 d from the plate); "
+                "I > 10⁻³ in %.0f %% within 2 d of its face; velocities over %.0f ms",
+                100.0 * census.below, 100.0 * census.far_below, 100.0 * census.near_above,
+                1e3 * census.window);
+  frame.texts.push_back({line});
   return Save(recorder, frame, dir + "/fig8_inertial_number.png");
 }
 
@@ -77,11 +82,19 @@ std::vector<std::string> WriteFigure10(const Model& model, const RenderModel& re
   FrameOverlays overlays = OverlaysOf(analysis);
   const double theta = wedge->derived.back().theta;
   if (std::isfinite(theta)) overlays.model_theta = theta;
+  // The measured and the model band side by side: they need not agree (docs/MEASUREMENTS.md).
+  char angles[240];
+  std::snprintf(angles, sizeof angles,
+                "θ measured %.1f ± %.1f° (time-averaged shear rate), wedge model %.1f° "
+                "(Eq. 5 with α_r measured %.1f ± %.1f°)",
+                Degrees(summary.band_angle.value), Degrees(summary.band_angle.sigma),
+                Degrees(theta), Degrees(summary.repose.value), Degrees(summary.repose.sigma));
 
   // (a) pile height: measured at the snapshots against Eq. (3).
   {
     Frame frame = BuildFrame(model, r, snapshot, {}, overlays);
     frame.title = "Pile-up height (cf. paper Fig. 10a): " + frame.title;
+    frame.texts.push_back({angles});
     Chart chart;
     chart.x_label = "plate displacement x";
     chart.x_unit = "mm";
@@ -108,6 +121,7 @@ std::vector<std::string> WriteFigure10(const Model& model, const RenderModel& re
   {
     Frame frame = BuildFrame(model, r, snapshot, {}, overlays);
     frame.title = "Total force on the plate (cf. paper Fig. 10b): " + frame.title;
+    frame.texts.push_back({angles});
     Chart chart;
     chart.x_label = "plate displacement x";
     chart.x_unit = "mm";

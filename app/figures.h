@@ -15,14 +15,12 @@
 
 namespace furrow {
 
-// Plate displacement of the paper's Fig. 8: six mean grain diameters.
-double Figure8Displacement(const Model& model);
-
-// Writes fig8_inertial_number.png from a snapshot near x = 6 d and its analysis.
-// Returns the path, or "" with a line on stderr saying why not.
+// Writes fig8_inertial_number.png from a snapshot near x = 6 d and its analysis, with the
+// share of the bed that is quasi-static written on it. Returns the path, or "" with a
+// line on stderr saying why not.
 std::string WriteFigure8(const Model& model, const RenderModel& render, FrameRecorder& recorder,
                          const Snapshot& snapshot, const SnapshotAnalysis& analysis,
-                         const std::string& dir);
+                         const InertialNumberCensus& census, const std::string& dir);
 
 // Writes fig10a_pile_height.png and fig10b_total_force.png from the final snapshot, its
 // analysis and the run's analysis summary (the wedge model with its fitted phi_d).

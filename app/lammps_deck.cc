@@ -95,6 +95,11 @@ LammpsExport MakeLammpsExport(const Scene& scene, const PreparedBed& bed,
                               const LammpsExportOptions& options) {
   LammpsExport out;
   const Model model = CompileModel(scene);
+  if (model.contact.average_mass) {
+    throw InputError(
+        "contact.damping_mass = \"average\" has no LAMMPS counterpart (its pair styles damp "
+        "with the reduced mass); export with the default \"reduced\"");
+  }
   const LammpsSchedule sched = MakeLammpsSchedule(scene);
   auto& params = out.parameters;
   auto param = [&](const std::string& name, double value, const std::string& unit,
@@ -134,9 +139,8 @@ LammpsExport MakeLammpsExport(const Scene& scene, const PreparedBed& bed,
   const std::string gravity = param("gravity", kGravity, "m/s^2", "furrow's g, along -y");
   const std::string skin =
       param("neighbour skin", model.skin, "m", "0.35 grains.radius (furrow's)");
-  const std::string drag = param("pour drag gamma", kPourDamping, "1/s",
-                                 "kPourDamping (engine/bed.h): -gamma m v while re-seating and "
-                                 "relaxing");
+  const std::string drag = param("pour drag gamma", model.bed.drag, "1/s",
+                                 "bed.drag: -gamma m v while re-seating and relaxing");
   param("re-seat chunk", double(sched.reseat_chunk), "steps", "ReseatBed (engine/bed.cc)");
   param("re-seat chunks at most", double(sched.reseat_chunks), "-",
         "ReseatBed: 1 s of simulated time");

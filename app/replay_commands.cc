@@ -124,12 +124,12 @@ int FitCommand(const FitOptions& options) {
     for (int k = 0, n = RunFile::SnapshotCount(h5); k < n; ++k) {
       analysis.Analyse(RunFile::ReadSnapshot(h5, k));
     }
-    const std::optional<double> measured = analysis.MeasuredRepose();
-    if (!measured) {
+    const Measured measured = analysis.MeasuredRepose();
+    if (!measured.ok()) {
       throw InputError(
           "no angle of repose could be measured from the snapshots; give --repose DEG");
     }
-    repose = *measured;
+    repose = measured.value;
   }
   const WedgeModelParams params = WedgeModelFor(model, repose);
   std::vector<double> x, force;

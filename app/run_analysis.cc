@@ -63,17 +63,20 @@ RunAnalysis::RunAnalysis(const Model& model) : model_(model) {
 }
 
 SnapshotAnalysis RunAnalysis::Analyse(const Snapshot& s) {
-  return Measure(s, grainer_ ? std::optional(grainer_->Compute(s)) : std::nullopt);
+  const Snapshot* one[] = {&s};
+  return Measure(one, grainer_ ? std::optional(grainer_->Compute(s)) : std::nullopt);
 }
 
 SnapshotAnalysis RunAnalysis::Analyse(const std::vector<Snapshot>& window) {
   std::vector<const Snapshot*> pointers;
   for (const Snapshot& s : window) pointers.push_back(&s);
-  return Measure(window.front(),
+  return Measure(pointers,
                  grainer_ ? std::optional(grainer_->ComputeAverage(pointers)) : std::nullopt);
 }
 
-SnapshotAnalysis RunAnalysis::Measure(const Snapshot& s, std::optional<CoarseFields> fields) {
+SnapshotAnalysis RunAnalysis::Measure(std::span<const Snapshot* const> window,
+                                      std::optional<CoarseFields> fields) {
+  const Snapshot& s = *window.front();
   SnapshotAnalysis out;
   out.plate_displacement = s.plate_displacement;
   out.fields = std::move(fields);
@@ -84,17 +87,28 @@ SnapshotAnalysis RunAnalysis::Measure(const Snapshot& s, std::optional<CoarseFie
   }
   if (moving && (a.pile || a.wedge_model || a.fit)) {
     const double theta = out.band && out.band->found ? out.band->angle : NAN;
-    out.pile = AnalysePile(s, theta, model_.gravity);
+    out.pile = AnalysePile(window, theta, model_.gravity);
   }
-  if (moving && (out.band || out.pile)) {
+  std::optional<InertialNumberCensus> census;
+  if (out.fields && out.fields->Has(kFieldInertialNumber)) {
+    census = CensusOfInertialNumber(*out.fields, s, window.back()->time - window.front()->time);
+    if (!figure8_ && s.plate_displacement >= Figure8Displacement(model_) - 1e-9) {
+      figure8_ = census;
+    }
+  }
+  if (moving && (out.band || out.pile || census)) {
     AnalysisRow row;
+    row.quasi_static = census ? census->below : NAN;
+    row.far_quasi_static = census ? census->far_below : NAN;
     row.x = s.plate_displacement;
     row.band_found = out.band && out.band->found;
     row.theta = row.band_found ? out.band->angle : NAN;
+    row.theta_sigma = row.band_found ? out.band->angle_sigma : NAN;
     row.band_contrast = row.band_found ? out.band->contrast : NAN;
     row.has_repose = out.pile && out.pile->has_repose;
     row.h = out.pile ? out.pile->height : NAN;
     row.repose = row.has_repose ? out.pile->repose : NAN;
+    row.repose_sigma = row.has_repose ? out.pile->repose_sigma : NAN;
     row.wedge_mass = out.pile ? out.pile->wedge_mass : NAN;
     row.log_force_ratio = out.pile ? out.pile->log_force_ratio : NAN;
     table_.push_back(row);
@@ -103,39 +117,102 @@ SnapshotAnalysis RunAnalysis::Measure(const Snapshot& s, std::optional<CoarseFie
 }
 
 std::optional<double> RunAnalysis::ModelBandAngle(double x) const {
-  std::vector<double> repose;
-  for (const AnalysisRow& r : table_) {
-    if (r.has_repose) repose.push_back(r.repose);
-  }
-  const double alpha = Median(repose);
-  if (!std::isfinite(alpha) || x <= 0.0) return std::nullopt;
-  return BandAngle(WedgeModelFor(model_, alpha), x);  // Eq. (5): theta needs no phi_d
+  const Measured alpha = MeasuredRepose();
+  if (!alpha.ok() || x <= 0.0) return std::nullopt;
+  return BandAngle(WedgeModelFor(model_, alpha.value), x);  // Eq. (5): theta needs no phi_d
 }
 
-std::optional<double> RunAnalysis::MeasuredRepose() const {
-  // The pile's repose angle settles once the pile has grown.
-  std::vector<double> late, all;
+Measured RunAnalysis::OverTheRun(double AnalysisRow::*value, double AnalysisRow::*sigma) const {
+  // The pile and its band settle once the pile has grown: the second half of the travel.
+  std::vector<const AnalysisRow*> late, all;
   for (const AnalysisRow& r : table_) {
-    if (!r.has_repose) continue;
-    all.push_back(r.repose);
-    if (r.x >= 0.5 * model_.plate.travel) late.push_back(r.repose);
+    if (!std::isfinite(r.*value)) continue;
+    all.push_back(&r);
+    if (r.x >= 0.5 * model_.plate.travel) late.push_back(&r);
   }
-  const double alpha = Median(late.empty() ? all : late);
-  return std::isfinite(alpha) ? std::optional(alpha) : std::nullopt;
+  const std::vector<const AnalysisRow*>& used = late.size() >= 2 ? late : all;
+  Measured m;
+  m.samples = int(used.size());
+  if (used.empty()) return m;
+  double sum = 0.0;
+  for (const AnalysisRow* r : used) sum += r->*value;
+  m.value = sum / m.samples;
+  if (m.samples == 1) {
+    m.sigma = used.front()->*sigma;
+    return m;
+  }
+  double var = 0.0;
+  for (const AnalysisRow* r : used) var += (r->*value - m.value) * (r->*value - m.value);
+  m.sigma = std::sqrt(var / (m.samples - 1) / m.samples);
+  return m;
+}
+
+Measured RunAnalysis::MeasuredRepose() const {
+  return OverTheRun(&AnalysisRow::repose, &AnalysisRow::repose_sigma);
+}
+
+Measured RunAnalysis::MeasuredBandAngle() const {
+  return OverTheRun(&AnalysisRow::theta, &AnalysisRow::theta_sigma);
+}
+
+double Figure8Displacement(const Model& model) { return 12.0 * model.grains.mean_radius; }
+
+InertialNumberCensus CensusOfInertialNumber(const CoarseFields& f, const Snapshot& s,
+                                            double window) {
+  InertialNumberCensus c;
+  c.x = s.plate_displacement;
+  c.window = window;
+  std::vector<double> values;
+  int below = 0, near_above = 0, far_below = 0;
+  const double d = f.mean_diameter;
+  for (int j = 0; j < f.grid.ny; ++j) {
+    for (int i = 0; i < f.grid.nx; ++i) {
+      const double v = f.inertial_number[f.grid.Index(i, j)];
+      if (!std::isfinite(v)) continue;
+      values.push_back(v);
+      below += v < 1e-3;
+      if (!s.has_plate) continue;
+      const double x = f.grid.CellX(i), y = f.grid.CellY(j);
+      double cx, cy;
+      const double gap = s.plate.DistanceToCentreLine(x, y, cx, cy) - s.plate.half_thickness;
+      if (gap < 2.0 * d && s.plate.FaceSide(x, y) > 0.0) {
+        ++c.near_cells;
+        near_above += v > 1e-3;
+      }
+      if (gap > 10.0 * d) {
+        ++c.far_cells;
+        far_below += v < 1e-3;
+      }
+    }
+  }
+  c.cells = int(values.size());
+  if (values.empty()) return c;
+  c.median = Median(values);
+  c.below = double(below) / c.cells;
+  if (c.near_cells) c.near_above = double(near_above) / c.near_cells;
+  if (c.far_cells) c.far_below = double(far_below) / c.far_cells;
+  return c;
 }
 
 AnalysisSummary RunAnalysis::Summarise(const std::vector<ForceLogRow>& rows) const {
   AnalysisSummary out;
   out.snapshots = table_;
+  out.repose = MeasuredRepose();
+  out.band_angle = MeasuredBandAngle();
+  out.figure8 = figure8_;
+  out.quasi_static = OverTheRun(&AnalysisRow::quasi_static, &AnalysisRow::quasi_static);
+  out.far_quasi_static = OverTheRun(&AnalysisRow::far_quasi_static, &AnalysisRow::far_quasi_static);
+  if (out.repose.ok()) {
+    out.model_band_angle = BandAngle(WedgeModelFor(model_, out.repose.value), model_.plate.travel);
+  }
   if (!model_.analysis.wedge_model && !model_.analysis.fit) return out;
   WedgeSummary& wedge = out.wedge.emplace();
-  const std::optional<double> repose = MeasuredRepose();
-  if (!repose) {
+  if (!out.repose.ok()) {
     wedge.error =
         "no angle of repose was measured (no pile found), so the wedge model cannot be evaluated";
     return out;
   }
-  wedge.repose = *repose;
+  wedge.repose = out.repose.value;
   wedge.params = WedgeModelFor(model_, wedge.repose);
   std::vector<double> x, force;
   TotalForceCurve(rows, &x, &force);
@@ -166,11 +243,15 @@ nlohmann::json ToJson(const AnalysisSummary& s) {
   for (const AnalysisRow& r : s.snapshots) {
     table.push_back({{"x_m", r.x},
                      {"theta_deg", NumberOrNull(Degrees(r.theta))},
+                     {"theta_sigma_deg", NumberOrNull(Degrees(r.theta_sigma))},
                      {"band_contrast", NumberOrNull(r.band_contrast)},
                      {"pile_height_m", NumberOrNull(r.h)},
                      {"repose_deg", NumberOrNull(Degrees(r.repose))},
+                     {"repose_sigma_deg", NumberOrNull(Degrees(r.repose_sigma))},
                      {"wedge_mass_kg_per_m", NumberOrNull(r.wedge_mass)},
-                     {"log_force_over_Mg", NumberOrNull(r.log_force_ratio)}});
+                     {"log_force_over_Mg", NumberOrNull(r.log_force_ratio)},
+                     {"quasi_static_share", NumberOrNull(r.quasi_static)},
+                     {"far_quasi_static_share", NumberOrNull(r.far_quasi_static)}});
   }
   out["snapshots"] = std::move(table);
   if (!s.snapshots.empty()) {
@@ -180,6 +261,44 @@ nlohmann::json ToJson(const AnalysisSummary& s) {
                     {"pile_height_m", NumberOrNull(last.h)},
                     {"repose_deg", NumberOrNull(Degrees(last.repose))},
                     {"wedge_mass_kg_per_m", NumberOrNull(last.wedge_mass)}};
+  }
+  auto measured = [](const Measured& m) {
+    return nlohmann::json{{"deg", NumberOrNull(Degrees(m.value))},
+                          {"sigma_deg", NumberOrNull(Degrees(m.sigma))},
+                          {"snapshots", m.samples}};
+  };
+  out["repose_measured"] = measured(s.repose);
+  out["band_angle_measured"] = measured(s.band_angle);
+  out["band_angle_model_deg"] = NumberOrNull(Degrees(s.model_band_angle));
+  out["measured_over"] =
+      "the mean over the snapshots of the travel's second half (all when it "
+      "has fewer than two) and the standard error of that mean";
+  if (s.figure8) {
+    const InertialNumberCensus& c = *s.figure8;
+    out["figure8"] = {{"x_m", c.x},
+                      {"velocity_window_s", c.window},
+                      {"cells", c.cells},
+                      {"median_inertial_number", NumberOrNull(c.median)},
+                      {"fraction_below_1e-3", NumberOrNull(c.below)},
+                      {"near_plate_cells", c.near_cells},
+                      {"near_plate_fraction_above_1e-3", NumberOrNull(c.near_above)},
+                      {"far_cells", c.far_cells},
+                      {"far_fraction_below_1e-3", NumberOrNull(c.far_below)},
+                      {"regions",
+                       "near: within 2 d of the plate's face, in front of it; far: more "
+                       "than 10 d from the plate"}};
+  }
+  if (s.quasi_static.ok()) {
+    auto share = [](const Measured& m) {
+      return nlohmann::json{{"mean", NumberOrNull(m.value)},
+                            {"sigma", NumberOrNull(m.sigma)},
+                            {"snapshots", m.samples}};
+    };
+    out["quasi_static_share"] = {{"bed", share(s.quasi_static)},
+                                 {"far", share(s.far_quasi_static)},
+                                 {"what",
+                                  "the share of the bed with I < 1e-3 (far: more than "
+                                  "10 d from the plate), measured as alpha_r and theta"}};
   }
   if (!s.wedge) return out;
   const WedgeSummary& w = *s.wedge;

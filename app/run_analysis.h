@@ -7,6 +7,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -40,18 +41,48 @@ WedgeModelParams WedgeModelFor(const Model& model, double repose);
 void TotalForceCurve(const std::vector<ForceLogRow>& rows, std::vector<double>* x,
                      std::vector<double>* force);
 
-// One analysed snapshot's numbers, as summary.json lists them.
+// One analysed snapshot's numbers (over its time window), as summary.json lists them.
 struct AnalysisRow {
   double x = 0.0;  // m of travel
   bool band_found = false;
-  double theta = NAN;  // rad
+  double theta = NAN;        // rad, the shear band's angle ...
+  double theta_sigma = NAN;  // ... and its standard error
   double band_contrast = NAN;
   double h = NAN;  // m, pile height
   bool has_repose = false;
-  double repose = NAN;      // rad
-  double wedge_mass = NAN;  // kg/m
+  double repose = NAN;        // rad, alpha_r of the window-averaged front ...
+  double repose_sigma = NAN;  // ... and its standard error
+  double wedge_mass = NAN;    // kg/m
   double log_force_ratio = NAN;
+  double quasi_static = NAN;      // share of the bed with I < 1e-3 (InertialNumberCensus) ...
+  double far_quasi_static = NAN;  // ... and of the bed more than 10 d from the plate
 };
+
+// A number measured over a run's snapshots: the mean over the second half of the travel
+// (where the pile has grown; all of it when that half has fewer than two), with the
+// standard error of that mean (sd / sqrt(n); one snapshot's own error when n = 1).
+struct Measured {
+  double value = NAN, sigma = NAN;
+  int samples = 0;
+  bool ok() const { return samples > 0 && std::isfinite(value); }
+};
+
+// The inertial number at x = 6 d (the paper's Fig. 8): how much of the bed is
+// quasi-static (I < 1e-3), near the plate and away from it.
+struct InertialNumberCensus {
+  double x = NAN;           // m of travel of the analysed snapshot
+  double window = 0.0;      // s the velocities were taken over
+  int cells = 0;            // cells with material (a finite I)
+  double median = NAN;      // median I over them
+  double below = NAN;       // share of them with I < 1e-3
+  int near_cells = 0;       // cells within 2 d of the plate's face, in front of it
+  double near_above = NAN;  // share of those with I > 1e-3 (dense flow)
+  int far_cells = 0;        // cells more than 10 d from the plate
+  double far_below = NAN;   // share of those with I < 1e-3
+};
+
+// Plate displacement of the paper's Fig. 8: six mean grain diameters.
+double Figure8Displacement(const Model& model);
 
 // The wedge model against a run: alpha_r measured, phi_d fitted, both forms of Eq. (6)
 // with that phi_d, and the measured total force on the same travel points.
@@ -66,6 +97,10 @@ struct WedgeSummary {
 
 struct AnalysisSummary {
   std::vector<AnalysisRow> snapshots;
+  Measured repose, band_angle;              // alpha_r and theta over the run
+  Measured quasi_static, far_quasi_static;  // shares of the bed with I < 1e-3 over the run
+  double model_band_angle = NAN;            // rad, Eq. (5) at the end of travel with alpha_r
+  std::optional<InertialNumberCensus> figure8;
   std::optional<WedgeSummary> wedge;  // when the model asks for the wedge model or the fit
 };
 
@@ -78,8 +113,9 @@ class RunAnalysis {
 
   // Fields, band and pile of one snapshot, as the model asks.
   SnapshotAnalysis Analyse(const Snapshot& snapshot);
-  // The same with the fields averaged over a window of snapshots (analysis.time_window);
-  // the band and the pile are those of the window's first snapshot, the one saved.
+  // The same over a window of snapshots (analysis.time_window): velocities from the
+  // grains' displacements over it, stresses and the pile's surface averaged over it; the
+  // numbers belong to the window's first snapshot, the one saved.
   SnapshotAnalysis Analyse(const std::vector<Snapshot>& window);
 
   // The measured table over the snapshots, the wedge model with alpha_r measured, the
@@ -90,17 +126,27 @@ class RunAnalysis {
   // once a repose angle is known; the paper's Table 1 value is not assumed.
   std::optional<double> ModelBandAngle(double x) const;
 
-  // alpha_r measured so far: the median over the second half of the travel when it has
-  // measurements, else over all of them; nothing when no pile had a repose angle.
-  std::optional<double> MeasuredRepose() const;
+  // alpha_r and theta measured so far (Measured).
+  Measured MeasuredRepose() const;
+  Measured MeasuredBandAngle() const;
+
+  // The census of the first analysed snapshot at x >= 6 d, once there is one.
+  const std::optional<InertialNumberCensus>& figure8() const { return figure8_; }
 
  private:
-  SnapshotAnalysis Measure(const Snapshot& s, std::optional<CoarseFields> fields);
+  SnapshotAnalysis Measure(std::span<const Snapshot* const> window,
+                           std::optional<CoarseFields> fields);
+  Measured OverTheRun(double AnalysisRow::*value, double AnalysisRow::*sigma) const;
 
   Model model_;
   std::optional<CoarseGrainer> grainer_;
   std::vector<AnalysisRow> table_;
+  std::optional<InertialNumberCensus> figure8_;
 };
+
+// The census of a field's inertial number around the plate (the snapshot's).
+InertialNumberCensus CensusOfInertialNumber(const CoarseFields& fields, const Snapshot& snapshot,
+                                            double window);
 
 // The named fields of `f` with their units, for run.h5 (/fields/<snapshot>/<name>).
 struct NamedField {

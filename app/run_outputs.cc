@@ -79,10 +79,9 @@ void RunOutputs::Attach(Pipeline& pipeline) {
 // Fig. 8 from the first analysed snapshot at x >= 6 d (the snapshots every 1 cm of the
 // paper's scenes give x = 6 d exactly).
 void RunOutputs::MaybeFigure8(const Snapshot& snapshot, const SnapshotAnalysis& analysis) {
-  if (!figures_ || figure8_done_) return;
-  if (snapshot.plate_displacement < Figure8Displacement(model_) - 1e-9) return;
+  if (!figures_ || figure8_done_ || !analysis_->figure8()) return;
   figure8_done_ = true;
-  WriteFigure8(model_, render_, *frames_, snapshot, analysis, dir_);
+  WriteFigure8(model_, render_, *frames_, snapshot, analysis, *analysis_->figure8(), dir_);
 }
 
 RunSummary RunOutputs::Finish(const Pipeline& pipeline, double wall_seconds, bool quiet) {

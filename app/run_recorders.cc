@@ -130,7 +130,10 @@ void SnapshotRecorder::Take(const Simulation& sim) {
   Snapshot snap = sim.TakeSnapshot(true);
   const int index = file_ ? file_->WriteSnapshot(snap) : -1;
   if (!analysis_) return;
-  if (!pending_.empty()) Analyse();  // a window cut short by the next snapshot
+  if (!pending_.empty()) {  // a window cut short by the next snapshot, which closes it
+    pending_.push_back(snap);
+    Analyse();
+  }
   pending_ = {std::move(snap)};
   pending_index_ = index;
   if (window_ <= 0.0) return Analyse();

@@ -56,7 +56,8 @@ class ForceLogRecorder : public RunObserver {
 
 // A snapshot every output.snapshot_interval of travel from the plow's start, to run.h5
 // (with its fields) when given, analysed when the run analyses: over a window of
-// analysis.time_window when set (kWindowSnapshots snapshots, the first the one saved).
+// analysis.time_window when set (kWindowSnapshots snapshots, the first the one saved; the
+// next snapshot closes a window it cuts short).
 class SnapshotRecorder : public RunObserver {
  public:
   static constexpr int kWindowSnapshots = 5;

@@ -199,6 +199,7 @@ class SceneValidator {
     CheckPlateInBox(scene);
     CheckTimeStep(scene);
     CheckGrainCount(scene);
+    CheckAnalysisWindow(scene);
   }
 
  private:
@@ -595,6 +596,23 @@ class SceneValidator {
            "the bed holds about " + FormatNumber(n, 3) +
                " grains (more than 1e6): a run will take very long; use larger grains.radius "
                "or a smaller bed");
+    }
+  }
+
+  // A window longer than the gap between snapshots is cut short by the next snapshot
+  // (engine/model.cc); said only when the window was asked for.
+  void CheckAnalysisWindow(const Scene& s) {
+    if (!given_.contains("analysis.window")) return;
+    if (!Usable({"analysis.window", "grains.radius", "output.snapshot_interval"})) return;
+    const double travel = s.analysis.window * 2.0 * s.grains.mean_radius;
+    if (s.output.snapshot_interval > 0.0 && Beyond(travel, s.output.snapshot_interval)) {
+      auto [key, at] = Where({"analysis.window", "output.snapshot_interval"});
+      Warn(at, key,
+           "analysis.window spans " + Amount(travel, "m") +
+               " of plate travel, more than output.snapshot_interval (" +
+               Amount(s.output.snapshot_interval, "m") +
+               "): each window is cut short at the next snapshot; shorten the window or "
+               "space the snapshots further apart");
     }
   }
 

@@ -78,6 +78,11 @@ std::vector<TableSpec> BuildSchema() {
        .meaning = "tangential dashpot c_t as a multiple of c_n (the paper has none; without "
                   "it stuck contacts ring and a settled bed never comes to rest; 0.5 is "
                   "LAMMPS's gran/hooke/history default; 0 = the paper's law strictly)"},
+      {.name = "damping_mass", .field = FURROW_FIELD(std::string, contact.damping_mass),
+       .choices = {"reduced", "average"}, .origin = ours,
+       .meaning = "mass m* in c_n = 2 beta sqrt(m* K_n): reduced m1 m2 / (m1 + m2), for which "
+                  "a collision gives back exactly e (LAMMPS's), or average (m1 + m2) / 2 as the "
+                  "paper writes; walls use the grain's mass"},
   }});
 
   schema.push_back(TableSpec{"container", "the box: left wall at x = 0, bottom at y = 0", {
@@ -105,6 +110,11 @@ std::vector<TableSpec> BuildSchema() {
        .field = FURROW_FIELD(double, bed.settle_kinetic_energy), .unit = "J",
        .range = Above(0), .origin = ours,
        .meaning = "settled when the kinetic energy per grain is below this"},
+      {.name = "drag", .field = FURROW_FIELD(double, bed.drag), .unit = "1/s",
+       .range = AtLeast(0), .origin = ours,
+       .meaning = "background drag -gamma m v on every grain while pouring, seating and "
+                  "relaxing round the inserted plate, never while plowing (the paper does not "
+                  "say how it prepared its bed; 20 gives a terminal speed g / gamma = 0.5 m/s)"},
       {.name = "cache", .field = FURROW_FIELD(bool, bed.cache), .origin = ours,
        .meaning = "reuse a prepared bed with the same parameters and seed"},
       {.name = "cache_dir", .field = FURROW_FIELD(std::string, bed.cache_dir),
@@ -201,9 +211,11 @@ std::vector<TableSpec> BuildSchema() {
        }),
        .range = Between(2, 2000), .range2 = Between(2, 2000), .pair_names = "nx, ny",
        .origin = ours, .meaning = "field grid cells across the container"},
-      {.name = "time_window", .field = FURROW_FIELD(double, analysis.time_window), .unit = "s",
-       .range = AtLeast(0), .origin = ours,
-       .meaning = "time averaged around each snapshot; 0 = one snapshot"},
+      {.name = "window", .field = FURROW_FIELD(double, analysis.window),
+       .unit = "grain diameters of travel", .range = Between(0, 100), .origin = ours,
+       .meaning = "time averaged from each snapshot on, as plate travel in mean grain "
+                  "diameters (velocities from displacements over it), at most until the next "
+                  "snapshot; 0 = one snapshot"},
       {.name = "shear_band", .field = FURROW_FIELD(bool, analysis.shear_band),
        .meaning = "locate the shear band and its angle theta"},
       {.name = "pile", .field = FURROW_FIELD(bool, analysis.pile),

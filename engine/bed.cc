@@ -68,7 +68,7 @@ PreparedBed PrepareBed(const Model& model, const SettleProgress& progress) {
   // Air-like drag while pouring: terminal speed g / gamma = 0.5 m/s keeps impacts far
   // from the overlap bound, and it damps the tangential spring modes that the paper's
   // law (no tangential dashpot) would leave ringing. Runs never use it.
-  sim.SetBackgroundDamping(kPourDamping);
+  sim.SetBackgroundDamping(model.bed.drag);
   const int64_t max_steps = model.plan.settle_steps_max;
   const int64_t min_steps = model.plan.settle_steps_min;
   const int64_t report_every = 500;
@@ -123,7 +123,7 @@ PreparedBed PrepareBed(const Model& model, const SettleProgress& progress) {
 double ReseatBed(Simulation& sim) {
   const double start = sim.state().time;
   sim.SetFriction(sim.model().contact.friction);
-  sim.SetBackgroundDamping(kPourDamping);
+  sim.SetBackgroundDamping(sim.model().bed.drag);
   const int64_t max_steps = int64_t(1.0 / sim.model().dt);
   const double n = double(sim.state().grains.size());
   for (int64_t step = 0; step < max_steps && !sim.instability(); step += 500) {

@@ -73,9 +73,6 @@ class Simulation;
 // unloaded and would otherwise slip and creep for a second (I ~ 1e-4 in the bulk).
 double ReseatBed(Simulation& sim);
 
-// The drag of the pour and of the re-seating, 1/s (terminal speed g / gamma = 0.5 m/s).
-inline constexpr double kPourDamping = 20.0;
-
 // Mean over 2 cm wide columns (away from the walls by 3 mean diameters) of the top of
 // the highest grain in the column (max of y + r).
 double FreeSurfaceHeight(const Snapshot& grains, double container_width, double mean_radius);

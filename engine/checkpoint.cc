@@ -98,6 +98,7 @@ constexpr ModelField kModelFields[] = {
     {"ks (contact.tangential_stiffness_ratio)", [](const Model& m) { return m.contact.ks; }},
     {"c_t / c_n (contact.tangential_damping)",
      [](const Model& m) { return m.contact.tangential_damping; }},
+    {"m* (contact.damping_mass)", [](const Model& m) { return double(m.contact.average_mass); }},
     {"plate kn (plate.stiffness_factor)", [](const Model& m) { return m.plate.kn; }},
     {"plate ks", [](const Model& m) { return m.plate.ks; }},
     {"plate friction (plate.friction)", [](const Model& m) { return m.plate.friction; }},

@@ -20,8 +20,12 @@ double DampingRatio(double restitution);
 // c_n = 2 beta sqrt(m_eff K_n). The paper writes m* = (m1 + m2) / 2; we use the reduced
 // mass m1 m2 / (m1 + m2) because it is the one for which a binary collision gives back
 // exactly the e that beta was computed from (for a wall, m_eff = m).
+// contact.damping_mass = "average" takes the paper's m* instead.
 inline double NormalDamping(double beta, double effective_mass, double stiffness) {
   return 2.0 * beta * std::sqrt(effective_mass * stiffness);
+}
+inline double PairDampingMass(double ma, double mb, bool average) {
+  return average ? 0.5 * (ma + mb) : ma * mb / (ma + mb);
 }
 
 struct ContactLawParams {

@@ -66,6 +66,7 @@ Model CompileModel(const Scene& scene) {
   m.contact.beta = DampingRatio(c.restitution);
   m.contact.friction = c.friction;
   m.contact.tangential_damping = c.tangential_damping;
+  m.contact.average_mass = c.damping_mass == "average";
 
   const PlateSpec& p = scene.plate;
   m.plate.shape = PlateShapeOf(p);
@@ -86,6 +87,7 @@ Model CompileModel(const Scene& scene) {
            b.settle_friction,
            b.settle_time_max,
            b.settle_kinetic_energy,
+           b.drag,
            b.cache,
            b.cache_dir,
            b.file};
@@ -107,7 +109,12 @@ Model CompileModel(const Scene& scene) {
   m.analysis.kernel_cutoff = a.kernel_cutoff;
   m.analysis.grid_nx = a.grid_nx;
   m.analysis.grid_ny = a.grid_ny;
-  m.analysis.time_window = a.time_window;
+  // One grain diameter of travel: the near-plate grains move about one diameter, and the
+  // vibrations of the far bed average out (their displacement over T falls as 1 / T).
+  // A window ends at the next snapshot at the latest.
+  double window_travel = a.window * 2.0 * scene.grains.mean_radius;
+  if (o.snapshot_interval > 0.0) window_travel = std::min(window_travel, o.snapshot_interval);
+  m.analysis.time_window = window_travel / p.speed;
   m.analysis.shear_band = a.shear_band;
   m.analysis.pile = a.pile;
   m.analysis.wedge_model = a.wedge_model;

@@ -32,6 +32,7 @@ struct ContactModel {
   double beta = 0.0;                // damping ratio, from the restitution e
   double friction = 0.0;            // mu_p of the run
   double tangential_damping = 0.0;  // c_t / c_n
+  bool average_mass = false;        // m* = (m1 + m2) / 2 in c_n instead of the reduced mass
   bool operator==(const ContactModel&) const = default;
 };
 
@@ -67,6 +68,7 @@ struct BedModel {
   double settle_friction = 0.0;        // mu_p while settling
   double settle_time_max = 0.0;        // s
   double settle_kinetic_energy = 0.0;  // J per grain
+  double drag = 0.0;                   // 1/s, background drag of the pour, seat and relaxation
   bool cache = true;
   std::string cache_dir;  // "" = the default folder (app/bed_cache.h)
   std::string file;       // a packing to read instead of settling (app/bed_file.h)
@@ -103,7 +105,7 @@ struct AnalysisModel {
   double kernel_width = 0.0;   // m; 0 = one mean diameter
   double kernel_cutoff = 0.0;  // kernel widths
   int grid_nx = 0, grid_ny = 0;
-  double time_window = 0.0;  // s
+  double time_window = 0.0;  // s averaged from each snapshot on; 0 = one snapshot
   bool shear_band = false, pile = false, wedge_model = false, fit = false;
   WedgeForm form = WedgeForm::kDerived;
   // Anything at all to analyse at the snapshots?

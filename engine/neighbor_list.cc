@@ -114,8 +114,9 @@ void BuildPairs(const Model& model, State& state) {
       pairs.i.push_back(int32_t(a));
       pairs.j.push_back(b);
       pairs.radius_sum.push_back(g.radius[a] + g.radius[b]);
-      pairs.damping.push_back(
-          NormalDamping(model.contact.beta, ma * mb / (ma + mb), model.contact.kn));
+      pairs.damping.push_back(NormalDamping(model.contact.beta,
+                                            PairDampingMass(ma, mb, model.contact.average_mass),
+                                            model.contact.kn));
       pairs.xi.push_back(kept ? old.xi[cursor] : 0.0);
     }
   }

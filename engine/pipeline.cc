@@ -107,7 +107,7 @@ void Pipeline::RunPhase(Phase phase) {
     case Phase::kRelax: {
       // The pour's drag lets the grains around the inserted plate come to rest (the
       // paper does not say how it relaxed); it is off from the first step of plowing.
-      sim_->SetBackgroundDamping(kPourDamping);
+      sim_->SetBackgroundDamping(model_.bed.drag);
       Notify([&](RunObserver& o) { o.PhaseStarted(phase, *sim_); });
       Steps(phase, model_.plan.relax_steps);
       sim_->SetBackgroundDamping(0.0);

@@ -28,6 +28,10 @@ struct ContactSpec {
   // ring for ever and a settled bed never comes to rest (I ~ 1e-3 everywhere instead of
   // the paper's quasi-static bulk). 0.5 is LAMMPS's gran/hooke/history default; 0 = strict.
   double tangential_damping = 0.5;
+  // The mass in c_n = 2 beta sqrt(m* K_n): "reduced" m1 m2 / (m1 + m2) (ours: a binary
+  // collision then gives back exactly e; LAMMPS's choice) or "average" (m1 + m2) / 2 (the
+  // paper's m*). A wall contact uses the grain's mass either way.
+  std::string damping_mass = "reduced";
 };
 
 struct ContainerSpec {
@@ -42,9 +46,11 @@ struct BedSpec {
                                    // to 0.832-0.842 (seeds 1-6); the paper's 0.46 to 0.838-0.853
   double settle_time_max = 3.0;    // s of simulated time before settling gives up
   double settle_kinetic_energy = 1e-7;  // J per grain: settled below this
-  bool cache = true;                    // reuse a prepared bed with the same parameters and seed
-  std::string cache_dir = "";           // "" = $XDG_CACHE_HOME/furrow or ~/.cache/furrow
-  std::string file = "";                // a packing to read instead (app/bed_file.h); "" = prepare
+  double drag = 20.0;          // 1/s, -gamma m v on every grain while pouring, seating and relaxing
+                               // round the inserted plate (never while plowing); ours
+  bool cache = true;           // reuse a prepared bed with the same parameters and seed
+  std::string cache_dir = "";  // "" = $XDG_CACHE_HOME/furrow or ~/.cache/furrow
+  std::string file = "";       // a packing to read instead (app/bed_file.h); "" = prepare
 };
 
 struct PlateSpec {
@@ -88,7 +94,8 @@ struct AnalysisSpec {
   double kernel_cutoff = 4.0;       // in kernel widths (3 leaves 2-5 % errors in gradients)
   int grid_nx = 200;
   int grid_ny = 100;
-  double time_window = 0.0;  // s averaged around each snapshot; 0 = one snapshot
+  double window = 1.0;  // mean grain diameters of plate travel averaged from each snapshot on;
+                        // 0 = one snapshot (velocities are then instantaneous)
   bool shear_band = false;
   bool pile = false;
   bool wedge_model = false;

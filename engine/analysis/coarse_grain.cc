@@ -8,6 +8,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 #include <unordered_set>
 #include <utility>
 
@@ -395,6 +396,35 @@ void Accumulate(const Snapshot& s, FieldMask m, const Kernel& kernel, const Fiel
   }
 }
 
+// `first` with each grain's velocity replaced by its displacement from `first` to `last`
+// over the time between them (grains matched by id; one missing from `last` is left out).
+void DisplacementVelocities(const Snapshot& first, const Snapshot& last, Snapshot* out) {
+  const double span = last.time - first.time;
+  if (!(span > 0.0) || !std::isfinite(span))
+    Fail("a window's last snapshot (t = " + std::to_string(last.time) +
+         " s) is not after its first (t = " + std::to_string(first.time) + " s)");
+  std::unordered_map<uint32_t, size_t> at_end;
+  at_end.reserve(last.id.size());
+  for (size_t k = 0; k < last.id.size(); ++k) at_end[last.id[k]] = k;
+  Snapshot& d = *out;
+  d = Snapshot{};
+  d.time = first.time;
+  d.container_width = first.container_width;
+  d.container_height = first.container_height;
+  d.grain_density = first.grain_density;
+  for (size_t k = 0; k < first.x.size(); ++k) {
+    const auto it = at_end.find(first.id.size() == first.x.size() ? first.id[k] : uint32_t(k));
+    if (it == at_end.end()) continue;
+    d.id.push_back(first.id.empty() ? uint32_t(k) : first.id[k]);
+    d.x.push_back(first.x[k]);
+    d.y.push_back(first.y[k]);
+    d.radius.push_back(first.radius[k]);
+    d.mass.push_back(first.mass[k]);
+    d.vx.push_back((last.x[it->second] - first.x[k]) / span);
+    d.vy.push_back((last.y[it->second] - first.y[k]) / span);
+  }
+}
+
 double MeanDiameter(const Snapshot& s) {
   double sum = 0.0;
   for (double r : s.radius) sum += 2.0 * r;
@@ -438,6 +468,8 @@ CoarseGrainer::CoarseGrainer(CoarseGrainOptions o) : options_(std::move(o)) {
 // page faults than the coarse-graining itself.
 struct CoarseGrainer::Scratch {
   Sums sums;
+  Sums motion;         // the momentum of the window's displacements
+  Snapshot displaced;  // the window's first snapshot with those velocities
   Patch patch;
 };
 
@@ -507,6 +539,34 @@ void CoarseGrainer::ComputeAverage(std::span<const Snapshot* const> window,
       for (double& a : *v) a *= inv;
   }
 
+  // The velocity from each grain's displacement over the window, not its velocity at the
+  // snapshots: a grain rattling in its cage (mm/s at kHz in a settled bed) moves a
+  // micron, so it adds to V only its amplitude / T, while flow adds all of itself. The
+  // momentum is spread from the window's first positions and normalised by the density
+  // there, so that V and its gradient come from one consistent set of sums.
+  const std::vector<double>* velocity_density = &sums.rho;
+  if (options_.velocity_from_displacement && window.size() >= 2 && (m & kFieldVelocity)) {
+    Snapshot& d = scratch_->displaced;
+    DisplacementVelocities(*window.front(), *window.back(), &d);
+    Sums& motion = scratch_->motion;
+    const FieldMask motion_mask = m & (kFieldDensity | kFieldVelocity | kFieldVelocityGradient);
+    motion.Resize(n, motion_mask, false);
+    Accumulate(d, motion_mask, kernel, grid, false, &motion, &patch);
+    for (auto [a, b] : {std::pair{&sums.px, &motion.px}, {&sums.py, &motion.py}}) std::swap(*a, *b);
+    if (m & kFieldVelocityGradient) {
+      for (auto [a, b] : {std::pair{&sums.drx, &motion.drx},
+                          {&sums.dry, &motion.dry},
+                          {&sums.dpxx, &motion.dpxx},
+                          {&sums.dpxy, &motion.dpxy},
+                          {&sums.dpyx, &motion.dpyx},
+                          {&sums.dpyy, &motion.dpyy}}) {
+        std::swap(*a, *b);
+      }
+    }
+    velocity_density = &motion.rho;
+  }
+  const std::vector<double> rho_v = *velocity_density;
+
   // Swap rather than copy: the caller's old buffers become the next call's scratch.
   std::swap(out.packing_fraction, sums.phi);
   std::swap(out.density, sums.rho);
@@ -521,15 +581,15 @@ void CoarseGrainer::ComputeAverage(std::span<const Snapshot* const> window,
     field(&out.vy);
     for (size_t k = 0; k < n; ++k) {
       if (empty[k]) continue;
-      out.vx[k] = sums.px[k] / out.density[k];
-      out.vy[k] = sums.py[k] / out.density[k];
+      out.vx[k] = sums.px[k] / rho_v[k];
+      out.vy[k] = sums.py[k] / rho_v[k];
     }
   }
   if (m & kFieldVelocityGradient) {
     for (auto* v : {&out.grad_xx, &out.grad_xy, &out.grad_yx, &out.grad_yy}) field(v);
     for (size_t k = 0; k < n; ++k) {
       if (empty[k]) continue;
-      const double inv = 1.0 / out.density[k];
+      const double inv = 1.0 / rho_v[k];
       out.grad_xx[k] = (sums.dpxx[k] - out.vx[k] * sums.drx[k]) * inv;
       out.grad_xy[k] = (sums.dpxy[k] - out.vx[k] * sums.dry[k]) * inv;
       out.grad_yx[k] = (sums.dpyx[k] - out.vy[k] * sums.drx[k]) * inv;

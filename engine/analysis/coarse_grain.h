@@ -53,6 +53,11 @@ struct CoarseGrainOptions {
   FieldMask fields = kFieldAll;
   double min_packing_fraction = 0.25;  // cells below it are NaN (except phi and rho)
   bool kinetic_stress = true;          // add the velocity-fluctuation part to the stress
+  // Over a window of snapshots (ComputeAverage), take each grain's velocity as its
+  // displacement between the first and the last over the time between them, so that
+  // elastic rattling is not read as flow (SPEC: velocity from displacements over a time
+  // window); false: average the snapshots' own velocities.
+  bool velocity_from_displacement = true;
 };
 
 struct CoarseFields {
@@ -98,9 +103,11 @@ class CoarseGrainer {
   // name a missing grain, stress asked without contacts, container of zero size).
   CoarseFields Compute(const Snapshot& snapshot) const;
 
-  // Fields averaged over a time window: the kernel sums (mass, momentum, stress) are
-  // averaged first and the velocity, gradients and inertial number formed from those
-  // averages. All snapshots must have the same container (and so the same grid).
+  // Fields over a time window: the kernel sums (mass, stress) are averaged first and the
+  // pressure and inertial number formed from those averages; the velocity and its
+  // gradient come from the grains' displacements over the window (or from the averaged
+  // momentum: CoarseGrainOptions::velocity_from_displacement). The snapshots must be in
+  // time order and have the same container (and so the same grid).
   CoarseFields ComputeAverage(std::span<const Snapshot* const> window) const;
 
   // The same into `out`, reusing its buffers (cheaper for a run of snapshots).

@@ -38,9 +38,11 @@ void CheckPlate(const PlatePose& p) {
 
 }  // namespace
 
-SurfaceProfile FreeSurfaceProfile(const Snapshot& s, double column_width, const PlatePose* plate) {
+SurfaceProfile FreeSurfaceProfile(const Snapshot& s, double column_width, const PlatePose* plate,
+                                  double origin) {
   Validate(s);
   SurfaceProfile p;
+  p.x0 = origin;
   p.dx = column_width > 0.0 ? column_width : MeanDiameter(s);
   const int n = static_cast<int>(std::ceil(s.container_width / p.dx));
   if (n < 1 || n > 1000000) Fail("column width " + std::to_string(p.dx) + " m is unusable");
@@ -62,17 +64,48 @@ SurfaceProfile FreeSurfaceProfile(const Snapshot& s, double column_width, const 
   return p;
 }
 
-PileAnalysis AnalysePile(const Snapshot& s, double band_angle, double gravity,
-                         const PileOptions& o) {
-  Validate(s);
-  CheckPlate(s.plate);
+SurfaceProfile AveragedFrontProfile(std::span<const Snapshot* const> window, double column_width) {
+  if (window.empty()) Fail("no snapshots to average");
+  const Snapshot& first = *window.front();
+  Validate(first);
+  const double dx = column_width > 0.0 ? column_width : MeanDiameter(first);
+  SurfaceProfile sum;
+  std::vector<int> count;
+  for (const Snapshot* s : window) {
+    const double shift = s->plate.lower_x - first.plate.lower_x;
+    const SurfaceProfile p = FreeSurfaceProfile(*s, dx, &s->plate, shift);
+    if (sum.height.empty()) {
+      sum.x0 = 0.0;
+      sum.dx = dx;
+      sum.height.assign(p.height.size(), 0.0);
+      sum.top_x.assign(p.height.size(), 0.0);
+      count.assign(p.height.size(), 0);
+    }
+    for (size_t c = 0; c < p.height.size() && c < sum.height.size(); ++c) {
+      if (std::isnan(p.height[c])) continue;
+      sum.height[c] += p.height[c];
+      sum.top_x[c] += p.top_x[c] - shift;
+      ++count[c];
+    }
+  }
+  for (size_t c = 0; c < sum.height.size(); ++c) {
+    sum.height[c] = count[c] ? sum.height[c] / count[c] : kNaN;
+    sum.top_x[c] = count[c] ? sum.top_x[c] / count[c] : kNaN;
+  }
+  return sum;
+}
+
+namespace {
+
+PileAnalysis AnalyseWithProfile(const Snapshot& s, SurfaceProfile profile, double band_angle,
+                                double gravity, const PileOptions& o) {
   PileAnalysis a;
   a.surface_y = o.surface_y > 0.0 ? o.surface_y : s.free_surface;
   if (!(a.surface_y > 0.0))
     Fail("no undisturbed surface height (the snapshot's free_surface is " +
          std::to_string(s.free_surface) + " m)");
   const double d = MeanDiameter(s);
-  a.profile = FreeSurfaceProfile(s, o.column_width, &s.plate);
+  a.profile = std::move(profile);
   const SurfaceProfile& p = a.profile;
 
   // Pile height: the highest front column ahead of the plate's lower edge.
@@ -146,6 +179,26 @@ PileAnalysis AnalysePile(const Snapshot& s, double band_angle, double gravity,
   a.log_lift_ratio = log_ratio(s.lift);
   a.log_force_ratio = log_ratio(std::hypot(s.drag, s.lift));
   return a;
+}
+
+}  // namespace
+
+PileAnalysis AnalysePile(const Snapshot& s, double band_angle, double gravity,
+                         const PileOptions& o) {
+  Validate(s);
+  CheckPlate(s.plate);
+  return AnalyseWithProfile(s, FreeSurfaceProfile(s, o.column_width, &s.plate), band_angle, gravity,
+                            o);
+}
+
+PileAnalysis AnalysePile(std::span<const Snapshot* const> window, double band_angle, double gravity,
+                         const PileOptions& o) {
+  if (window.empty()) Fail("no snapshots to average");
+  const Snapshot& first = *window.front();
+  Validate(first);
+  CheckPlate(first.plate);
+  return AnalyseWithProfile(first, AveragedFrontProfile(window, o.column_width), band_angle,
+                            gravity, o);
 }
 
 }  // namespace furrow

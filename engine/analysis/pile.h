@@ -4,6 +4,7 @@
 // log(F / (M g)).
 #pragma once
 
+#include <span>
 #include <string>
 #include <vector>
 
@@ -27,8 +28,16 @@ struct SurfaceProfile {
 // `plate`, only grains in front of the plate's face count (the side it moves towards,
 // +x: the pile, not the grains resting on the plate's back). Throws InputError
 // for an empty snapshot, mismatched arrays or a container of zero width.
+// `origin`: the left edge of column 0 (columns that move with the plate start at its
+// displacement).
 SurfaceProfile FreeSurfaceProfile(const Snapshot& s, double column_width = 0.0,
-                                  const PlatePose* plate = nullptr);
+                                  const PlatePose* plate = nullptr, double origin = 0.0);
+
+// The profiles of a window of snapshots averaged column by column in the plate's frame
+// (the columns move with it), as x in the first snapshot's frame: a pile's surface
+// without the jitter of single grains. NaN where no snapshot had a grain.
+SurfaceProfile AveragedFrontProfile(std::span<const Snapshot* const> window,
+                                    double column_width = 0.0);
 
 struct PileOptions {
   double column_width = 0.0;  // m; 0 = one mean grain diameter
@@ -72,5 +81,11 @@ struct PileAnalysis {
 // for a bad snapshot or plate (zero length), or no undisturbed surface height.
 PileAnalysis AnalysePile(const Snapshot& s, double band_angle, double gravity = 9.81,
                          const PileOptions& options = {});
+
+// The same with the free surface averaged over a window (AveragedFrontProfile): the
+// height and the repose angle from the averaged profile, the wedge's mass and the force
+// ratios from the window's first snapshot.
+PileAnalysis AnalysePile(std::span<const Snapshot* const> window, double band_angle,
+                         double gravity = 9.81, const PileOptions& options = {});
 
 }  // namespace furrow

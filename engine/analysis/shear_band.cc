@@ -66,6 +66,71 @@ struct LineScan {
   }
 };
 
+// The band's line by least squares through its ridge: on each row of cells between the
+// edge (plus skip) and the top margin, the x of the largest shear rate within
+// ridge_window of the scan's line and clear of the face's layer (parabolic sub-cell
+// refinement), then the line through the lower edge, x - x0 = cot(theta) (y - y0). Its
+// standard error counts one independent point per kernel width of height: neighbouring
+// rows see the same grains. Keeps the scan's angle when fewer than min_ridge_points rows
+// have a peak inside the window.
+void FitRidge(const CoarseFields& f, const PlatePose& plate, const LineScan& scan,
+              const ShearBandOptions& o, ShearBand* band) {
+  const FieldGrid& g = f.grid;
+  const double x0 = plate.lower_x, y0 = plate.lower_y;
+  const double t = band->angle;
+  const double lo = std::max(o.min_angle, t - o.ridge_window);
+  const double hi = std::min(plate.angle - o.face_margin, t + o.ridge_window);
+  std::vector<double> dy, dx;
+  for (int j = 0; j < g.ny; ++j) {
+    const double y = g.CellY(j) - y0;
+    if (y < scan.skip || y > scan.height) continue;
+    // The row's stretch between the lines at hi and lo degrees (cot is decreasing).
+    const double xa = x0 + y / std::tan(hi), xb = x0 + y / std::tan(lo);
+    int best = -1;
+    double best_rate = -1.0;
+    for (int i = 0; i < g.nx; ++i) {
+      const double x = g.CellX(i);
+      if (x < xa || x > xb) continue;
+      // Clear of the face's own shear layer.
+      if (plate.FaceSide(x, g.CellY(j)) < scan.clearance) continue;
+      const double v = f.shear_rate[g.Index(i, j)];
+      if (std::isfinite(v) && v > best_rate) {
+        best_rate = v;
+        best = i;
+      }
+    }
+    if (best <= 0 || best >= g.nx - 1) continue;
+    const double x = g.CellX(best);
+    if (x - g.cell < xa || x + g.cell > xb) continue;  // a peak at the window's edge
+    const double l = f.shear_rate[g.Index(best - 1, j)], r = f.shear_rate[g.Index(best + 1, j)];
+    double shift = 0.0;
+    const double curvature = l - 2.0 * best_rate + r;
+    if (std::isfinite(l) && std::isfinite(r) && curvature < 0.0) {
+      shift = std::clamp(0.5 * (l - r) / curvature, -0.5, 0.5);
+    }
+    dy.push_back(y);
+    dx.push_back(x + shift * g.cell - x0);
+  }
+  band->ridge_points = int(dy.size());
+  if (band->ridge_points < o.min_ridge_points) return;
+  double syy = 0.0, sxy = 0.0;
+  for (size_t k = 0; k < dy.size(); ++k) {
+    syy += dy[k] * dy[k];
+    sxy += dx[k] * dy[k];
+  }
+  const double cot = sxy / syy;
+  double rss = 0.0;
+  for (size_t k = 0; k < dy.size(); ++k) rss += (dx[k] - cot * dy[k]) * (dx[k] - cot * dy[k]);
+  const double n = double(dy.size());
+  const double width = f.kernel_width > 0.0 ? f.kernel_width : f.mean_diameter;
+  const double independent = std::max(2.0, n * g.cell / width);
+  const double var_cot = rss / (n - 1.0) / syy * (n / independent);
+  band->angle = std::atan(1.0 / cot);
+  // d(theta)/d(cot) = -1 / (1 + cot^2).
+  band->angle_sigma = std::sqrt(var_cot) / (1.0 + cot * cot);
+  band->surface_x = plate.lower_x + (band->surface_y - plate.lower_y) / std::tan(band->angle);
+}
+
 ShearBand NoBand(ShearBand b, const std::string& why) {
   b.found = false;
   b.message = "no shear band: " + why;
@@ -180,7 +245,10 @@ ShearBand FindShearBand(const CoarseFields& f, const PlatePose& plate, double su
                             DegreesText(first) + " .. " + DegreesText(last) +
                             "): " + DegreesText(band.angle));
   band.found = true;
-  band.message = "shear band at theta = " + DegreesText(band.angle);
+  band.scan_angle_best = band.angle;
+  FitRidge(f, plate, scan, o, &band);
+  band.message =
+      "shear band at theta = " + DegreesText(band.angle) + " +- " + DegreesText(band.angle_sigma);
   return band;
 }
 

@@ -3,6 +3,7 @@
 // surface, along which the mean shear rate is largest (the wedge model's band, Eq. (5)).
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -35,12 +36,20 @@ struct ShearBandOptions {
   double min_valid_fraction = 0.5;  // a line needs this share of its length, and of its
                                     // samples finite
   double min_contrast = 1.5;        // peak / background below this: no band
+  // The ridge fit (the band's angle and its standard error): rows are searched for the
+  // peak within this of the scan's best line, and need this many peaks.
+  double ridge_window = Radians(10.0);
+  int min_ridge_points = 5;
 };
 
 struct ShearBand {
   bool found = false;
   std::string message;                      // why there is no band, when !found
-  double angle = 0.0;                       // rad, theta from the horizontal
+  double angle = 0.0;                       // rad, theta from the horizontal: the ridge fit's
+                                            // (the scan's when the ridge has too few points)
+  double angle_sigma = NAN;                 // rad, its standard error (NaN: the scan's angle)
+  double scan_angle_best = 0.0;             // rad, the scan's best line
+  int ridge_points = 0;                     // rows with a peak on the ridge
   double origin_x = 0.0, origin_y = 0.0;    // m, the plate's lower edge
   double surface_x = 0.0, surface_y = 0.0;  // m, where the line meets the surface level
   double mean_shear_rate = 0.0;             // 1/s, along the band

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
+#include <map>
 #include <random>
 #include <stdexcept>
 
@@ -368,6 +370,7 @@ TEST(CoarseGrainTest, TimeWindowAveragesTheKernelSums) {
   CoarseGrainOptions o;
   o.grid = ContainerGrid();
   o.fields = kFieldVelocity;
+  o.velocity_from_displacement = false;  // the snapshots' own velocities, averaged
   const Snapshot* window[] = {&a, &b};
   const CoarseFields f = CoarseGrainer(o).ComputeAverage(window);
   EXPECT_EQ(f.snapshots, 2);
@@ -375,6 +378,136 @@ TEST(CoarseGrainTest, TimeWindowAveragesTheKernelSums) {
   // Same grains, so the averaged momentum over the averaged density is the mean velocity.
   EXPECT_NEAR(f.vx[k], 2.0, 1e-12);
   EXPECT_NEAR(f.vy[k], 0.5, 1e-12);
+}
+
+// A window of snapshots of a bed whose grains move by `motion` (position at time t of a
+// grain that starts at (x, y)), with the snapshots' velocities its time derivative.
+std::vector<Snapshot> Window(
+    const Snapshot& start, double span, int count,
+    const std::function<void(double t, double x, double y, double* px, double* py, double* vx,
+                             double* vy)>& motion) {
+  std::vector<Snapshot> window;
+  for (int k = 0; k < count; ++k) {
+    const double t = span * k / (count - 1);
+    Snapshot s = start;
+    s.time = t;
+    for (size_t g = 0; g < s.x.size(); ++g) {
+      motion(t, start.x[g], start.y[g], &s.x[g], &s.y[g], &s.vx[g], &s.vy[g]);
+    }
+    window.push_back(std::move(s));
+  }
+  return window;
+}
+
+CoarseFields OverWindow(const std::vector<Snapshot>& window, bool from_displacement) {
+  CoarseGrainOptions o;
+  o.grid = ContainerGrid();
+  o.fields = kFieldInertialNumber | kFieldVorticity;
+  o.velocity_from_displacement = from_displacement;
+  std::vector<const Snapshot*> pointers;
+  for (const Snapshot& s : window) pointers.push_back(&s);
+  return CoarseGrainer(o).ComputeAverage(pointers);
+}
+
+// A bed at rest whose grains rattle in their cages (zero-mean, 5 mm/s at ~1 kHz) and do
+// not flow: from the snapshots' own velocities that reads as flow; from displacements
+// over the window it is near zero, and the nearer the longer the window (a micron of
+// rattling over T adds ~1 um / T to the velocity: I falls as 1 / T).
+TEST(CoarseGrainTest, AVibratingBedAtRestHasNoInertialNumberOverAWindow) {
+  const Snapshot bed = EquilibriumHexBed(60, 24, kR, kRhoG, kG, 1.0);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> phase(0.0, 2.0 * kPi), frequency(700.0, 1300.0);
+  std::vector<double> ax(bed.x.size()), ay(bed.x.size()), fx(bed.x.size()), fy(bed.x.size()),
+      px(bed.x.size()), py(bed.x.size());
+  for (size_t g = 0; g < bed.x.size(); ++g) {
+    fx[g] = 2.0 * kPi * frequency(rng);
+    fy[g] = 2.0 * kPi * frequency(rng);
+    ax[g] = 5e-3 / fx[g];  // 5 mm/s velocity amplitude: a micron of motion
+    ay[g] = 5e-3 / fy[g];
+    px[g] = phase(rng);
+    py[g] = phase(rng);
+  }
+  size_t g_of = 0;
+  std::map<std::pair<double, double>, size_t> index;
+  for (size_t g = 0; g < bed.x.size(); ++g) index[{bed.x[g], bed.y[g]}] = g;
+  auto rattle = [&](double span) {
+    return Window(
+        bed, span, 5,
+        [&](double t, double x, double y, double* px_, double* py_, double* vx, double* vy) {
+          g_of = index.at({x, y});
+          *px_ = x + ax[g_of] * (std::sin(fx[g_of] * t + px[g_of]) - std::sin(px[g_of]));
+          *py_ = y + ay[g_of] * (std::sin(fy[g_of] * t + py[g_of]) - std::sin(py[g_of]));
+          *vx = ax[g_of] * fx[g_of] * std::cos(fx[g_of] * t + px[g_of]);
+          *vy = ay[g_of] * fy[g_of] * std::cos(fy[g_of] * t + py[g_of]);
+        });
+  };
+  auto worst = [&](const CoarseFields& f) {
+    double w = 0.0;
+    const int n = ForCellsIn(f.grid, kInX0, kInX1, 0.05, bed.free_surface - 0.04,
+                             [&](size_t k) { w = std::max(w, f.inertial_number[k]); });
+    EXPECT_GT(n, 1000);
+    return w;
+  };
+  const double instant = worst(OverWindow(rattle(0.02), false));
+  const double short_window = worst(OverWindow(rattle(0.02), true));
+  const double long_window = worst(OverWindow(rattle(0.2), true));
+  RecordProperty("worst_instantaneous", testing::Sci(instant));
+  RecordProperty("worst_over_20_ms", testing::Sci(short_window));
+  RecordProperty("worst_over_200_ms", testing::Sci(long_window));
+  EXPECT_GT(instant, 1e-3);       // the rattling, read as dense flow
+  EXPECT_LT(short_window, 1e-4);  // quasi-static, ten times below the threshold
+  EXPECT_LT(long_window, 1e-5);   // near zero
+  EXPECT_NEAR(short_window / long_window, 10.0, 3.0);  // ~ 1 / T
+}
+
+// A simple shear over the window: each grain moves at gamma_dot (y - y0), so its
+// displacement over the window is the flow, and the shear rate and inertial number are
+// exact (I = gamma_dot d / sqrt(P / rho_g) with the window's pressure).
+TEST(CoarseGrainTest, ASimpleShearOverAWindowHasItsExactInertialNumber) {
+  const Snapshot bed = EquilibriumHexBed(60, 24, kR, kRhoG, kG, 1.0);
+  const double rate = 0.5;  // 1/s: a slow shear, I ~ 1e-2 at 5 cm depth
+  const std::vector<Snapshot> window =
+      Window(bed, 0.01, 5,
+             [&](double t, double x, double y, double* px, double* py, double* vx, double* vy) {
+               *px = x + rate * (y - 0.1) * t;
+               *py = y;
+               *vx = rate * (y - 0.1);
+               *vy = 0.0;
+             });
+  const CoarseFields f = OverWindow(window, true);
+  const double d = 2.0 * kR;
+  const int n = ForCellsIn(f.grid, kInX0, kInX1, 0.05, bed.free_surface - 0.04, [&](size_t k) {
+    // The aliasing error of the lattice, as for the instantaneous shear (2 %).
+    EXPECT_NEAR(f.shear_rate[k], rate, 0.02 * rate) << k;
+    EXPECT_NEAR(f.inertial_number[k], rate * d / std::sqrt(f.pressure[k] / kRhoG),
+                0.02 * f.inertial_number[k])
+        << k;
+  });
+  EXPECT_GT(n, 1000);
+}
+
+// A rigid rotation over the window: the displacement is a rotation of each grain about a
+// centre, whose gradient is (cos a - 1) I + sin a J: isotropic plus antisymmetric, no
+// deviatoric strain, so no shear rate and no inertial number, however fast it turns.
+TEST(CoarseGrainTest, ARigidRotationOverAWindowHasNoShearRate) {
+  const Snapshot bed = EquilibriumHexBed(60, 24, kR, kRhoG, kG, 1.0);
+  const double omega = 2.0, cx = 0.3, cy = 0.1;  // rad/s about (cx, cy)
+  const std::vector<Snapshot> window =
+      Window(bed, 0.02, 5,
+             [&](double t, double x, double y, double* px, double* py, double* vx, double* vy) {
+               const double c = std::cos(omega * t), s = std::sin(omega * t);
+               *px = cx + c * (x - cx) - s * (y - cy);
+               *py = cy + s * (x - cx) + c * (y - cy);
+               *vx = -omega * (*py - cy);
+               *vy = omega * (*px - cx);
+             });
+  const CoarseFields f = OverWindow(window, true);
+  const int n = ForCellsIn(f.grid, kInX0, kInX1, 0.05, bed.free_surface - 0.04, [&](size_t k) {
+    // 0.2 % of omega: the lattice's aliasing, as for the instantaneous rotation.
+    EXPECT_LT(f.shear_rate[k], 2e-3 * omega) << k;
+    EXPECT_NEAR(f.vorticity[k], 2.0 * std::sin(omega * 0.02) / 0.02, 4e-3 * omega) << k;
+  });
+  EXPECT_GT(n, 1000);
 }
 
 // Exact line integral of the untruncated 2D Gaussian along a segment (erf form).

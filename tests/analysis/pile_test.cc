@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -106,6 +107,49 @@ TEST(PileTest, SyntheticHeapHasItsReposeAngle) {
     const double apex_x = 0.2 + 0.13;
     EXPECT_NEAR(a.toe_x, apex_x + 0.05 / std::tan(alpha * kDeg), 0.01);
   }
+}
+
+// The repose angle's standard error (from the slope fit's scatter) matches how far the
+// angle scatters over rough copies of one heap; averaging the profile over a window of
+// snapshots (five rough copies, the plate not moving) shrinks both, as sqrt(5) would.
+TEST(PileTest, TheReposeAnglesErrorMatchesItsScatterAndAveragingShrinksIt) {
+  const double alpha = 25.0, jitter = 0.002;  // a rough surface: +-2 mm, ~ half a radius
+  auto spread_and_sigma = [&](int window) {
+    std::vector<double> angles, sigmas;
+    for (uint64_t seed = 1; seed <= 40; ++seed) {
+      std::vector<Snapshot> copies;
+      for (int k = 0; k < window; ++k) {
+        copies.push_back(Heap(0.05, alpha * kDeg, jitter, 100 * seed + k));
+      }
+      std::vector<const Snapshot*> pointers;
+      for (const Snapshot& c : copies) pointers.push_back(&c);
+      const PileAnalysis a = AnalysePile(pointers, std::nan(""));
+      EXPECT_TRUE(a.has_repose) << a.message;
+      if (!a.has_repose) continue;
+      angles.push_back(Degrees(a.repose));
+      sigmas.push_back(Degrees(a.repose_sigma));
+    }
+    double mean = 0.0, mean_sigma = 0.0, var = 0.0;
+    for (size_t k = 0; k < angles.size(); ++k) {
+      mean += angles[k] / angles.size();
+      mean_sigma += sigmas[k] / sigmas.size();
+    }
+    for (double v : angles) var += (v - mean) * (v - mean) / (angles.size() - 1);
+    return std::array<double, 3>{std::sqrt(var), mean_sigma, mean};
+  };
+  const auto [spread1, sigma1, mean1] = spread_and_sigma(1);
+  const auto [spread5, sigma5, mean5] = spread_and_sigma(5);
+  RecordProperty("spread1", std::to_string(spread1));
+  RecordProperty("sigma1", std::to_string(sigma1));
+  RecordProperty("spread5", std::to_string(spread5));
+  RecordProperty("sigma5", std::to_string(sigma5));
+  for (auto [spread, sigma] : {std::pair{spread1, sigma1}, {spread5, sigma5}}) {
+    EXPECT_GT(sigma, 0.5 * spread);
+    EXPECT_LT(sigma, 2.0 * spread);
+  }
+  EXPECT_LT(spread5, 0.7 * spread1);  // sqrt(5) would be 0.45
+  EXPECT_NEAR(mean1, alpha, 1.0);
+  EXPECT_NEAR(mean5, alpha, 1.0);
 }
 
 TEST(PileTest, FlatBedHasNoPile) {

@@ -93,6 +93,83 @@ TEST(ShearBandTest, FindsASyntheticBandWithinOneDegree) {
 // where the plate is. Coarse-grained with the defaults, the shear rate peaks on the
 // band (smeared over ~ 2 kernel widths) and along the face; the band is found within the
 // issue's 1 degree (measured errors up to 0.3 deg).
+// The sliding wedge's grains, with random velocity noise of the given amplitude (m/s,
+// uniform per component) on every grain: a coarse-grained field whose noise is
+// correlated over the kernel, as a real run's is.
+CoarseFields SlidingWedge(double a, double theta, double noise, uint64_t seed, PlatePose* plate,
+                          double* surface_out) {
+  Snapshot s = testing::HexLattice(60, 24, 0.005, 2550.0);
+  const double surface = s.free_surface;
+  *surface_out = surface;
+  const PlatePose p = MakePlatePose(a * kDeg, 0.2, surface - 0.08, 0.15, 0.002);
+  *plate = p;
+  const double ux = std::cos(a * kDeg), uy = std::sin(a * kDeg);
+  const double t = theta * kDeg, v = 0.1;
+  Snapshot kept = s;
+  kept.x.clear(), kept.y.clear(), kept.radius.clear(), kept.mass.clear();
+  kept.vx.clear(), kept.vy.clear();
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> jitter(-noise, noise);
+  for (size_t k = 0; k < s.x.size(); ++k) {
+    const double x = s.x[k] - p.lower_x, y = s.y[k] - p.lower_y;
+    const double along = x * ux + y * uy, across = x * uy - y * ux;              // + in front
+    if (along > -0.005 && along < 0.155 && std::fabs(across) < 0.007) continue;  // plate
+    double vx = 0.0, vy = 0.0;
+    if (across > 0.0 && x * std::sin(t) - y * std::cos(t) < 0.0) {
+      vx = v * std::cos(t);  // the wedge slides up the band
+      vy = v * std::sin(t);
+    } else if (across < 0.0 && y > -0.005) {
+      vx = v;  // carried along behind the plate
+    }
+    kept.x.push_back(s.x[k]);
+    kept.y.push_back(s.y[k]);
+    kept.radius.push_back(s.radius[k]);
+    kept.mass.push_back(s.mass[k]);
+    kept.vx.push_back(vx + jitter(rng));
+    kept.vy.push_back(vy + jitter(rng));
+  }
+  CoarseGrainOptions o;
+  o.fields = kFieldShearRate;
+  return CoarseGrainer(o).Compute(kept);
+}
+
+// The band's standard error says how far its angle scatters with the noise: over noisy
+// copies of one sliding wedge the reported error covers the spread of the fitted angles
+// without overstating it more than threefold (measured: 1.9x; the residuals hold the
+// ridge's own bend near the edge as well as the noise, so the error is conservative),
+// and their mean is on the truth.
+TEST(ShearBandTest, TheAnglesStandardErrorMatchesItsScatter) {
+  for (double a : {45.0, 60.0}) {
+    const double theta = 20.0;
+    std::vector<double> angles, sigmas;
+    for (uint64_t seed = 1; seed <= 20; ++seed) {
+      PlatePose p;
+      double surface = 0.0;
+      const CoarseFields f = SlidingWedge(a, theta, 0.03, seed, &p, &surface);
+      const ShearBand b = FindShearBand(f, p, surface);
+      ASSERT_TRUE(b.found) << b.message;
+      ASSERT_TRUE(std::isfinite(b.angle_sigma)) << b.ridge_points << " ridge points";
+      angles.push_back(Degrees(b.angle));
+      sigmas.push_back(Degrees(b.angle_sigma));
+    }
+    double mean = 0.0, mean_sigma = 0.0;
+    for (size_t k = 0; k < angles.size(); ++k) {
+      mean += angles[k] / angles.size();
+      mean_sigma += sigmas[k] / sigmas.size();
+    }
+    double var = 0.0;
+    for (double v : angles) var += (v - mean) * (v - mean) / (angles.size() - 1);
+    const double spread = std::sqrt(var);
+    SCOPED_TRACE(a);
+    RecordProperty("spread_deg_" + std::to_string(int(a)), std::to_string(spread));
+    RecordProperty("sigma_deg_" + std::to_string(int(a)), std::to_string(mean_sigma));
+    RecordProperty("mean_deg_" + std::to_string(int(a)), std::to_string(mean));
+    EXPECT_GT(mean_sigma, spread);
+    EXPECT_LT(mean_sigma, 3.0 * spread);
+    EXPECT_NEAR(mean, theta, 1.0);  // the bound
+  }
+}
+
 TEST(ShearBandTest, FindsTheBandOfASlidingWedgeOfGrains) {
   for (double a : {45.0, 60.0}) {
     for (double theta : {15.0, 20.0, 25.0}) {

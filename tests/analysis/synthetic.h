@@ -4,8 +4,10 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <functional>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "engine/snapshot.h"
@@ -13,6 +15,13 @@
 namespace furrow::testing {
 
 inline constexpr double kPi = 3.14159265358979323846;
+
+// For RecordProperty: three significant digits in scientific form.
+inline std::string Sci(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3e", value);
+  return text;
+}
 
 // A triangular (hexagonal) lattice of touching disks of radius r: `rows` horizontal rows
 // sqrt(3) r apart, `cols` disks 2r apart per row, odd rows shifted by r. Row 0's centres

@@ -1,6 +1,5 @@
 // The exported LAMMPS deck is complete and self-consistent: it is parsed back here and every
 // number is checked against the scene it came from (no LAMMPS needed).
-#include "engine/errors.h"
 #include "app/lammps_deck.h"
 
 #include <gmock/gmock.h>
@@ -16,6 +15,7 @@
 #include "app/bed_file.h"
 #include "app/scene_file.h"
 #include "engine/contact_law.h"
+#include "engine/errors.h"
 #include "engine/model.h"
 #include "engine/time_step.h"
 
@@ -162,7 +162,7 @@ TEST(LammpsDeck, EveryNumberIsTracedFromTheScene) {
   EXPECT_EQ(std::vector<std::string>(gravity.begin() + 5, gravity.end()),
             (std::vector<std::string>{"vector", "0", "-1", "0"}));
 
-  // The re-seat and relaxation drag -gamma m v, gamma = kPourDamping; off when plowing.
+  // The re-seat and relaxation drag -gamma m v, gamma = bed.drag; off when plowing.
   EXPECT_THAT(deck.One({"variable", "pour_fx"})[3], HasSubstr("-20*mass*vx"));
   EXPECT_EQ(deck.One({"variable", "reseat", "loop"})[3], "33");  // 16129 steps in 500s
   EXPECT_EQ(deck.Find({"run", "500"}).size(), 1u);

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/model.h"
+
 namespace furrow {
 namespace {
 
@@ -318,6 +320,23 @@ TEST(BadSceneTest, TimeStepWarnedAboveAThirdOfTheCriticalStep) {
   EXPECT_THAT(Joined(load.warnings),
               HasSubstr("w.toml:7:15: time.dt_fraction: 0.4 t_c (t_c = 2.28e-4 s"));
   EXPECT_TRUE(load.warnings[0].is_warning);
+}
+
+TEST(BadSceneTest, AWindowLongerThanTheSnapshotIntervalIsWarned) {
+  const std::string text = std::string(kMinimal) + "[analysis]\nwindow = 3\n";
+  const SceneLoad load = ParseSceneText(text, "w.toml");
+  ASSERT_TRUE(load.scene.has_value()) << Joined(load.errors);
+  ASSERT_EQ(load.warnings.size(), 1u) << Joined(load.warnings);
+  EXPECT_THAT(Joined(load.warnings),
+              HasSubstr("w.toml:7:10: analysis.window: analysis.window spans 0.03 m of plate "
+                        "travel, more than output.snapshot_interval (0.01 m)"));
+  // The compiled window stops at the next snapshot: 0.01 m at 0.1 m/s.
+  EXPECT_DOUBLE_EQ(CompileModel(*load.scene).analysis.time_window, 0.1);
+  // By default, one mean grain diameter of travel, and no warning.
+  const SceneLoad quiet = ParseSceneText(kMinimal, "q.toml");
+  ASSERT_TRUE(quiet.scene.has_value());
+  EXPECT_TRUE(quiet.warnings.empty()) << Joined(quiet.warnings);
+  EXPECT_DOUBLE_EQ(CompileModel(*quiet.scene).analysis.time_window, 0.01 / 0.1);
 }
 
 TEST(BadSceneTest, BothTimeStepForms) {

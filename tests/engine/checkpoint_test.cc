@@ -196,9 +196,9 @@ TEST_F(CheckpointTest, OtherVersionIsRefused) {
 
 TEST_F(CheckpointTest, ForgedLengthIsRefused) {
   std::string bytes = ValidBytes();
-  // Header 24 bytes; the payload opens with 15 doubles of model constants, then the
+  // Header 24 bytes; the payload opens with 16 doubles of model constants, then the
   // length of grains.id. Claim 2^40 ids and give the file a matching hash.
-  constexpr size_t kHeader = 24, kIdLength = kHeader + 15 * 8;
+  constexpr size_t kHeader = 24, kIdLength = kHeader + 16 * 8;
   const uint64_t huge = uint64_t(1) << 40;
   std::memcpy(bytes.data() + kIdLength, &huge, sizeof huge);
   const uint64_t hash = Fnv1a64(bytes.substr(kHeader, bytes.size() - kHeader - 8));

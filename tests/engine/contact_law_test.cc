@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
 
 #include "engine/model.h"
 #include "engine/neighbor_list.h"
@@ -93,8 +94,9 @@ TEST(ContactLaw, TangentialDashpotInsideTheCoulombCap) {
 
 // Two equal disks in the middle of a wide box (no wall within reach), no gravity.
 // Returns the ratio of the relative normal velocity after separation to before.
-double HeadOnRestitution(double e) {
+double HeadOnRestitution(double e, const std::string& damping_mass = "reduced") {
   Scene scene;
+  scene.contact.damping_mass = damping_mass;
   scene.container.width = 1.0;
   scene.container.height = 1.0;
   scene.contact.restitution = e;
@@ -125,6 +127,21 @@ TEST(ContactLaw, HeadOnCollisionGivesBackRestitution) {
     // 1 %: the discretisation errors above are ~1e-3 of the velocity.
     EXPECT_NEAR(HeadOnRestitution(e), e, 0.01 * e);
   }
+}
+
+// The paper's m* = (m1 + m2) / 2 is twice the reduced mass of two equal disks, so c_n is
+// sqrt(2) larger: the damping ratio of the pair's relative motion is sqrt(2) beta, and
+// the collision gives back exp(-pi b / sqrt(1 - b^2)) with b = sqrt(2) beta, not e.
+TEST(ContactLaw, TheAverageMassDampsEqualDisksAsASqrtTwoLargerBeta) {
+  for (double e : {0.5, 0.9}) {
+    SCOPED_TRACE(e);
+    const double b = std::sqrt(2.0) * DampingRatio(e);
+    const double expected = std::exp(-std::numbers::pi * b / std::sqrt(1.0 - b * b));
+    EXPECT_NEAR(HeadOnRestitution(e, "average"), expected, 0.01 * expected);
+    EXPECT_GT(std::abs(expected - e), 0.03 * e);  // the test tells the two masses apart
+  }
+  EXPECT_DOUBLE_EQ(PairDampingMass(2.0, 6.0, false), 1.5);
+  EXPECT_DOUBLE_EQ(PairDampingMass(2.0, 6.0, true), 4.0);
 }
 
 struct Impact {

@@ -37,7 +37,7 @@ struct Circle {
 // A wall or the plate: a straight band of the given thickness, with square ends.
 struct Segment {
   double x0 = 0.0, y0 = 0.0, x1 = 0.0, y1 = 0.0;  // m
-  double thickness = 0.002;                        // m (drawn at least 1.5 px wide)
+  double thickness = 0.002;                       // m (drawn at least 1.5 px wide)
   Rgba color = {0.15f, 0.15f, 0.18f, 1.0f};
 };
 
@@ -51,7 +51,7 @@ struct ArrowLayer {
   std::vector<Arrow> items;
   double scale = 1.0;          // metres drawn per unit of the vector (2 = twice the true length)
   double legend_length = 0.0;  // length of the legend arrow in vector units; 0 = no legend
-  std::string legend_unit = "mm";  // legend prints legend_length in this: "mm", "m", "mm/s", ...
+  std::string legend_unit = "mm";   // legend prints legend_length in this: "mm", "m", "mm/s", ...
   double legend_unit_factor = 1e3;  // vector units -> legend_unit (1e3: m -> mm)
   std::string legend_label = "displacement";
   Rgba color = {0.05f, 0.05f, 0.05f, 0.9f};
@@ -82,6 +82,17 @@ struct Polyline {
   std::string label;  // non-empty: listed in the legend below the plot
 };
 
+// A filled, convex polygon in the world (e.g. the wedge model's triangle over the grains),
+// drawn translucent over the grains with an outline.
+struct Polygon {
+  std::vector<Point> points;  // m, in order around the outline; convex (drawn as a fan)
+  Rgba fill = {0.10f, 0.30f, 0.85f, 0.25f};
+  Rgba outline = {0.10f, 0.30f, 0.85f, 1.0f};
+  double outline_px = 2.0;  // at 1920x1080; 0 = none
+  bool dashed = false;      // the outline
+  std::string label;        // non-empty: listed in the legend below the plot
+};
+
 enum class TextPlacement {
   kHeader,  // in the line under the title, left to right in order ("t = 0.512 s", ...)
   kWorld,   // left end of the baseline at (x, y) in metres, with a light halo
@@ -97,13 +108,14 @@ struct TextItem {
 };
 
 struct ChartSeries {
-  std::string label;  // "drag"
+  std::string label;  // "drag"; "" = not in the legend
   std::vector<double> x, y;
   Rgba color = {0.0f, 0.0f, 0.0f, 0.0f};  // alpha 0: the next palette colour
+  bool dashed = false;
 };
 
 enum class ChartPlacement {
-  kAuto,          // below the plot when there is room (4:3), else the top-right inset
+  kAuto,  // below the plot when there is room (4:3), else the top-right inset
   kInsetTopRight,
   kInsetTopLeft,
   kBelow,
@@ -117,12 +129,21 @@ struct Chart {
   ChartPlacement placement = ChartPlacement::kAuto;
   double inset_width = 0.36;   // fraction of the plot's width, for inset placements
   double inset_height = 0.32;  // fraction of the plot's height
+  // Fixed axis ranges (NaN = from the data): a video's chart that does not rescale as its
+  // series grow. y still always includes 0.
+  double x_min = kNoValue, x_max = kNoValue;
+  double y_min = kNoValue, y_max = kNoValue;
 };
 
 struct Frame {
   WorldRect world;    // must have positive width and height
   std::string title;  // top line
   std::vector<TextItem> texts;
+  // Short notes for the viewer (a lesson's captions): centred lines on a pale band under
+  // the header, wrapped to the picture. note_lines reserves that many lines whether notes
+  // are given or not, so that a video's layout holds still while notes come and go.
+  std::vector<std::string> notes;
+  int note_lines = 0;
 
   std::vector<Circle> circles;
   ColorScale circle_scale;    // used by circles with a finite value; shown as a colour bar
@@ -133,6 +154,7 @@ struct Frame {
   ArrowLayer arrows;
   std::optional<ScalarGrid> grid;
   bool grid_over_circles = false;  // default: grid under the grains
+  std::vector<Polygon> polygons;   // over the grains and the grid, under the walls
   std::vector<Polyline> polylines;
   std::optional<Chart> chart;
 

@@ -10,16 +10,18 @@
 //   "grid": {"x0", "y0", "cell_w", "cell_h", "nx", "ny", "values": [...], "scale": {...},
 //            "opacity", "smooth", "contour_level", "contour_color", "contour_label"},
 //   "grid_over_circles", "polylines": [{"points": [[x, y], ...], "color", "width_px",
-//   "dashed", "label"}], "chart": {"series": [{"label", "x", "y", "color"}], "x_label",
+//   "dashed", "label"}], "polygons": [{"points", "fill", "outline", "outline_px", "dashed",
+//   "label"}], "notes": ["..."], "note_lines",
+//   "chart": {"series": [{"label", "x", "y", "color", "dashed"}], "x_label",
 //   "x_unit", "y_label", "y_unit", "placement": "auto"|"top-right"|"top-left"|"below",
-//   "inset_width", "inset_height"}, "scale_bar", "background", "plot_background" }
+//   "inset_width", "inset_height", "x_min", "x_max", "y_min", "y_max"}, "scale_bar",
+//   "background", "plot_background" }
 #include "render/frame_json.h"
 
 #include <cmath>
 #include <fstream>
-#include <sstream>
-
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 namespace furrow {
 namespace {
@@ -42,8 +44,10 @@ T Get(const json& obj, const char* key, T fallback, const std::string& where) {
   auto it = obj.find(key);
   if (it == obj.end()) return fallback;
   try {
-    if constexpr (std::is_same_v<T, double>) return Num(*it, where + "." + key);
-    else return it->get<T>();
+    if constexpr (std::is_same_v<T, double>)
+      return Num(*it, where + "." + key);
+    else
+      return it->get<T>();
   } catch (const json::exception&) {
     throw BadKey{where + "." + key + ": wrong type"};
   }
@@ -101,10 +105,14 @@ void Parse(const json& j, Frame* f) {
     TextItem item;
     item.text = Get<std::string>(t, "text", "", "frame.texts[]");
     const std::string p = Get<std::string>(t, "placement", "header", "frame.texts[]");
-    if (p == "header") item.placement = TextPlacement::kHeader;
-    else if (p == "world") item.placement = TextPlacement::kWorld;
-    else if (p == "pixel") item.placement = TextPlacement::kPixel;
-    else throw BadKey{"frame.texts[].placement: '" + p + "' is not header, world or pixel"};
+    if (p == "header")
+      item.placement = TextPlacement::kHeader;
+    else if (p == "world")
+      item.placement = TextPlacement::kWorld;
+    else if (p == "pixel")
+      item.placement = TextPlacement::kPixel;
+    else
+      throw BadKey{"frame.texts[].placement: '" + p + "' is not header, world or pixel"};
     item.x = Get<double>(t, "x", 0.0, "frame.texts[]");
     item.y = Get<double>(t, "y", 0.0, "frame.texts[]");
     item.color = Color(t, "color", item.color, "frame.texts[]");
@@ -117,7 +125,8 @@ void Parse(const json& j, Frame* f) {
   const Rgba circle_color = Color(j, "circle_color", Circle().color, w);
   for (const json& c : j.value("circles", json::array())) {
     const std::vector<double> v = Numbers(c, "frame.circles[]");
-    if (v.size() != 3 && v.size() != 4) throw BadKey{"frame.circles[]: expected [x, y, r(, value)]"};
+    if (v.size() != 3 && v.size() != 4)
+      throw BadKey{"frame.circles[]: expected [x, y, r(, value)]"};
     Circle circle;
     circle.x = v[0];
     circle.y = v[1];
@@ -187,6 +196,22 @@ void Parse(const json& j, Frame* f) {
     pl.label = Get<std::string>(p, "label", "", "frame.polylines[]");
     f->polylines.push_back(pl);
   }
+  for (const json& p : j.value("polygons", json::array())) {
+    Polygon pg;
+    for (const json& pt : p.value("points", json::array())) {
+      const std::vector<double> v = Numbers(pt, "frame.polygons[].points[]");
+      if (v.size() != 2) throw BadKey{"frame.polygons[].points[]: expected [x, y]"};
+      pg.points.push_back({v[0], v[1]});
+    }
+    pg.fill = Color(p, "fill", pg.fill, "frame.polygons[]");
+    pg.outline = Color(p, "outline", pg.outline, "frame.polygons[]");
+    pg.outline_px = Get<double>(p, "outline_px", pg.outline_px, "frame.polygons[]");
+    pg.dashed = Get<bool>(p, "dashed", false, "frame.polygons[]");
+    pg.label = Get<std::string>(p, "label", "", "frame.polygons[]");
+    f->polygons.push_back(pg);
+  }
+  f->notes = Get<std::vector<std::string>>(j, "notes", {}, w);
+  f->note_lines = Get<int>(j, "note_lines", 0, w);
   if (auto it = j.find("chart"); it != j.end() && !it->is_null()) {
     const std::string cw = "frame.chart";
     Chart c;
@@ -196,6 +221,7 @@ void Parse(const json& j, Frame* f) {
       cs.x = Numbers(s.value("x", json::array()), cw + ".series[].x");
       cs.y = Numbers(s.value("y", json::array()), cw + ".series[].y");
       cs.color = Color(s, "color", cs.color, cw + ".series[]");
+      cs.dashed = Get<bool>(s, "dashed", false, cw + ".series[]");
       c.series.push_back(cs);
     }
     c.x_label = Get<std::string>(*it, "x_label", "", cw);
@@ -203,13 +229,22 @@ void Parse(const json& j, Frame* f) {
     c.y_label = Get<std::string>(*it, "y_label", "", cw);
     c.y_unit = Get<std::string>(*it, "y_unit", "", cw);
     const std::string p = Get<std::string>(*it, "placement", "auto", cw);
-    if (p == "auto") c.placement = ChartPlacement::kAuto;
-    else if (p == "top-right") c.placement = ChartPlacement::kInsetTopRight;
-    else if (p == "top-left") c.placement = ChartPlacement::kInsetTopLeft;
-    else if (p == "below") c.placement = ChartPlacement::kBelow;
-    else throw BadKey{cw + ".placement: '" + p + "' is not auto, top-right, top-left or below"};
+    if (p == "auto")
+      c.placement = ChartPlacement::kAuto;
+    else if (p == "top-right")
+      c.placement = ChartPlacement::kInsetTopRight;
+    else if (p == "top-left")
+      c.placement = ChartPlacement::kInsetTopLeft;
+    else if (p == "below")
+      c.placement = ChartPlacement::kBelow;
+    else
+      throw BadKey{cw + ".placement: '" + p + "' is not auto, top-right, top-left or below"};
     c.inset_width = Get<double>(*it, "inset_width", c.inset_width, cw);
     c.inset_height = Get<double>(*it, "inset_height", c.inset_height, cw);
+    c.x_min = Get<double>(*it, "x_min", kNoValue, cw);
+    c.x_max = Get<double>(*it, "x_max", kNoValue, cw);
+    c.y_min = Get<double>(*it, "y_min", kNoValue, cw);
+    c.y_max = Get<double>(*it, "y_max", kNoValue, cw);
     f->chart = c;
   }
   f->scale_bar = Get<bool>(j, "scale_bar", true, w);
@@ -226,8 +261,12 @@ json N(double v) {
 }
 json C(const Rgba& c) { return {N(c.r), N(c.g), N(c.b), N(c.a)}; }
 json S(const ColorScale& s) {
-  return {{"colormap", ColormapName(s.map)}, {"min", N(s.min)}, {"max", N(s.max)},
-          {"log", s.log}, {"label", s.label}, {"unit", s.unit}};
+  return {{"colormap", ColormapName(s.map)},
+          {"min", N(s.min)},
+          {"max", N(s.max)},
+          {"log", s.log},
+          {"label", s.label},
+          {"unit", s.unit}};
 }
 
 }  // namespace
@@ -269,8 +308,12 @@ std::string FrameToJson(const Frame& f) {
     const char* p = t.placement == TextPlacement::kHeader  ? "header"
                     : t.placement == TextPlacement::kWorld ? "world"
                                                            : "pixel";
-    j["texts"].push_back({{"text", t.text}, {"placement", p}, {"x", N(t.x)}, {"y", N(t.y)},
-                          {"color", C(t.color)}, {"size", N(t.size)}});
+    j["texts"].push_back({{"text", t.text},
+                          {"placement", p},
+                          {"x", N(t.x)},
+                          {"y", N(t.y)},
+                          {"color", C(t.color)},
+                          {"size", N(t.size)}});
   }
   j["circle_scale"] = S(f.circle_scale);
   j["circle_alpha"] = N(f.circle_alpha);
@@ -285,21 +328,31 @@ std::string FrameToJson(const Frame& f) {
   j["segments"] = json::array();
   for (const Segment& s : f.segments) {
     j["segments"].push_back({{"p", {N(s.x0), N(s.y0), N(s.x1), N(s.y1)}},
-                             {"thickness", N(s.thickness)}, {"color", C(s.color)}});
+                             {"thickness", N(s.thickness)},
+                             {"color", C(s.color)}});
   }
-  json a = {{"scale", N(f.arrows.scale)}, {"legend_length", N(f.arrows.legend_length)},
+  json a = {{"scale", N(f.arrows.scale)},
+            {"legend_length", N(f.arrows.legend_length)},
             {"legend_unit", f.arrows.legend_unit},
             {"legend_unit_factor", N(f.arrows.legend_unit_factor)},
-            {"legend_label", f.arrows.legend_label}, {"color", C(f.arrows.color)}};
+            {"legend_label", f.arrows.legend_label},
+            {"color", C(f.arrows.color)}};
   a["items"] = json::array();
   for (const Arrow& r : f.arrows.items) a["items"].push_back({N(r.x), N(r.y), N(r.dx), N(r.dy)});
   j["arrows"] = a;
   if (f.grid) {
     const ScalarGrid& g = *f.grid;
-    json gj = {{"x0", N(g.x0)}, {"y0", N(g.y0)}, {"cell_w", N(g.cell_w)}, {"cell_h", N(g.cell_h)},
-               {"nx", g.nx}, {"ny", g.ny}, {"scale", S(g.scale)}, {"opacity", N(g.opacity)},
+    json gj = {{"x0", N(g.x0)},
+               {"y0", N(g.y0)},
+               {"cell_w", N(g.cell_w)},
+               {"cell_h", N(g.cell_h)},
+               {"nx", g.nx},
+               {"ny", g.ny},
+               {"scale", S(g.scale)},
+               {"opacity", N(g.opacity)},
                {"smooth", g.smooth},
-               {"contour_color", C(g.contour_color)}, {"contour_label", g.contour_label}};
+               {"contour_color", C(g.contour_color)},
+               {"contour_label", g.contour_label}};
     gj["values"] = json::array();
     for (double v : g.values) gj["values"].push_back(N(v));
     if (g.contour_level) gj["contour_level"] = N(*g.contour_level);
@@ -310,13 +363,34 @@ std::string FrameToJson(const Frame& f) {
   for (const Polyline& p : f.polylines) {
     json pts = json::array();
     for (const Point& q : p.points) pts.push_back({N(q.x), N(q.y)});
-    j["polylines"].push_back({{"points", pts}, {"color", C(p.color)}, {"width_px", N(p.width_px)},
-                              {"dashed", p.dashed}, {"label", p.label}});
+    j["polylines"].push_back({{"points", pts},
+                              {"color", C(p.color)},
+                              {"width_px", N(p.width_px)},
+                              {"dashed", p.dashed},
+                              {"label", p.label}});
   }
+  if (!f.polygons.empty()) {
+    j["polygons"] = json::array();
+    for (const Polygon& p : f.polygons) {
+      json pts = json::array();
+      for (const Point& q : p.points) pts.push_back({N(q.x), N(q.y)});
+      j["polygons"].push_back({{"points", pts},
+                               {"fill", C(p.fill)},
+                               {"outline", C(p.outline)},
+                               {"outline_px", N(p.outline_px)},
+                               {"dashed", p.dashed},
+                               {"label", p.label}});
+    }
+  }
+  if (!f.notes.empty()) j["notes"] = f.notes;
+  if (f.note_lines != 0) j["note_lines"] = f.note_lines;
   if (f.chart) {
     const Chart& c = *f.chart;
-    json cj = {{"x_label", c.x_label}, {"x_unit", c.x_unit}, {"y_label", c.y_label},
-               {"y_unit", c.y_unit}, {"inset_width", N(c.inset_width)},
+    json cj = {{"x_label", c.x_label},
+               {"x_unit", c.x_unit},
+               {"y_label", c.y_label},
+               {"y_unit", c.y_unit},
+               {"inset_width", N(c.inset_width)},
                {"inset_height", N(c.inset_height)}};
     cj["placement"] = c.placement == ChartPlacement::kAuto            ? "auto"
                       : c.placement == ChartPlacement::kInsetTopRight ? "top-right"
@@ -327,7 +401,13 @@ std::string FrameToJson(const Frame& f) {
       json x = json::array(), y = json::array();
       for (double v : s.x) x.push_back(N(v));
       for (double v : s.y) y.push_back(N(v));
-      cj["series"].push_back({{"label", s.label}, {"x", x}, {"y", y}, {"color", C(s.color)}});
+      json sj = {{"label", s.label}, {"x", x}, {"y", y}, {"color", C(s.color)}};
+      if (s.dashed) sj["dashed"] = true;
+      cj["series"].push_back(sj);
+    }
+    for (auto [key, v] : {std::pair{"x_min", c.x_min}, std::pair{"x_max", c.x_max},
+                          std::pair{"y_min", c.y_min}, std::pair{"y_max", c.y_max}}) {
+      if (std::isfinite(v)) cj[key] = N(v);
     }
     j["chart"] = cj;
   }

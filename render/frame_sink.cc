@@ -37,7 +37,7 @@ std::string FrameSink::Open(const FrameSinkOptions& options, int width, int heig
   return "";
 }
 
-std::string FrameSink::Submit(Image frame) {
+std::string FrameSink::Submit(Image frame, int video_frames) {
   if (!open_) return "frame sink is not open";
   if (frame.width != width_ || frame.height != height_) {
     return "frame sink: frame is " + std::to_string(frame.width) + "x" +
@@ -47,7 +47,7 @@ std::string FrameSink::Submit(Image frame) {
   std::unique_lock<std::mutex> lock(mutex_);
   changed_.wait(lock, [&] { return static_cast<int>(queue_.size()) < options_.queue_depth; });
   if (!error_.empty()) return error_;
-  queue_.push_back(std::move(frame));
+  queue_.emplace_back(std::move(frame), video_frames);
   ++submitted_;
   changed_.notify_all();
   return "";
@@ -57,18 +57,20 @@ void FrameSink::Run() {
   int index = 0;
   for (;;) {
     Image frame;
+    int video_frames = 1;
     {
       std::unique_lock<std::mutex> lock(mutex_);
       changed_.wait(lock, [&] { return closing_ || !queue_.empty(); });
       if (queue_.empty()) return;  // closing and drained
-      frame = std::move(queue_.front());
+      frame = std::move(queue_.front().first);
+      video_frames = queue_.front().second;
       queue_.pop_front();
       changed_.notify_all();
     }
     ++index;
     std::string e;
     if (png_) e = WritePng(frame, FramePath(options_.frames_dir, index), options_.png);
-    if (e.empty() && video_.is_open()) e = video_.Write(frame);
+    for (int k = 0; k < video_frames && e.empty() && video_.is_open(); ++k) e = video_.Write(frame);
     if (!e.empty()) {
       std::lock_guard<std::mutex> lock(mutex_);
       if (error_.empty()) error_ = e;

@@ -8,6 +8,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <utility>
 
 #include "render/image.h"
 #include "render/png_io.h"
@@ -20,7 +21,7 @@ struct FrameSinkOptions {
   PngOptions png;
   std::string video_path;  // MP4 piped into ffmpeg; "" = no video
   VideoOptions video;
-  int queue_depth = 3;     // frames held before Submit() blocks (each 8 MB at 1920x1080)
+  int queue_depth = 3;  // frames held before Submit() blocks (each 8 MB at 1920x1080)
 };
 
 class FrameSink {
@@ -33,8 +34,10 @@ class FrameSink {
   // Starts writing width x height frames. "" or an error (folder cannot be made, ...). A video
   // without ffmpeg is not an error: the PNG frames are still written and notice() says so.
   std::string Open(const FrameSinkOptions& options, int width, int height);
-  // Queues the frame (moved). Returns the first write error so far, "" while all is well.
-  std::string Submit(Image frame);
+  // Queues the frame (moved): one PNG, and `video_frames` frames of video (a still held
+  // at the end of a video is one PNG and several video frames). Returns the first write
+  // error so far, "" while all is well.
+  std::string Submit(Image frame, int video_frames = 1);
   // Writes what is queued, finishes the video. "" or the first error.
   std::string Close();
 
@@ -53,8 +56,8 @@ class FrameSink {
   std::thread worker_;
   std::mutex mutex_;
   std::condition_variable changed_;
-  std::deque<Image> queue_;
-  std::string error_;  // first error of the worker, under mutex_
+  std::deque<std::pair<Image, int>> queue_;  // frames and their video frame counts
+  std::string error_;                        // first error of the worker, under mutex_
 };
 
 }  // namespace furrow

@@ -6,11 +6,16 @@
 #include <string>
 #include <vector>
 
+#include "render/canvas.h"
+#include "render/canvas_layout.h"
 #include "render/frame.h"
 #include "render/image.h"
 #include "render/layout.h"
+#include "render/render_stats.h"
 
 namespace furrow {
+
+class Painter;
 
 // Supported picture sizes (px). Odd sizes render; the video encoder pads them to even.
 constexpr int kMinWidth = 320, kMinHeight = 180;
@@ -18,12 +23,6 @@ constexpr int kMaxWidth = 3840, kMaxHeight = 2160;
 
 // DejaVu Sans: $FURROW_FONT if set, else where fonts-dejavu-core installs it.
 std::string DefaultFontPath();
-
-// What a render skipped rather than refused: items with non-finite coordinates or sizes.
-struct RenderStats {
-  int skipped_items = 0;
-  std::vector<std::string> warnings;  // one line per kind of problem, with the count
-};
 
 class Renderer {
  public:
@@ -39,20 +38,25 @@ class Renderer {
   // wrong with the frame (then *image is left as it was). Items that cannot be drawn (NaN
   // coordinates, radius <= 0) are skipped and reported in last_stats().
   std::string Render(const Frame& frame, Image* image);
+  // The same for several frames side by side with what they share (render/canvas.h).
+  std::string Render(const Canvas& canvas, Image* image);
 
   int width() const { return width_; }
   int height() const { return height_; }
   const RenderStats& last_stats() const { return stats_; }
   // Where the last frame's parts went (plot rectangle, colour bars, chart...).
   const Layout& last_layout() const { return layout_; }
+  // The same for the last canvas.
+  const CanvasLayout& last_canvas_layout() const { return canvas_layout_; }
 
  private:
-  struct Impl;
   Renderer() = default;
+  std::string Read(Image* image);
   int width_ = 0, height_ = 0;
   RenderStats stats_;
   Layout layout_;
-  std::unique_ptr<Impl> impl_;
+  CanvasLayout canvas_layout_;
+  std::unique_ptr<Painter> painter_;
 };
 
 }  // namespace furrow

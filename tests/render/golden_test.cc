@@ -22,8 +22,7 @@ namespace {
 // out_name: the stem of the files written on failure (default: the golden's name).
 void CheckGolden(const std::string& name, const Image& actual, std::string out_name = "") {
   if (out_name.empty()) out_name = name;
-  const std::filesystem::path golden =
-      std::filesystem::path(FURROW_GOLDEN_DIR) / (name + ".png");
+  const std::filesystem::path golden = std::filesystem::path(FURROW_GOLDEN_DIR) / (name + ".png");
   if (std::getenv("FURROW_UPDATE_GOLDEN")) {
     std::filesystem::create_directories(golden.parent_path());
     PngOptions small;
@@ -44,7 +43,9 @@ void CheckGolden(const std::string& name, const Image& actual, std::string out_n
   }
   const ImageDiff diff = CompareImages(actual, expected);
   if (Matches(diff)) {
-    if (!diff.identical) std::printf("note: %s is within tolerance, not identical: %s\n", name.c_str(), Describe(diff).c_str());
+    if (!diff.identical)
+      std::printf("note: %s is within tolerance, not identical: %s\n", name.c_str(),
+                  Describe(diff).c_str());
     return;
   }
   std::filesystem::create_directories(out_dir);
@@ -105,6 +106,17 @@ TEST(GoldenSimFrame, MatchesGolden) {
   CheckGolden("sim_frame", RenderScene(frame, 800, 450));
 }
 
+// Three panels in one picture (render/canvas.h): shared colour bar, shared chart with
+// dashed series on fixed axes, a note band, the wedge polygon.
+TEST(GoldenCanvas, MatchesGolden) {
+  std::string error;
+  auto renderer = Renderer::Create(960, 540, DefaultFontPath(), &error);
+  ASSERT_TRUE(renderer) << error;
+  Image image;
+  ASSERT_EQ(renderer->Render(test::GoldenCanvas(), &image), "");
+  CheckGolden("canvas_3x1", image);
+}
+
 // The comparison itself: a missing golden and a changed picture fail, with the files written.
 Image g_probe;  // EXPECT_FATAL_FAILURE's statement may not use locals
 
@@ -120,7 +132,8 @@ TEST(GoldenCheck, ChangedPictureFailsWithADifferenceImage) {
   g_probe = RenderScene(test::GoldenScene("flat_grains"), 640, 360);
   // A 20 x 20 px black square: 0.17 % of the pixels, far beyond 32/255.
   for (int y = 200; y < 220; ++y) {
-    for (int x = 300; x < 320; ++x) g_probe.Pixel(x, y)[0] = g_probe.Pixel(x, y)[1] = g_probe.Pixel(x, y)[2] = 0;
+    for (int x = 300; x < 320; ++x)
+      g_probe.Pixel(x, y)[0] = g_probe.Pixel(x, y)[1] = g_probe.Pixel(x, y)[2] = 0;
   }
   std::filesystem::remove("golden_out/changed_probe.diff.png");
   EXPECT_FATAL_FAILURE(CheckGolden("flat_grains", g_probe, "changed_probe"), "differs from");

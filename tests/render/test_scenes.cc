@@ -64,8 +64,11 @@ Frame BedFrame() {
   f.segments.push_back({0.0, 0.0, kWidth, 0.0, 0.004, wall});
   f.segments.push_back({0.0, 0.0, 0.0, kHeight, 0.004, wall});
   f.segments.push_back({kWidth, 0.0, kWidth, kHeight, 0.004, wall});
-  f.segments.push_back({kPlateX, kPlateY, kPlateX + kPlateLength * std::cos(kPlateAngle),
-                        kPlateY + kPlateLength * std::sin(kPlateAngle), 0.004,
+  f.segments.push_back({kPlateX,
+                        kPlateY,
+                        kPlateX + kPlateLength * std::cos(kPlateAngle),
+                        kPlateY + kPlateLength * std::sin(kPlateAngle),
+                        0.004,
                         {0.75f, 0.12f, 0.1f, 1.0f}});
   Rng rng{12345};
   const double pitch = 0.0112, row = pitch * std::sqrt(3.0) / 2.0;
@@ -208,6 +211,63 @@ void AddForceChart(Frame* f, ChartPlacement placement) {
   c.y_unit = "N/m";
   c.placement = placement;
   f->chart = c;
+}
+
+void AddWedgePolygon(Frame* f) {
+  const double top_y = kSurface + 0.035;
+  const double top_x = kPlateX + (top_y - kPlateY) / std::tan(kPlateAngle);
+  Polygon wedge;
+  wedge.points = {{kPlateX, kPlateY}, {top_x + 0.035 / std::tan(0.5), kSurface}, {top_x, top_y}};
+  wedge.label = "wedge model";
+  f->polygons.push_back(wedge);
+}
+
+Canvas GoldenCanvas() {
+  Canvas c;
+  c.columns = 3;
+  c.rows = 1;
+  c.title = "Three plates side by side";
+  c.texts.push_back({"plate travel x = 51.2 mm"});
+  c.notes = {"The wedge forms ahead of the plate"};
+  c.note_lines = 1;
+  const char* captions[] = {"A = 30\u00b0", "A = 45\u00b0", "A = 60\u00b0"};
+  for (int i = 0; i < 3; ++i) {
+    Frame f = BedFrame();
+    ColorBySpeed(&f, Colormap::kViridis);
+    f.title = captions[i];
+    f.texts.push_back({"drag = " + std::to_string(40 + 40 * i) + " N/m"});
+    if (i == 1) AddDisplacementArrows(&f);
+    if (i == 2) {
+      AddWedgePolygon(&f);
+      AddOverlayLines(&f);
+    }
+    c.panels.push_back(f);
+  }
+  Chart chart;
+  const Rgba colors[] = {
+      {0.0f, 0.447f, 0.698f, 1.0f}, {0.835f, 0.369f, 0.0f, 1.0f}, {0.0f, 0.62f, 0.451f, 1.0f}};
+  for (int i = 0; i < 3; ++i) {
+    ChartSeries drag{captions[i], {}, {}, colors[i], false};
+    ChartSeries lift{"", {}, {}, colors[i], true};
+    for (int k = 0; k <= 100; ++k) {
+      const double x = 0.5 * k;
+      drag.x.push_back(x);
+      drag.y.push_back((40 + 40 * i) * (1.0 - std::exp(-x / 14.0)) + 3.0 * std::sin(0.9 * x));
+      lift.x.push_back(x);
+      lift.y.push_back((60 - 15 * i) * (1.0 - std::exp(-x / 18.0)));
+    }
+    chart.series.push_back(drag);
+    chart.series.push_back(lift);
+  }
+  chart.x_label = "plate displacement x";
+  chart.x_unit = "mm";
+  chart.y_label = "drag (solid), lift (dashed)";
+  chart.y_unit = "N/m";
+  chart.x_min = 0.0;
+  chart.x_max = 100.0;
+  chart.y_max = 150.0;
+  c.chart = chart;
+  return c;
 }
 
 Frame GoldenScene(const std::string& name) {

@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "render/canvas.h"
 #include "render/frame.h"
 
 namespace furrow::test {
@@ -26,6 +27,15 @@ void AddVerticalVelocityGrid(Frame* f);
 void AddOverlayLines(Frame* f);
 // Drag and lift (N/m) against displacement (mm).
 void AddForceChart(Frame* f, ChartPlacement placement);
+
+// The wedge model's triangle over the pile ahead of the plate, labelled.
+void AddWedgePolygon(Frame* f);
+
+// Three panels side by side (3 x 1): the bed coloured by speed on one scale (one shared
+// colour bar), the second with arrows, the third with the wedge and the overlay lines;
+// a title, a header text, a note, and one chart of three runs' drag (solid) and lift
+// (dashed) on fixed axes.
+Canvas GoldenCanvas();
 
 // One of the golden scenes by name: "flat_grains", "viridis_speed", "arrows_magma",
 // "grid_log_magma", "diverging_grid", "chart_16x9", "layout_4x3".

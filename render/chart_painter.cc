@@ -1,0 +1,176 @@
+#include "render/chart_painter.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "render/decorations.h"
+#include "render/ticks.h"
+
+namespace furrow {
+
+namespace {
+
+bool Finite(double a) { return std::isfinite(a); }
+
+constexpr Rgba kGridLine = {0.88f, 0.88f, 0.88f, 1.0f};
+// Series colours when the chart gives none (Okabe-Ito: blue, vermillion, green, ...).
+constexpr Rgba kPalette[] = {{0.0f, 0.447f, 0.698f, 1.0f},   {0.835f, 0.369f, 0.0f, 1.0f},
+                             {0.0f, 0.62f, 0.451f, 1.0f},    {0.8f, 0.475f, 0.655f, 1.0f},
+                             {0.337f, 0.706f, 0.914f, 1.0f}, {0.902f, 0.624f, 0.0f, 1.0f}};
+
+}  // namespace
+
+void DrawChart(Painter& p, const Chart& c, const PixelRect& P, const Layout& L) {
+  Font& font = p.font();
+  const int sp = L.small_px;
+  const double asc = font.Ascent(sp), desc = font.Descent(sp);
+  const double lw = std::max(1.0, std::round(L.scale_factor));
+  const double pad = std::round(sp * 0.6), tick = std::round(sp * 0.35);
+
+  // Data range: every finite point of every series; y always includes 0 (forces).
+  double xlo = INFINITY, xhi = -INFINITY, ylo = 0.0, yhi = 0.0;
+  bool any = false;
+  for (const ChartSeries& s : c.series) {
+    for (size_t i = 0; i < s.x.size(); ++i) {
+      if (!Finite(s.x[i]) || !Finite(s.y[i])) continue;
+      any = true;
+      xlo = std::min(xlo, s.x[i]);
+      xhi = std::max(xhi, s.x[i]);
+      ylo = std::min(ylo, s.y[i]);
+      yhi = std::max(yhi, s.y[i]);
+    }
+  }
+  if (!any) {
+    xlo = 0.0;
+    xhi = 1.0;
+    ylo = 0.0;
+    yhi = 1.0;
+  }
+  // Fixed ranges win over the data's (y still includes 0).
+  if (Finite(c.x_min)) xlo = c.x_min;
+  if (Finite(c.x_max)) xhi = c.x_max;
+  if (Finite(c.y_min)) ylo = std::min(c.y_min, 0.0);
+  if (Finite(c.y_max)) yhi = std::max(c.y_max, 0.0);
+  bool legend = false;
+  for (const ChartSeries& s : c.series) legend = legend || !s.label.empty();
+  const std::string xtitle = AxisTitle(c.x_label, c.x_unit);
+  const std::string ytitle = AxisTitle(c.y_label, c.y_unit);
+  // x spans the data exactly; y the data and 0, with 5 % room above and below (a flat or
+  // single-point series gets a unit of room).
+  if (!(xhi > xlo)) {
+    xlo -= 0.5;
+    xhi += 0.5;
+  }
+  const double ypad = yhi > ylo ? 0.05 * (yhi - ylo) : 1.0;
+  ylo -= ypad;
+  yhi += ypad;
+  // The axes box depends on the tick labels' widths and the tick counts on the box: start
+  // from the panel, settle in two rounds. Ticks at least ~4 (x) and ~2.2 (y) text sizes apart.
+  PixelRect A = {P.x, P.y, P.w, P.h};
+  std::vector<Tick> xticks, yticks;
+  for (int round = 0; round < 2; ++round) {
+    xticks = LinearTicksAtMost(xlo, xhi, static_cast<int>(A.w / (sp * 4.0)) + 1);
+    yticks = LinearTicksAtMost(ylo, yhi, static_cast<int>(A.h / (sp * 2.2)) + 1);
+    double ylab_w = 0.0;
+    for (const Tick& t : yticks) ylab_w = std::max(ylab_w, double(font.Measure(t.label, sp)));
+    const double last_half = xticks.empty() ? 0.0 : 0.5 * font.Measure(xticks.back().label, sp);
+    A.x = std::round(P.x + pad + (ytitle.empty() ? 0.0 : asc + desc + pad * 0.6) + ylab_w + tick +
+                     pad * 0.5);
+    // Below the legend row (and half a label, so the top tick label fits).
+    A.y = std::round(P.y + pad + (!legend ? 0.0 : asc + desc + pad * 0.5) + asc * 0.5);
+    const double right = std::round(P.Right() - pad - std::max(0.0, last_half - pad));
+    const double bottom =
+        std::round(P.Bottom() - pad - (xtitle.empty() ? 0.0 : asc + desc + pad * 0.4) -
+                   (asc + desc) - tick - pad * 0.3);
+    A.w = right - A.x;
+    A.h = bottom - A.y;
+  }
+  if (A.w < 20 || A.h < 20) return;  // too small to say anything
+
+  // Panel, grid lines, box, ticks, labels.
+  p.Rect(P.x, P.y, P.w, P.h, {1.0f, 1.0f, 1.0f, 0.88f});
+  p.Rect(P.x, P.y, P.w, lw, {0.6f, 0.6f, 0.6f, 1.0f});
+  p.Rect(P.x, P.Bottom() - lw, P.w, lw, {0.6f, 0.6f, 0.6f, 1.0f});
+  p.Rect(P.x, P.y, lw, P.h, {0.6f, 0.6f, 0.6f, 1.0f});
+  p.Rect(P.Right() - lw, P.y, lw, P.h, {0.6f, 0.6f, 0.6f, 1.0f});
+  auto X = [&](double v) { return A.x + (v - xlo) / (xhi - xlo) * A.w; };
+  auto Y = [&](double v) { return A.Bottom() - (v - ylo) / (yhi - ylo) * A.h; };
+  for (const Tick& t : xticks) p.Rect(std::round(X(t.value)), A.y, lw, A.h, kGridLine);
+  for (const Tick& t : yticks) p.Rect(A.x, std::round(Y(t.value)), A.w, lw, kGridLine);
+  if (ylo < 0.0 && yhi > 0.0) p.Rect(A.x, std::round(Y(0.0)), A.w, lw, {0.55f, 0.55f, 0.55f, 1});
+  p.Rect(A.x, A.y, A.w, lw, kInk);
+  p.Rect(A.x, A.Bottom(), A.w + lw, lw, kInk);
+  p.Rect(A.x, A.y, lw, A.h, kInk);
+  p.Rect(A.Right(), A.y, lw, A.h, kInk);
+  for (const Tick& t : xticks) {
+    const double x = std::round(X(t.value));
+    p.Rect(x, A.Bottom(), lw, tick, kInk);
+    p.Text(t.label, x - 0.5 * font.Measure(t.label, sp), A.Bottom() + tick + asc + pad * 0.3, sp,
+           kInk);
+  }
+  for (const Tick& t : yticks) {
+    const double y = std::round(Y(t.value));
+    p.Rect(A.x - tick, y, tick, lw, kInk);
+    p.Text(t.label, A.x - tick - pad * 0.4 - font.Measure(t.label, sp), y + 0.5 * asc, sp, kInk);
+  }
+  if (!xtitle.empty()) {
+    p.Text(xtitle, A.x + 0.5 * (A.w - font.Measure(xtitle, sp)), P.Bottom() - pad - desc, sp, kInk);
+  }
+  if (!ytitle.empty()) {
+    p.Text(ytitle, P.x + pad + asc, A.y + 0.5 * (A.h + font.Measure(ytitle, sp)), sp, kInk, true);
+  }
+  p.FlushTri();
+  p.FlushText();
+
+  // Series, clipped to the axes box.
+  p.Scissor(A);
+  const double sw = std::max(1.2, 2.2 * L.scale_factor);
+  int palette = 0;
+  std::vector<Rgba> colors;
+  for (const ChartSeries& s : c.series) {
+    Rgba col = s.color.a > 0.0f ? s.color : kPalette[palette++ % 6];
+    colors.push_back(col);
+    std::vector<std::array<double, 2>> pts;
+    for (size_t i = 0; i < s.x.size(); ++i) {
+      if (!Finite(s.x[i]) || !Finite(s.y[i])) {
+        p.Path(pts, sw, col, s.dashed);
+        pts.clear();
+        continue;
+      }
+      pts.push_back({X(s.x[i]), Y(s.y[i])});
+    }
+    p.Path(pts, sw, col, s.dashed);
+    if (pts.size() == 1) p.Rect(pts[0][0] - sw, pts[0][1] - sw, 2 * sw, 2 * sw, col);
+  }
+  p.FlushTri();
+  p.NoScissor();
+
+  // Legend: one row above the axes, right-aligned, so that it never hides a curve.
+  if (legend) {
+    const double sample = std::round(sp * 1.6), space = std::round(sp * 1.0);
+    double total = 0.0;
+    for (const ChartSeries& s : c.series) {
+      if (!s.label.empty()) total += sample + pad * 0.5 + font.Measure(s.label, sp) + space;
+    }
+    double lx = std::max(A.x, A.Right() - (total - space));
+    const double base = std::round(P.y + pad + asc);
+    for (size_t i = 0; i < c.series.size(); ++i) {
+      if (c.series[i].label.empty()) continue;
+      const double ly = base - asc * 0.4;
+      if (c.series[i].dashed) {
+        p.Path({{lx, ly}, {lx + sample, ly}}, sw, colors[i], true);
+      } else {
+        p.Line(lx, ly, lx + sample, ly, sw, colors[i], 0);
+      }
+      lx += sample + pad * 0.5;
+      lx += p.Text(c.series[i].label, lx, base, sp, kInk) + space;
+    }
+    p.FlushTri();
+    p.FlushText();
+  }
+}
+
+}  // namespace furrow

@@ -26,7 +26,7 @@ void AddGrains(const Model& model, const RenderModel& render, const Snapshot& s,
     frame.circle_scale.min = 0.0;
     frame.circle_scale.max = 2.0 * model.plate.speed;
   } else if (by == GrainColoring::kDisplacement) {
-    frame.circle_scale.label = "displacement since the plate started";
+    frame.circle_scale.label = "grain displacement";
     frame.circle_scale.unit = "mm";
     frame.circle_scale.min = 0.0;
     frame.circle_scale.max = 1e3 * std::max(0.25 * model.plate.travel, 1e-3);
@@ -195,14 +195,35 @@ void AddChart(const std::vector<ForceLogRow>& history, Frame& frame) {
 
 }  // namespace
 
+std::string PlateCaption(const Model& model) {
+  return Printf("A = %.0f°, V = %.2f m/s, Z = %.0f mm", Degrees(model.plate.shape.angle),
+                model.plate.speed, 1e3 * model.plate.shape.depth);
+}
+
+std::vector<std::string> NotesAt(const RenderModel& render, double x) {
+  std::vector<std::string> out;
+  for (const LessonNote& n : render.notes) {
+    if (x >= n.from && x < n.to) out.push_back(n.text);
+  }
+  return out;
+}
+
+int NoteLinesToReserve(const RenderModel& render) {
+  // The most notes at once is reached where some note starts.
+  size_t most = 0;
+  for (const LessonNote& n : render.notes) most = std::max(most, NotesAt(render, n.from).size());
+  return int(most);
+}
+
 Frame BuildFrame(const Model& model, const RenderModel& render, const Snapshot& s,
                  const std::vector<ForceLogRow>& history, const FrameOverlays& overlays) {
   Frame frame;
   // The box plus a margin for the walls drawn outside it.
   frame.world = {-0.01, -0.01, s.container_width + 0.01, s.container_height + 0.01};
-  frame.title =
-      Printf("%s — A = %.0f°, V = %.2f m/s, Z = %.0f mm", model.name.c_str(),
-             Degrees(model.plate.shape.angle), model.plate.speed, 1e3 * model.plate.shape.depth);
+  frame.title = model.name + " — " + PlateCaption(model);
+  if (!render.title.empty()) frame.title = render.title;
+  frame.notes = NotesAt(render, s.plate_displacement);
+  frame.note_lines = NoteLinesToReserve(render);
   if (render.Has(kLayerGrains)) AddGrains(model, render, s, frame);
   if (render.Has(kLayerWalls)) AddWallsAndPlate(s, frame);
   if (render.Has(kLayerArrows)) AddArrows(model, render, s, frame);
@@ -212,6 +233,7 @@ Frame BuildFrame(const Model& model, const RenderModel& render, const Snapshot& 
   if (render.Has(kLayerShearBand)) AddShearBands(s, overlays, frame);
   if (render.Has(kLayerPile) && overlays.pile) AddPile(s, *overlays.pile, frame);
   if (render.Has(kLayerText)) {
+    if (!render.title.empty()) frame.texts.push_back({PlateCaption(model)});
     for (std::string text :
          {Printf("t = %.3f s", std::max(s.time, 0.0)),
           Printf("x = %.1f mm", 1e3 * s.plate_displacement), Printf("drag = %.1f N/m", s.drag),

@@ -24,7 +24,18 @@ struct FrameOverlays {
   std::optional<double> model_theta;     // rad; with "shear_band": the wedge model's band
 };
 
-// `history`: the force log up to the snapshot, for the chart.
+// "A = 60°, V = 0.10 m/s, Z = 80 mm": the plate of a run, as captions show it.
+std::string PlateCaption(const Model& model);
+
+// The lesson's notes shown at plate travel x (m), in the file's order.
+std::vector<std::string> NotesAt(const RenderModel& render, double x);
+// Lines to reserve for notes so that a video's layout holds still: the most notes shown
+// at once over the whole travel (0 without notes).
+int NoteLinesToReserve(const RenderModel& render);
+
+// `history`: the force log up to the snapshot, for the chart. With a lesson title the
+// title is the lesson's and the plate's caption opens the header line; the lesson's
+// notes at the snapshot's travel are drawn under it.
 Frame BuildFrame(const Model& model, const RenderModel& render, const Snapshot& snapshot,
                  const std::vector<ForceLogRow>& history, const FrameOverlays& overlays = {});
 

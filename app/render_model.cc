@@ -36,6 +36,12 @@ RenderModel CompileRender(const Scene& scene) {
   m.arrow_scale = r.arrow_scale;
   m.video = r.video;
   m.video_fps = r.video_fps;
+  const LessonSpec& lesson = scene.lesson;
+  m.title = lesson.title;
+  for (const TravelSpan& n : lesson.notes) m.notes.push_back({n.from, n.to, n.text});
+  for (const TravelSpan& p : lesson.playback) m.playback.push_back({p.from, p.to, p.value});
+  m.wedge_still = lesson.wedge_still;
+  m.still_seconds = lesson.still_seconds;
   return m;
 }
 

@@ -40,6 +40,20 @@ enum class GrainColoring { kFlat, kSpeed, kDisplacement, kSize };
 inline constexpr std::array<std::string_view, 4> kGrainColoringNames = {"flat", "speed",
                                                                         "displacement", "size"};
 
+// A lesson's note: shown while the plate's travel is in [from, to).
+struct LessonNote {
+  double from = 0.0, to = 0.0;  // m
+  std::string text;
+  bool operator==(const LessonNote&) const = default;
+};
+
+// A playback speed over a span of travel: frames per mm in [from, to).
+struct PlaybackSpan {
+  double from = 0.0, to = 0.0;  // m
+  double frames_per_mm = 0.0;
+  bool operator==(const PlaybackSpan&) const = default;
+};
+
 struct RenderModel {
   bool enabled = false;
   LayerMask layers = 0;
@@ -51,6 +65,13 @@ struct RenderModel {
   double arrow_scale = 0.0;  // m drawn per m; 0 = automatic
   bool video = false;
   double video_fps = 0.0;
+
+  // The lesson's ([lesson] table): what the pupils read over the frames and how fast.
+  std::string title;                   // "" = the run's own
+  std::vector<LessonNote> notes;       // by travel
+  std::vector<PlaybackSpan> playback;  // not overlapping, in the file's order
+  bool wedge_still = false;
+  double still_seconds = 0.0;  // s the video holds the still
 
   bool Has(Layer layer) const { return (layers & layer) != 0; }
   bool operator==(const RenderModel&) const = default;

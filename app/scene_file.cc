@@ -20,6 +20,7 @@
 
 #include "app/did_you_mean.h"
 #include "app/scene_schema.h"
+#include "app/travel_spans.h"
 #include "engine/analysis/wedge_model.h"
 #include "engine/bed.h"
 #include "engine/model.h"
@@ -324,6 +325,12 @@ class SceneValidator {
           } else if constexpr (std::is_same_v<F, IntPairField>) {
             auto [first, second] = field(*scene);
             return ValidateIntPair(spec, dotted, node, first, second);
+          } else if constexpr (std::is_same_v<F, TravelSpanListField>) {
+            std::vector<SpanIssue> issues;
+            const auto spans = ReadTravelSpans(spec, node, &issues);
+            for (const SpanIssue& i : issues) Error(At(i.where), dotted, i.message);
+            if (spans) field(*scene) = *spans;
+            return spans.has_value();
           }
         },
         spec.field);

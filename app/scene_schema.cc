@@ -250,6 +250,29 @@ std::vector<TableSpec> BuildSchema() {
       {.name = "video_fps", .field = FURROW_FIELD(double, render.video_fps), .unit = "per s",
        .range = Above(0), .meaning = "frame rate of the video"},
   }});
+
+  schema.push_back(TableSpec{"lesson", "the classroom's additions to the frames and the video (scenes/teaching/README.md)", {
+      {.name = "title", .field = FURROW_FIELD(std::string, lesson.title),
+       .meaning = "title over every frame; \"\" = the run's own (name, A, V, Z)"},
+      {.name = "notes", .field = FURROW_FIELD(std::vector<TravelSpan>, lesson.notes),
+       .unit = "m of travel", .span_key = "text",
+       .meaning = "short notes, each shown on a band under the title while the plate's travel "
+                  "is in [from, to); keep each to one line"},
+      {.name = "playback", .field = FURROW_FIELD(std::vector<TravelSpan>, lesson.playback),
+       .unit = "m of travel", .range = Above(0), .span_key = "frames_per_mm",
+       .meaning = "frames per mm of travel over [from, to), e.g. slow motion of the first "
+                  "centimetre; elsewhere render.frames_per_mm (or frames_per_second); the "
+                  "spans may not overlap. A replay (furrow render) follows it too, its frames "
+                  "between snapshots interpolated"},
+      {.name = "wedge_still", .field = FURROW_FIELD(bool, lesson.wedge_still),
+       .meaning = "end with a still of the last frame with the wedge model (Eqs. 3-5: pile "
+                  "height h, band angle theta, the wedge triangle) drawn over the grains: "
+                  "wedge_still.png, and held at the end of the video; needs analysis.pile "
+                  "(alpha_r is measured)"},
+      {.name = "still_seconds", .field = FURROW_FIELD(double, lesson.still_seconds),
+       .unit = "s", .range = AtLeast(0),
+       .meaning = "how long the video holds the wedge still (0 = the PNG only)"},
+  }});
   // clang-format on
   return schema;
 }
@@ -257,6 +280,19 @@ std::vector<TableSpec> BuildSchema() {
 #undef FURROW_FIELD
 
 std::string Quoted(std::string_view s) { return "\"" + std::string(s) + "\""; }
+
+// Spans as TOML: [{from = 0, to = 0.01, text = "..."}, ...].
+std::string TravelSpansText(const std::vector<TravelSpan>& spans, std::string_view span_key) {
+  std::string out = "[";
+  for (size_t i = 0; i < spans.size(); ++i) {
+    const TravelSpan& s = spans[i];
+    out += (i ? ", " : "") + std::string("{from = ") + FormatNumber(s.from) +
+           ", to = " + FormatNumber(s.to) + ", " + std::string(span_key) + " = ";
+    out += span_key == "text" ? Quoted(s.text) : FormatNumber(s.value);
+    out += "}";
+  }
+  return out + "]";
+}
 
 // Type column of the reference.
 std::string TypeName(const KeySpec& key) {
@@ -272,6 +308,9 @@ std::string TypeName(const KeySpec& key) {
         if constexpr (std::is_same_v<F, StringListField>) return "array of strings";
         if constexpr (std::is_same_v<F, IntPairField>) {
           return "[" + std::string(key.pair_names) + "] integers";
+        }
+        if constexpr (std::is_same_v<F, TravelSpanListField>) {
+          return "array of {from, to, " + std::string(key.span_key) + "}";
         }
       },
       key.field);
@@ -305,6 +344,9 @@ std::string DefaultText(const KeySpec& key) {
           if constexpr (std::is_same_v<F, IntPairField>) {
             auto [a, b] = field(scene);
             return "[" + std::to_string(*a) + ", " + std::to_string(*b) + "]";
+          }
+          if constexpr (std::is_same_v<F, TravelSpanListField>) {
+            return field(scene).empty() ? "[]" : TravelSpansText(field(scene), key.span_key);
           }
         },
         key.field);
@@ -432,6 +474,10 @@ std::string ExpectedType(const KeySpec& key) {
         if constexpr (std::is_same_v<F, IntPairField>) {
           return "an array of two integers [" + std::string(key.pair_names) + "]";
         }
+        if constexpr (std::is_same_v<F, TravelSpanListField>) {
+          return "an array of tables {from = m, to = m, " + std::string(key.span_key) + " = " +
+                 (key.span_key == "text" ? "\"...\"" : "a number") + "}";
+        }
       },
       key.field);
 }
@@ -464,6 +510,11 @@ std::string DescribeAllowed(const KeySpec& key) {
           }
           if (key.even) out += ", both even";
           return out;
+        }
+        if constexpr (std::is_same_v<F, TravelSpanListField>) {
+          std::string out = "0 <= from < to";
+          if (key.span_key == "text") return out + ", text not empty";
+          return out + ", " + key.range.Describe(key.span_key, "") + ", spans not overlapping";
         }
       },
       key.field);
@@ -514,6 +565,8 @@ std::vector<std::pair<std::string, SettingValue>> SceneSettings(const Scene& sce
               std::string joined;
               for (const std::string& v : field(copy)) joined += (joined.empty() ? "" : ",") + v;
               return joined;
+            } else if constexpr (std::is_same_v<F, TravelSpanListField>) {
+              return TravelSpansText(field(copy), key.span_key);
             } else {
               const auto [a, b] = field(copy);
               return std::to_string(*a) + "," + std::to_string(*b);

@@ -35,7 +35,8 @@ ValueRange Between(double min, double max, bool min_open = false, bool max_open 
 
 // Where a key's value goes. The pointer type also says what the file must hold:
 // double = number (integers accepted), int / uint64_t = integer, bool, string (a choice
-// when KeySpec::choices is not empty), list of strings from choices, pair of integers.
+// when KeySpec::choices is not empty), list of strings from choices, pair of integers,
+// list of travel spans ({from, to, <span_key>} tables).
 using DoubleField = double& (*)(Scene&);
 using IntField = int& (*)(Scene&);
 using Uint64Field = uint64_t& (*)(Scene&);
@@ -43,8 +44,9 @@ using BoolField = bool& (*)(Scene&);
 using StringField = std::string& (*)(Scene&);
 using StringListField = std::vector<std::string>& (*)(Scene&);
 using IntPairField = std::pair<int*, int*> (*)(Scene&);
+using TravelSpanListField = std::vector<TravelSpan>& (*)(Scene&);
 using SceneField = std::variant<DoubleField, IntField, Uint64Field, BoolField, StringField,
-                                StringListField, IntPairField>;
+                                StringListField, IntPairField, TravelSpanListField>;
 
 // Where a default comes from: the paper states it, or the paper leaves it open and the
 // value is ours.
@@ -61,6 +63,9 @@ struct KeySpec {
   bool required = false;             // must be in the file (required strings must not be empty)
   bool even = false;                 // pair: both elements must be even
   std::string_view pair_names = "";  // pair: "width, height"
+  // Travel spans: the name of each span's third key, a string ("text") or a number in
+  // `range` (e.g. "frames_per_mm"); from and to are m of travel, 0 <= from < to.
+  std::string_view span_key = "";
   DefaultFrom origin = DefaultFrom::kNone;
   std::string_view default_text = "";  // docs: shown instead of the Scene's default
   std::string_view meaning = "";

@@ -110,6 +110,23 @@ struct RenderSpec {
   double video_fps = 30.0;
 };
 
+// A span of plate travel and what happens in it: a lesson's note, or a playback speed.
+struct TravelSpan {
+  double from = 0.0, to = 0.0;  // m of plate travel, from < to
+  std::string text;             // a note: the text shown
+  double value = 0.0;           // a playback span: frames per mm of travel
+  bool operator==(const TravelSpan&) const = default;
+};
+
+// The classroom's additions to the pictures (scenes/teaching/README.md).
+struct LessonSpec {
+  std::string title;                 // over the frames; "" = the run's own title
+  std::vector<TravelSpan> notes;     // shown while the travel is in [from, to)
+  std::vector<TravelSpan> playback;  // frames per mm over [from, to) (slow motion)
+  bool wedge_still = false;          // end with a still of the wedge model over the grains
+  double still_seconds = 3.0;        // how long the video holds that still
+};
+
 struct Scene {
   std::string name = "unnamed";
   std::string source_path;  // file it came from ("" when built in code)
@@ -126,6 +143,7 @@ struct Scene {
   WatchdogSpec watchdog;
   AnalysisSpec analysis;
   RenderSpec render;
+  LessonSpec lesson;
 };
 
 }  // namespace furrow

@@ -77,6 +77,9 @@ std::vector<std::string> Candidates(const KeySpec& key, const Scene& defaults) {
           std::vector<std::string> out;
           for (std::string_view c : key.choices) out.push_back(Wrapped("[\"", c, "\"]"));
           return out;
+        } else if constexpr (std::is_same_v<F, TravelSpanListField>) {
+          const std::string value = key.span_key == "text" ? "\"a note\"" : "4";
+          return {"[{from = 0, to = 0.01, " + std::string(key.span_key) + " = " + value + "}]"};
         } else {
           const auto [a, b] = field(scene);
           std::vector<std::string> out;

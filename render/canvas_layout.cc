@@ -71,7 +71,8 @@ CanvasLayout ComputeCanvasLayout(const Canvas& canvas, int width, int height, Fo
   const int cols = std::max(1, canvas.columns), rows = std::max(1, canvas.rows);
   LayoutMetrics panel = m;
   panel.title_px = m.body_px;
-  const double top = header_bottom - m.margin;
+  // The panels' captions a little below the header (their cells start with a margin).
+  const double top = header_bottom - 0.4 * m.margin;
   const double grid_w = width - right_w - (C.bars.empty() ? 0.0 : m.margin);
   const double cell_w = std::floor(grid_w / cols);
   double chart_h = canvas.chart ? std::round(std::clamp(0.32 * height, 120.0, 0.45 * height)) : 0.0;

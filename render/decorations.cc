@@ -20,6 +20,16 @@ std::string LengthLabel(double metres) {
   return buf;
 }
 
+// `text` without its last UTF-8 code point.
+std::string TrimLastCodePoint(std::string text) {
+  while (!text.empty()) {
+    const unsigned char c = static_cast<unsigned char>(text.back());
+    text.pop_back();
+    if ((c & 0xC0) != 0x80) break;  // not a continuation byte: a whole code point is gone
+  }
+  return text;
+}
+
 }  // namespace
 
 void DrawPlotBorder(Painter& p, const Layout& L) {
@@ -104,10 +114,18 @@ void DrawColorBars(Painter& p, const std::vector<ColorBarLayout>& bars, const La
       p.Text(t.label, b.label_x, y + asc * 0.5, sp, kInk);
     }
     if (!b.title.empty()) {
-      const int bp = L.body_px;
-      const double w = p.font().Measure(b.title, bp);
+      // A title longer than its bar (a short panel's) is set smaller, down to 3/4 of the
+      // small text size, then cut with an ellipsis.
+      int bp = L.body_px;
+      const int smallest = std::max(8, static_cast<int>(0.75 * L.small_px));
+      while (bp > smallest && p.font().Measure(b.title, bp) > b.bar.h) --bp;
+      std::string title = b.title;
+      while (title.size() > 1 && p.font().Measure(title, bp) > b.bar.h) {
+        title = TrimLastCodePoint(TrimLastCodePoint(title)) + "…";
+      }
+      const double w = p.font().Measure(title, bp);
       const double ox = b.title_x + 0.5 * (p.font().Ascent(bp) - p.font().Descent(bp));
-      p.Text(b.title, ox, b.bar.y + 0.5 * (b.bar.h + w), bp, kInk, /*rotated=*/true);
+      p.Text(title, ox, b.bar.y + 0.5 * (b.bar.h + w), bp, kInk, /*rotated=*/true);
     }
   }
 }

@@ -1,5 +1,6 @@
 // Exit codes, the same for every subcommand (README, "Exit codes"):
 //   0  done;
+//   1  pictures differ from their golden ones beyond the tolerance (compare, render --golden);
 //   2  bad input or an unusable path (engine/errors.h, InputError): nothing ran, nothing
 //      was written;
 //   3  a run or a replay stopped (unstable, interrupted, a write or read that failed
@@ -9,6 +10,7 @@
 namespace furrow {
 
 inline constexpr int kExitOk = 0;
+inline constexpr int kExitDiffers = 1;
 inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitStopped = 3;
 

@@ -6,8 +6,9 @@
 
 namespace furrow {
 
-FrameRecorder::FrameRecorder(const RenderModel& render, const std::string& out_dir)
-    : render_(render), out_dir_(out_dir) {
+FrameRecorder::FrameRecorder(const RenderModel& render, const std::string& out_dir,
+                             const FrameSchedule& schedule)
+    : render_(render), schedule_(schedule), out_dir_(out_dir) {
   renderer_ = Renderer::Create(render.width, render.height, DefaultFontPath(), &error_);
   if (!renderer_) return;
   FrameSinkOptions options;
@@ -21,13 +22,15 @@ FrameRecorder::~FrameRecorder() { Close(); }
 
 bool FrameRecorder::Due(double plate_displacement, double time) {
   if (!ok()) return false;
-  // Frames per mm of travel, or per second of simulated time.
-  const double clock = render_.frames_per_mm > 0.0
-                           ? 1e3 * plate_displacement * render_.frames_per_mm
-                           : time * render_.frames_per_second;
+  const double clock = schedule_.Clock(plate_displacement, time);
   if (clock + 1e-9 < next_due_) return false;
   next_due_ = std::floor(clock + 1e-9) + 1.0;
   return true;
+}
+
+void FrameRecorder::Submit(Image image, int video_frames) {
+  if (std::string e = sink_.Submit(std::move(image), video_frames); !e.empty()) error_ = e;
+  ++frames_;
 }
 
 void FrameRecorder::Record(const Frame& frame) {
@@ -37,8 +40,38 @@ void FrameRecorder::Record(const Frame& frame) {
     error_ = "frame " + std::to_string(frames_ + 1) + ": " + e;
     return;
   }
-  if (std::string e = sink_.Submit(std::move(image)); !e.empty()) error_ = e;
-  ++frames_;
+  Submit(std::move(image), 1);
+}
+
+void FrameRecorder::Record(const Canvas& canvas) {
+  if (!ok()) return;
+  Image image;
+  if (std::string e = renderer_->Render(canvas, &image); !e.empty()) {
+    error_ = "frame " + std::to_string(frames_ + 1) + ": " + e;
+    return;
+  }
+  Submit(std::move(image), 1);
+}
+
+std::string FrameRecorder::Still(Image image, const std::string& path) {
+  if (std::string e = WritePng(image, path); !e.empty()) return e;
+  const int held = int(std::lround(render_.still_seconds * render_.video_fps));
+  if (held > 0) Submit(std::move(image), held);
+  return error_;
+}
+
+std::string FrameRecorder::RecordStill(const Frame& frame, const std::string& path) {
+  if (!ok()) return error_;
+  Image image;
+  if (std::string e = renderer_->Render(frame, &image); !e.empty()) return e;
+  return Still(std::move(image), path);
+}
+
+std::string FrameRecorder::RecordStill(const Canvas& canvas, const std::string& path) {
+  if (!ok()) return error_;
+  Image image;
+  if (std::string e = renderer_->Render(canvas, &image); !e.empty()) return e;
+  return Still(std::move(image), path);
 }
 
 std::string FrameRecorder::RenderPng(const Frame& frame, const std::string& path) {

@@ -7,6 +7,7 @@
 
 #include "app/bed_command.h"
 #include "app/bench_command.h"
+#include "app/compare_command.h"
 #include "app/exit_codes.h"
 #include "app/lammps_commands.h"
 #include "app/merge_command.h"
@@ -54,11 +55,20 @@ int main(int argc, char** argv) {
 
   RenderOptions render;
   std::vector<std::string> layers;
-  std::string size;
+  std::string size, grid;
   bool video = false, no_video = false;
-  CLI::App* render_cmd =
-      app.add_subcommand("render", "frames and video again from a run's snapshots (run.h5)");
-  render_cmd->add_option("run_dir", render.run_dir, "folder a run wrote")->required();
+  ToleranceFlags render_tolerance;
+  CLI::App* render_cmd = app.add_subcommand(
+      "render", "frames and video again from runs' snapshots (run.h5), several side by side");
+  render_cmd->add_option("run_dir", render.run_dirs, "folders runs wrote (several: side by side)")
+      ->required();
+  render_cmd->add_option("--grid", grid, "panels COLUMNSxROWS, e.g. 1x3 (default: one row)");
+  render_cmd->add_option("--golden", render.golden_dir,
+                         "compare the pictures with this folder's PNGs of the same names "
+                         "(exit 0 all match, 1 some differ, 2 bad input)");
+  render_cmd->add_option("--diff-dir", render.diff_dir,
+                         "difference images of --golden (default: next to the frames)");
+  AddToleranceOptions(render_cmd, &render_tolerance);
   render_cmd->add_option("-o,--out", render.out_dir, "output folder (default RUN_DIR/render)");
   render_cmd
       ->add_option("--layers", layers,
@@ -100,6 +110,16 @@ int main(int argc, char** argv) {
   model_cmd->add_option("--bulk-density", model.bulk_density, "rho*, kg/m^3 (default 0.84*2550)")
       ->check(CLI::PositiveNumber);
   model_cmd->add_flag("--printed", model.printed, "Eq. 6 as printed instead of the derived form");
+
+  CompareOptions compare;
+  ToleranceFlags compare_tolerance;
+  CLI::App* compare_cmd = app.add_subcommand(
+      "compare", "PNG pictures against golden ones (files or folders, pairs by file name)");
+  compare_cmd->add_option("actual", compare.actual, "PNG file or folder")->required();
+  compare_cmd->add_option("golden", compare.golden, "golden PNG file or folder")->required();
+  compare_cmd->add_option("--diff-dir", compare.diff_dir,
+                          "difference images (default: next to each actual picture)");
+  AddToleranceOptions(compare_cmd, &compare_tolerance);
 
   StudyOptions study;
   CLI::App* study_cmd =
@@ -185,7 +205,13 @@ int main(int argc, char** argv) {
       if (!size.empty()) render.size = size;
       if (video) render.video = true;
       if (no_video) render.video = false;
+      if (!grid.empty()) render.grid = grid;
+      render.tolerance = ToleranceOf(render_tolerance);
       return RenderCommand(render);
+    }
+    if (*compare_cmd) {
+      compare.tolerance = ToleranceOf(compare_tolerance);
+      return CompareCommand(compare);
     }
     if (*fit_cmd) {
       fit.repose_deg = fit_repose;

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "app/figures.h"
+#include "app/wedge_overlay.h"
 #include "engine/errors.h"
 
 namespace furrow {
@@ -36,7 +37,7 @@ RunOutputs::RunOutputs(const Scene& scene, const Model& model, const RenderModel
   // Observers exist only when the scene asks for what they make.
   if (model.analysis.wanted()) analysis_.emplace(model);
   if (render.enabled) {
-    frames_.emplace(render, dir);
+    frames_.emplace(render, dir, FrameSchedule(render, model.plate.speed));
     if (!frames_->ok()) std::cerr << "furrow: no frames: " << frames_->error() << "\n";
   }
   figures_ = frames_ && frames_->ok() && analysis_;
@@ -107,6 +108,14 @@ RunSummary RunOutputs::Finish(const Pipeline& pipeline, double wall_seconds, boo
       const Snapshot snap = sim.TakeSnapshot(true);
       WriteFigure10(model_, render_, *frames_, snap, analysis_->Analyse(snap), rows, analysis,
                     dir_);
+    }
+  }
+  if (frames_ && frames_->ok() && render_.wedge_still && outcome.status == RunStatus::kComplete) {
+    const std::string path = dir_ + "/wedge_still.png";
+    if (std::string e = RecordWedgeStill(model_, render_, *frames_, sim.TakeSnapshot(true), rows,
+                                         analysis_ ? &*analysis_ : nullptr, path);
+        !e.empty()) {
+      std::cerr << "furrow: " << path << ": " << e << "\n";
     }
   }
   if (frames_) {

@@ -4,7 +4,7 @@ BUILD ?= build
 JOBS ?= 2
 DEMO_OUT ?= out/demo
 
-.PHONY: deps build test test-slurm demo bench update-golden validate-lammps clean
+.PHONY: deps build test test-slurm demo lesson bench update-golden validate-lammps clean
 
 deps:
 	@./scripts/install-deps
@@ -26,6 +26,11 @@ test-slurm: deps
 demo: build
 	./$(BUILD)/furrow run scenes/demo.toml -o $(DEMO_OUT)
 	@echo "demo outputs in $(DEMO_OUT)/ (run.h5, forces.csv, summary.json, frames/, video.mp4)"
+
+# The classroom lesson (scenes/teaching/README.md): A = 30, 45, 60 degrees side by side in
+# one video. Builds only the furrow program. `scripts/lesson speeds` for V = 0.02, 0.1, 0.2.
+lesson: deps
+	BUILD=$(BUILD) JOBS=$(JOBS) ./scripts/lesson angles
 
 bench: build
 	./$(BUILD)/furrow bench scenes/paper/A60_V0.10.toml

@@ -72,8 +72,9 @@ std::string WritePng(const Image& image, const std::string& path, const PngOptio
                PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   const int level = options.compression_level < 0 ? 0 : options.compression_level > 9 ? 9 : options.compression_level;
   png_set_compression_level(png, level);
-  // Fast levels: no row filter (fastest, and smallest for flat-coloured figures, PLATFORM.md);
-  // slow levels: libpng's adaptive filters, which pay off at level 9.
+  // Fast levels: no row filter (fastest, and smallest for flat-coloured figures;
+  // render/README.md, "Platform notes"); slow levels: libpng's adaptive filters, which pay
+  // off at level 9.
   png_set_filter(png, 0, level <= 3 ? PNG_FILTER_NONE : PNG_ALL_FILTERS);
   png_write_info(png, info);
   const size_t stride = static_cast<size_t>(image.width) * (rgb ? 3 : 4);

@@ -26,8 +26,9 @@ struct Result {
   std::string output;
 };
 
-Result Furrow(const std::string& args) {
-  const std::string command = std::string(FURROW_BINARY) + " " + args + " 2>&1";
+// Runs a shell command line, stdout and stderr together.
+Result Shell(const std::string& line) {
+  const std::string command = line + " 2>&1";
   Result r;
   FILE* pipe = popen(command.c_str(), "r");
   char buf[4096];
@@ -36,6 +37,11 @@ Result Furrow(const std::string& args) {
   const int status = pclose(pipe);
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
+}
+
+// The furrow program with these arguments; `env` variables before it.
+Result Furrow(const std::string& args, const std::string& env = "") {
+  return Shell((env.empty() ? "" : "env " + env + " ") + FURROW_BINARY + " " + args);
 }
 
 int CountPngs(const fs::path& dir) {
@@ -121,6 +127,25 @@ TEST_F(RenderCommandTest, TheLessonsPlaybackAndClosingStill) {
   Run("live", lesson + " --set render.enabled=true --set render.video=false");
   EXPECT_EQ(CountPngs(Out("live") + "/frames"), 17);
   EXPECT_TRUE(fs::exists(Out("live") + "/wedge_still.png"));
+}
+
+// The same pictures, byte for byte, whatever llvmpipe's thread count (and from one process
+// to the next): rendered once, then again with 1, 2 and 4 rasteriser threads against the
+// first as goldens, with --tolerance exact.
+TEST_F(RenderCommandTest, PicturesDoNotDependOnTheRasterizerThreads) {
+  Run("a", "--set plate.angle=40");
+  Run("b");
+  const std::string render = "render " + Out("a") + " " + Out("b") + " --size 960x540 --no-video";
+  const Result first = Furrow(render + " -o " + Out("first"), "LP_NUM_THREADS=0");
+  ASSERT_EQ(first.code, 0) << first.output;
+  for (const char* threads : {"1", "2", "4"}) {
+    SCOPED_TRACE(threads);
+    const Result r = Furrow(
+        render + " -o " + Out("again") + " --golden " + Out("first") + "/frames --tolerance exact",
+        std::string("LP_NUM_THREADS=") + threads);
+    EXPECT_EQ(r.code, 0) << r.output;
+    EXPECT_THAT(r.output, HasSubstr("3 images: 3 identical"));
+  }
 }
 
 TEST_F(RenderCommandTest, GoldenFramesOfOnesOwnScene) {

@@ -11,7 +11,9 @@
 #include <limits>
 #include <sstream>
 
+#include "app/force_log.h"
 #include "engine/errors.h"
+#include "tests/app/generated_docs.h"
 
 namespace furrow {
 namespace {
@@ -186,6 +188,12 @@ TEST_F(ForceCsvTest, DiskFullIsAnError) {
         csv.Close();
       },
       IoError);
+}
+
+// The README's table of the columns is made from the same column table as the files.
+TEST(ForceLogDocs, ReadmeTableIsGenerated) {
+  testing::ExpectGeneratedSection(std::string(FURROW_SOURCE_DIR) + "/README.md", "force-log",
+                                  "ForceLogMarkdown", ForceLogMarkdown());
 }
 
 }  // namespace

@@ -45,6 +45,7 @@ validate-lammps: build
 # Regenerates media/golden/*.png from the current renderer. Never run by CI.
 update-golden: build
 	FURROW_UPDATE_GOLDEN=1 ./$(BUILD)/tests/render_tests
+	FURROW_UPDATE_GOLDEN=1 ./$(BUILD)/tests/app_tests --gtest_filter='RunWiring.*'
 
 clean:
 	rm -rf $(BUILD)

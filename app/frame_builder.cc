@@ -5,17 +5,12 @@
 #include <cstdio>
 #include <string>
 
+#include "app/printf.h"
 #include "engine/units.h"
 
 namespace furrow {
 
 namespace {
-
-std::string Printf(const char* fmt, auto... args) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, fmt, args...);
-  return buf;
-}
 
 void AddGrains(const Model& model, const RenderModel& render, const Snapshot& s, Frame& frame) {
   frame.circle_scale.map = render.colormap;

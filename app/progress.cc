@@ -25,26 +25,29 @@ std::string FormatDuration(double seconds) {
 
 }  // namespace
 
-ProgressReporter::ProgressReporter(std::FILE* out, ProgressOptions options)
-    : out_(out), options_(std::move(options)), mode_(options_.mode) {
-  if (mode_ == ProgressOptions::Mode::kAuto) {
-    mode_ = out_ && ::isatty(::fileno(out_)) ? ProgressOptions::Mode::kTerminal
-                                             : ProgressOptions::Mode::kPlain;
-  }
-  if (!out_) mode_ = ProgressOptions::Mode::kSilent;
+ProgressOptions::Mode ResolveProgressMode(std::FILE* out, ProgressOptions::Mode mode) {
+  if (!out) return ProgressOptions::Mode::kSilent;
+  if (mode != ProgressOptions::Mode::kAuto) return mode;
+  return ::isatty(::fileno(out)) ? ProgressOptions::Mode::kTerminal : ProgressOptions::Mode::kPlain;
 }
 
-ProgressReporter::~ProgressReporter() {
-  if (line_open_) {
-    std::fputc('\n', out_);
-    std::fflush(out_);
-  }
-}
-
-double ProgressReporter::Now() const {
-  if (options_.clock) return options_.clock();
+double ProgressSeconds(const std::function<double()>& clock) {
+  if (clock) return clock();
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
+
+void EndProgressLine(std::FILE* out, bool line_open) {
+  if (!line_open) return;
+  std::fputc('\n', out);
+  std::fflush(out);
+}
+
+ProgressReporter::ProgressReporter(std::FILE* out, ProgressOptions options)
+    : out_(out), options_(std::move(options)), mode_(ResolveProgressMode(out_, options_.mode)) {}
+
+ProgressReporter::~ProgressReporter() { EndProgressLine(out_, line_open_); }
+
+double ProgressReporter::Now() const { return ProgressSeconds(options_.clock); }
 
 std::string ProgressReporter::PlainLine(const std::string& phase, double fraction, double sim_time,
                                         double elapsed, double eta) {

@@ -21,6 +21,14 @@ struct ProgressOptions {
   std::function<double()> clock;  // wall seconds; default steady_clock (tests inject one)
 };
 
+// What every progress display shares (this one and the study's, app/study_progress.h):
+// kAuto resolved by whether `out` is a terminal, no stream silent ...
+ProgressOptions::Mode ResolveProgressMode(std::FILE* out, ProgressOptions::Mode mode);
+// ... wall seconds on `clock`, or on the steady clock when it is empty ...
+double ProgressSeconds(const std::function<double()>& clock);
+// ... and the open terminal line ended when the display goes.
+void EndProgressLine(std::FILE* out, bool line_open);
+
 class ProgressReporter {
  public:
   explicit ProgressReporter(std::FILE* out = stderr, ProgressOptions options = {});

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "app/printf.h"
 #include "app/run_analysis.h"
 #include "app/wedge_overlay.h"
 #include "engine/units.h"
@@ -11,12 +12,6 @@
 namespace furrow {
 
 namespace {
-
-std::string Printf(const char* fmt, auto... args) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, fmt, args...);
-  return buf;
-}
 
 // Okabe-Ito: one colour per run in the chart (the renderer's own palette order).
 constexpr Rgba kRunColors[] = {{0.0f, 0.447f, 0.698f, 1.0f},   {0.835f, 0.369f, 0.0f, 1.0f},

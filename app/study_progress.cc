@@ -30,25 +30,11 @@ std::string Duration(double seconds) {
 
 StudyProgress::StudyProgress(std::FILE* out, ProgressOptions::Mode mode,
                              std::function<double()> clock)
-    : out_(out), mode_(mode), clock_(std::move(clock)) {
-  if (mode_ == ProgressOptions::Mode::kAuto) {
-    mode_ = out_ && ::isatty(::fileno(out_)) ? ProgressOptions::Mode::kTerminal
-                                             : ProgressOptions::Mode::kPlain;
-  }
-  if (!out_) mode_ = ProgressOptions::Mode::kSilent;
-}
+    : out_(out), mode_(ResolveProgressMode(out, mode)), clock_(std::move(clock)) {}
 
-StudyProgress::~StudyProgress() {
-  if (line_open_) {
-    std::fputc('\n', out_);
-    std::fflush(out_);
-  }
-}
+StudyProgress::~StudyProgress() { EndProgressLine(out_, line_open_); }
 
-double StudyProgress::Now() const {
-  if (clock_) return clock_();
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+double StudyProgress::Now() const { return ProgressSeconds(clock_); }
 
 std::string StudyProgress::Line(const std::string& phase, int64_t done, int64_t total,
                                 int64_t skipped, int64_t failed, double elapsed, double eta) {

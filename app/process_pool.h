@@ -38,7 +38,4 @@ size_t RunChildren(const std::vector<ChildTask>& tasks, int slots, const ChildCa
 // The running program's own path (/proc/self/exe), to start more of itself.
 std::string SelfExecutable();
 
-// The cores this process may run on (sched_getaffinity), at least 1.
-int AvailableCores();
-
 }  // namespace furrow

@@ -4,6 +4,7 @@
 // reference in scenes/README.md.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -30,7 +31,11 @@ struct SceneLoad {
   std::vector<SceneIssue> warnings;
 };
 
-// Reads and validates the scene file at `path`. `overrides` are "key=value" strings
+// The largest scene file read (a scene is a few kB; anything larger is not one).
+inline constexpr int64_t kMaxSceneFileBytes = 1 << 20;
+
+// Reads and validates the scene file at `path` (a regular file of at most
+// kMaxSceneFileBytes). `overrides` are "key=value" strings
 // from --set on the command line (e.g. "plate.angle=45", "render.enabled=true",
 // "analysis.fields=[\"inertial_number\"]"): the value is TOML, a bare word is taken as a
 // string; each is applied over the file's table before validation.

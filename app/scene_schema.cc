@@ -8,12 +8,21 @@
 #include <type_traits>
 
 #include "app/render_model.h"
+#include "engine/time_step.h"
 
 namespace furrow {
 
 namespace {
 
 constexpr double kDegree = std::numbers::pi / 180.0;
+
+constexpr std::string_view kFrictionReason =
+    "above ~1 contacts hardly ever slide, so 10 is as good as infinitely rough; far larger "
+    "values overflow the Coulomb cap mu F_n";
+constexpr std::string_view kBoxReason =
+    "a hundred metres, far beyond a laboratory's bin; a bed filling a larger box would hold "
+    "more grains than a run can settle (the grain count and memory are checked against the "
+    "machine's)";
 
 // A getter for one Scene member, as the plain function pointer SceneField holds.
 #define FURROW_FIELD(type, member) \
@@ -45,46 +54,71 @@ std::vector<TableSpec> BuildSchema() {
       {.name = "seed", .field = FURROW_FIELD(uint64_t, seed), .range = AtLeast(0),
        .origin = ours,
        .meaning = "random seed of the bed; scenes with the same seed and bed share a prepared bed"},
-      {.name = "threads", .field = FURROW_FIELD(int, threads), .range = AtLeast(1),
-       .meaning = "OpenMP threads; results are deterministic for a given count"},
+      {.name = "threads", .field = FURROW_FIELD(int, threads), .range = Between(1, kMaxThreads),
+       .meaning = "OpenMP threads; results are the same for any count; a run uses at most the "
+                  "machine's cores",
+       .range_reason = "the threads meet at two barriers a step: beyond a few hundred they only "
+                       "wait for each other, and tens of thousands exhaust the threads' stacks"},
   }});
 
   schema.push_back(TableSpec{"grains", "the grains: disks standing for cylinders 1 m long", {
       {.name = "radius", .field = FURROW_FIELD(double, grains.mean_radius), .unit = "m",
-       .range = Above(0), .origin = paper, .meaning = "mean grain radius r"},
+       .range = Between(1e-5, 1), .origin = paper, .meaning = "mean grain radius r",
+       .range_reason = "below 10 micrometres real grains stick together (van der Waals), which "
+                       "the contact law leaves out; grains of a metre are boulders"},
       {.name = "polydispersity", .field = FURROW_FIELD(double, grains.polydispersity),
        .range = Between(0, 1, false, true), .origin = paper,
        .meaning = "p: radii uniform in [r (1 - p), r (1 + p)]",
        .range_reason = "p = 1 would allow grains of radius 0"},
       {.name = "density", .field = FURROW_FIELD(double, grains.density), .unit = "kg/m^3",
-       .range = Above(0), .origin = paper, .meaning = "grain material density rho_d"},
+       .range = Between(10, 1e5), .origin = paper, .meaning = "grain material density rho_d",
+       .range_reason = "from light polymer foams (~10 kg/m^3) to beyond the densest solids "
+                       "(osmium, 22,590 kg/m^3)"},
   }});
 
   schema.push_back(TableSpec{"contact", "the contact law between grains and with the walls: the paper's Eq. 2, a linear spring-dashpot and a Cundall-Strack tangential spring capped by Coulomb friction", {
       {.name = "stiffness", .field = FURROW_FIELD(double, contact.normal_stiffness),
-       .unit = "N/m", .range = Above(0), .origin = paper, .meaning = "normal stiffness K_n"},
+       .unit = "N/m", .range = Between(1, 1e12), .origin = paper,
+       .meaning = "normal stiffness K_n",
+       .range_reason = "per metre of cylinder, 1e12 N/m is stiffer than steel (E ~ 2e11 Pa); "
+                       "the time step shrinks as 1 / sqrt(K_n), and the bed's weight sets the "
+                       "softest that holds (scenes/README.md, Physical checks)"},
       {.name = "tangential_stiffness_ratio",
        .field = FURROW_FIELD(double, contact.tangential_stiffness_ratio),
-       .range = Between(0, 2, true, false), .origin = ours,
-       .meaning = "K_s / K_n (the paper gives no K_s)"},
+       .range = Between(0.01, 2), .origin = ours,
+       .meaning = "K_s / K_n (the paper gives no K_s)",
+       .range_reason = "measured: below ~3e-4 the soft tangential spring, loaded up to the "
+                       "Coulomb cap, (mu F_n)^2 / 2 K_s, by the rule that it keeps what the "
+                       "dashpot leaves of the cap, gives back energy it never received and "
+                       "the pour stops (energy appeared, whatever dt); 0.01 keeps a factor of "
+                       "30; a grain material has K_s / K_n = 2 (1 - nu) / (2 - nu) <= 1"},
       {.name = "restitution", .field = FURROW_FIELD(double, contact.restitution),
        .range = Between(0, 1, true, false), .origin = ours,
        .meaning = "normal coefficient of restitution e, sets the damping ratio beta (the "
-                  "paper gives no e)"},
-      {.name = "friction", .field = FURROW_FIELD(double, contact.friction), .range = AtLeast(0),
-       .origin = paper, .meaning = "inter-particle friction coefficient mu_p"},
+                  "paper gives no e)",
+       .range_reason = "e = 0 is an infinitely damped contact, e > 1 would create energy"},
+      {.name = "friction", .field = FURROW_FIELD(double, contact.friction),
+       .range = Between(0, 10), .origin = paper,
+       .meaning = "inter-particle friction coefficient mu_p",
+       .range_reason = kFrictionReason},
       {.name = "tangential_damping", .field = FURROW_FIELD(double, contact.tangential_damping),
-       .range = AtLeast(0), .origin = ours,
+       .range = Between(0, 100), .origin = ours,
        .meaning = "tangential dashpot c_t as a multiple of c_n (the paper has none; without "
                   "it stuck contacts ring and a settled bed never comes to rest; 0.5 is "
-                  "LAMMPS's gran/hooke/history default; 0 = the paper's law strictly)"},
+                  "LAMMPS's gran/hooke/history default; 0 = the paper's law strictly)",
+       .range_reason = "the Coulomb cap bounds the dashpot's force, so every value is stable "
+                       "(measured up to 1e6 on the test bed); beyond 100 c_n the tangential "
+                       "contact is a pure dashpot held by friction, and far larger values "
+                       "overflow"},
   }});
 
   schema.push_back(TableSpec{"container", "the box: left wall at x = 0, bottom at y = 0", {
       {.name = "width", .field = FURROW_FIELD(double, container.width), .unit = "m",
-       .range = Above(0), .origin = paper, .meaning = "inner width (right wall at x = width)"},
+       .range = Between(0, 100, true), .origin = paper,
+       .meaning = "inner width (right wall at x = width)", .range_reason = kBoxReason},
       {.name = "height", .field = FURROW_FIELD(double, container.height), .unit = "m",
-       .range = Above(0), .origin = paper, .meaning = "inner height"},
+       .range = Between(0, 100, true), .origin = paper, .meaning = "inner height",
+       .range_reason = kBoxReason},
   }});
 
   schema.push_back(TableSpec{"bed", "the granular bed, prepared by settling under gravity", {
@@ -93,29 +127,37 @@ std::vector<TableSpec> BuildSchema() {
        .meaning = "target settled depth; the free surface is taken at y = depth"},
       {.name = "packing_fraction", .field = FURROW_FIELD(double, bed.packing_fraction),
        .range = Between(0.5, 0.91), .origin = paper,
-       .meaning = "sets the number of grains: phi * width * depth / <pi r^2>"},
+       .meaning = "sets the number of grains: phi * width * depth / <pi r^2>",
+       .range_reason = "random disk packings lie between ~0.8 (loose) and ~0.86 (dense); below "
+                       "0.5 the poured grains would hardly touch, and no disk packing passes the "
+                       "hexagonal 0.9069"},
       {.name = "settle_friction", .field = FURROW_FIELD(double, bed.settle_friction),
-       .range = AtLeast(0), .origin = ours,
+       .range = Between(0, 10), .origin = ours,
        .meaning = "mu_p while settling: 0.5 packs the soft bed to 0.84 +- 0.01 (the paper's "
-                  "0.46 packs it a little denser, 0 to ~0.88); the run then uses contact.friction"},
+                  "0.46 packs it a little denser, 0 to ~0.88); the run then uses contact.friction",
+       .range_reason = kFrictionReason},
       {.name = "settle_time_max", .field = FURROW_FIELD(double, bed.settle_time_max),
        .unit = "s", .range = Above(0), .origin = ours,
-       .meaning = "simulated time before settling gives up"},
+       .meaning = "simulated time before settling gives up; at least the time the pour takes "
+                  "to land (Physical checks)"},
       {.name = "settle_kinetic_energy",
        .field = FURROW_FIELD(double, bed.settle_kinetic_energy), .unit = "J",
        .range = Above(0), .origin = ours,
-       .meaning = "settled when the kinetic energy per grain is below this"},
+       .meaning = "settled when the kinetic energy per grain is below this; at most a "
+                  "hundredth of m g r (Physical checks)"},
       {.name = "cache", .field = FURROW_FIELD(bool, bed.cache), .origin = ours,
        .meaning = "reuse a prepared bed with the same parameters and seed"},
       {.name = "cache_dir", .field = FURROW_FIELD(std::string, bed.cache_dir),
-       .meaning = "folder of prepared beds; \"\" = $XDG_CACHE_HOME/furrow or ~/.cache/furrow"},
+       .meaning = "folder of prepared beds; \"\" = $XDG_CACHE_HOME/furrow or ~/.cache/furrow",
+       .path = true},
       {.name = "file", .field = FURROW_FIELD(std::string, bed.file),
        .meaning = "read the bed from this file (relative to the working folder) instead of "
                   "preparing it (not settled, not "
                   "cached; the free surface is measured on it): a CSV with a header naming x, "
                   "y, radius [, vx, vy, omega] (SI units), a LAMMPS data file (atom_style "
                   "sphere, type-1 atoms; density = grains.density) or a furrow snapshot "
-                  "(a bed-cache .h5, or run.h5:N for snapshot N); \"\" = prepare the bed"},
+                  "(a bed-cache .h5, or run.h5:N for snapshot N); \"\" = prepare the bed",
+       .path = true},
   }});
 
   schema.push_back(TableSpec{"plate", "the plate (the plow)", {
@@ -142,12 +184,19 @@ std::vector<TableSpec> BuildSchema() {
       {.name = "thickness", .field = FURROW_FIELD(double, plate.thickness), .unit = "m",
        .range = Above(0), .origin = ours, .meaning = "plate thickness"},
       {.name = "stiffness_factor", .field = FURROW_FIELD(double, plate.stiffness_factor),
-       .range = Above(0), .origin = paper, .meaning = "plate K_n = factor * grain K_n"},
-      {.name = "friction", .field = FURROW_FIELD(double, plate.friction), .range = AtLeast(0),
-       .origin = paper, .meaning = "grain-plate friction coefficient (paper: frictionless)"},
+       .range = Between(0, 1000, true), .origin = paper,
+       .meaning = "plate K_n = factor * grain K_n",
+       .range_reason = "a plate 1000 times stiffer than the grains is rigid already, and the "
+                       "time step shrinks as 1 / sqrt of the factor"},
+      {.name = "friction", .field = FURROW_FIELD(double, plate.friction),
+       .range = Between(0, 10), .origin = paper,
+       .meaning = "grain-plate friction coefficient (paper: frictionless)",
+       .range_reason = kFrictionReason},
       {.name = "relax_steps", .field = FURROW_FIELD(int, plate.relax_steps),
-       .range = AtLeast(0), .origin = ours,
-       .meaning = "steps at rest after the plate is inserted, before it moves"},
+       .range = Between(0, 1e6), .origin = ours,
+       .meaning = "steps at rest after the plate is inserted, before it moves",
+       .range_reason = "a million steps are a minute of simulated time at the paper's dt; the "
+                       "bed comes to rest around the plate in far fewer"},
   }});
 
   schema.push_back(TableSpec{"time", "the time step: give dt or dt_fraction, not both", {
@@ -155,9 +204,11 @@ std::vector<TableSpec> BuildSchema() {
        .default_text = "unset",
        .meaning = "time step (paper: 6.2e-5); must be <= 0.5 t_c, warned above 0.3 t_c"},
       {.name = "dt_fraction", .field = FURROW_FIELD(double, time.dt_fraction),
-       .range = Above(0), .origin = ours,
+       .range = Between(0, kMaxStableTimeStepFraction, true), .origin = ours,
        .meaning = "dt = fraction * t_c, t_c = 2 sqrt(m_min / k_max) / pi from the lightest "
-                  "grain and the stiffest contact (the plate); used when dt is unset"},
+                  "grain and the stiffest contact (the plate); used when dt is unset",
+       .range_reason = "above 0.5 t_c the explicit integrator cannot follow the stiffest "
+                       "contact and the run blows up"},
   }});
 
   schema.push_back(TableSpec{"output", "what a run writes", {
@@ -168,7 +219,9 @@ std::vector<TableSpec> BuildSchema() {
        .unit = "m of travel", .range = AtLeast(0), .origin = ours,
        .meaning = "plate travel between snapshots in run.h5; 0 = none"},
       {.name = "windows", .field = FURROW_FIELD(int, output.windows), .range = Between(1, 100),
-       .origin = ours, .meaning = "equal travel windows averaged in summary.json"},
+       .origin = ours, .meaning = "equal travel windows averaged in summary.json",
+       .range_reason = "at least the whole travel; beyond 100 a window holds a few force-log "
+                       "rows (a run warns when some hold none)"},
       {.name = "csv", .field = FURROW_FIELD(bool, output.csv), .meaning = "write forces.csv"},
       {.name = "hdf5", .field = FURROW_FIELD(bool, output.hdf5), .meaning = "write run.h5"},
   }});
@@ -176,7 +229,8 @@ std::vector<TableSpec> BuildSchema() {
   schema.push_back(TableSpec{"watchdog", "bounds that stop an unstable run", {
       {.name = "max_overlap", .field = FURROW_FIELD(double, watchdog.max_overlap),
        .unit = "of the radius", .range = Between(0, 1, true, false), .origin = ours,
-       .meaning = "largest overlap / radius before the run stops (pouring reaches ~0.4)"},
+       .meaning = "largest overlap / radius before the run stops (pouring reaches ~0.4)",
+       .range_reason = "an overlap of a whole radius means two grains pass through each other"},
       {.name = "energy_tolerance", .field = FURROW_FIELD(double, watchdog.energy_tolerance),
        .range = Above(0), .origin = ours,
        .meaning = "stop when energy appears beyond the plate's work by more than this times the "
@@ -193,14 +247,18 @@ std::vector<TableSpec> BuildSchema() {
        .unit = "m", .range = AtLeast(0), .origin = ours,
        .meaning = "kernel width; 0 = one mean grain diameter"},
       {.name = "kernel_cutoff", .field = FURROW_FIELD(double, analysis.kernel_cutoff),
-       .unit = "kernel widths", .range = Above(0), .origin = ours,
-       .meaning = "kernel support radius"},
+       .unit = "kernel widths", .range = Between(1, 10), .origin = ours,
+       .meaning = "kernel support radius",
+       .range_reason = "cut inside one width the kernel loses most of its weight; beyond ten "
+                       "its tail (e^-50) adds only cost"},
       {.name = "grid",
        .field = static_cast<IntPairField>([](Scene& s) {
          return std::pair<int*, int*>(&s.analysis.grid_nx, &s.analysis.grid_ny);
        }),
        .range = Between(2, 2000), .range2 = Between(2, 2000), .pair_names = "nx, ny",
-       .origin = ours, .meaning = "field grid cells across the container"},
+       .origin = ours, .meaning = "field grid cells across the container",
+       .range_reason = "gradients need two cells a side; 2000 x 2000 cells of every field "
+                       "already take about a gigabyte"},
       {.name = "time_window", .field = FURROW_FIELD(double, analysis.time_window), .unit = "s",
        .range = AtLeast(0), .origin = ours,
        .meaning = "time averaged around each snapshot; 0 = one snapshot"},
@@ -228,7 +286,9 @@ std::vector<TableSpec> BuildSchema() {
        }),
        .unit = "pixels", .range = Between(320, 3840), .range2 = Between(180, 2160),
        .even = true, .pair_names = "width, height",
-       .meaning = "frame size; both even (H.264 video in yuv420p needs even sizes)"},
+       .meaning = "frame size; both even (H.264 video in yuv420p needs even sizes)",
+       .range_reason = "below 320 x 180 the text and the chart do not fit; 3840 x 2160 is 4K "
+                       "UHD, the largest frame H.264 players decode"},
       {.name = "frames_per_mm", .field = FURROW_FIELD(double, render.frames_per_mm),
        .unit = "per mm of travel", .range = AtLeast(0),
        .meaning = "frames per mm of plate travel; 0 = use frames_per_second"},
@@ -241,14 +301,19 @@ std::vector<TableSpec> BuildSchema() {
        .choices = {kGrainColoringNames.begin(), kGrainColoringNames.end()},
        .meaning = "what the grains' colour shows"},
       {.name = "arrow_scale", .field = FURROW_FIELD(double, render.arrow_scale),
-       .range = AtLeast(0), .origin = ours,
+       .range = Between(0, 1e4), .origin = ours,
        .meaning = "metres drawn per metre of displacement; 0 = chosen per frame so that the "
                   "largest displacements are drawn about 2.5 grain diameters long (a 1-2-5 "
-                  "value, stated in the legend)"},
+                  "value, stated in the legend)",
+       .range_reason = "1e4 draws a displacement of 10 micrometres 10 cm long; longer arrows "
+                       "leave the picture"},
       {.name = "video", .field = FURROW_FIELD(bool, render.video),
        .meaning = "encode the frames to video.mp4 (needs ffmpeg)"},
       {.name = "video_fps", .field = FURROW_FIELD(double, render.video_fps), .unit = "per s",
-       .range = Above(0), .meaning = "frame rate of the video"},
+       .range = Between(1, 240),
+       .meaning = "frame rate of the video, rounded to whole frames per second",
+       .range_reason = "below one frame a second there is no video (it would round to 0), and "
+                       "players show no more than 240"},
   }});
   // clang-format on
   return schema;
@@ -376,6 +441,31 @@ const TableSpec* FindSceneTable(std::string_view name) {
   return nullptr;
 }
 
+const KeySpec* FindSceneKey(std::string_view dotted) {
+  const size_t dot = dotted.find('.');
+  const std::string_view table = dot == std::string_view::npos ? "" : dotted.substr(0, dot);
+  const std::string_view key = dot == std::string_view::npos ? dotted : dotted.substr(dot + 1);
+  const TableSpec* spec = FindSceneTable(table);
+  return spec ? spec->Find(key) : nullptr;
+}
+
+void ResetToDefault(const KeySpec& key, Scene* scene) {
+  Scene defaults;
+  std::visit(
+      [&](auto field) {
+        using F = decltype(field);
+        if constexpr (std::is_same_v<F, IntPairField>) {
+          auto [a, b] = field(*scene);
+          auto [da, db] = field(defaults);
+          *a = *da;
+          *b = *db;
+        } else {
+          field(*scene) = field(defaults);
+        }
+      },
+      key.field);
+}
+
 std::vector<std::string> SceneTableNames() {
   std::vector<std::string> names;
   for (const TableSpec& table : SceneSchema()) {
@@ -478,12 +568,13 @@ std::string SceneSchemaMarkdown() {
       out << "### `[" << table.name << "]`\n\n";
     }
     out << "Keys of " << table.meaning << ".\n\n";
-    out << "| key | type | unit | default | allowed | meaning |\n";
-    out << "|---|---|---|---|---|---|\n";
+    out << "| key | type | unit | default | allowed | meaning | why this range |\n";
+    out << "|---|---|---|---|---|---|---|\n";
     for (const KeySpec& key : table.keys) {
       out << "| `" << key.name << "` | " << TypeName(key) << " | "
           << (key.unit.empty() ? "-" : std::string(key.unit)) << " | " << DefaultText(key) << " | "
-          << DescribeAllowed(key) << " | " << key.meaning << " |\n";
+          << DescribeAllowed(key) << " | " << key.meaning << " | "
+          << (key.range_reason.empty() ? "-" : std::string(key.range_reason)) << " |\n";
     }
     out << "\n";
   }

@@ -65,6 +65,9 @@ struct KeySpec {
   std::string_view default_text = "";  // docs: shown instead of the Scene's default
   std::string_view meaning = "";
   std::string_view range_reason = "";  // why the range, appended to out-of-range errors
+  // A string that names a file or folder: control characters (a NUL would cut the path
+  // short where the C library reads it) are refused.
+  bool path = false;
 };
 
 struct TableSpec {
@@ -76,10 +79,18 @@ struct TableSpec {
   std::vector<std::string> KeyNames() const;
 };
 
+// The largest OpenMP thread count a scene or --threads may ask for (app/scene_schema.cc
+// says why); a run uses at most the machine's cores (app/machine.h).
+inline constexpr int kMaxThreads = 256;
+
 // All tables, the top level first, in the order of the reference.
 const std::vector<TableSpec>& SceneSchema();
 const TableSpec* FindSceneTable(std::string_view name);  // nullptr if unknown
 std::vector<std::string> SceneTableNames();              // without the top level
+// The key of a dotted name ("plate.angle", "seed"); nullptr if unknown.
+const KeySpec* FindSceneKey(std::string_view dotted);
+// Sets the key's member of `scene` back to what a default-built Scene holds.
+void ResetToDefault(const KeySpec& key, Scene* scene);
 
 // A number as the user would write it: shortest round-trip form, or `significant`
 // digits when > 0; exponents without padding ("8e-4", "1e6").

@@ -8,6 +8,7 @@
 
 #include "app/exit_codes.h"
 #include "app/interrupt.h"
+#include "app/machine.h"
 #include "app/process_pool.h"
 #include "app/run_command.h"  // exit codes
 #include "app/run_file.h"     // IoError

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "engine/bed.h"
 #include "engine/contact_law.h"
@@ -17,6 +18,12 @@ constexpr double kSkinPerRadius = 0.35;
 
 // At least this long a pour settles: the grains must have landed first.
 constexpr double kSettleTimeMin = 0.2;  // s
+
+// A count of steps (or grains) as an integer; a count too large for one (or not a number)
+// becomes INT64_MAX, never undefined behaviour, for the scene checks to refuse.
+int64_t Count(double value) {
+  return value < 0x1p63 ? int64_t(value) : std::numeric_limits<int64_t>::max();
+}
 
 bool Lists(const std::vector<std::string>& list, const char* item) {
   return std::find(list.begin(), list.end(), item) != list.end();
@@ -82,7 +89,7 @@ Model CompileModel(const Scene& scene) {
            SceneCriticalTimeStep(pour),
            b.depth,
            b.packing_fraction,
-           std::llround(EstimatedGrainCount(scene)),
+           Count(std::round(EstimatedGrainCount(scene))),
            b.settle_friction,
            b.settle_time_max,
            b.settle_kinetic_energy,
@@ -90,11 +97,11 @@ Model CompileModel(const Scene& scene) {
            b.cache_dir,
            b.file};
 
-  m.plan.settle_steps_max = int64_t(b.settle_time_max / m.bed.dt);
-  m.plan.settle_steps_min = int64_t(kSettleTimeMin / m.bed.dt);
+  m.plan.settle_steps_max = Count(b.settle_time_max / m.bed.dt);
+  m.plan.settle_steps_min = Count(kSettleTimeMin / m.bed.dt);
   m.plan.relax_steps = p.relax_steps;
-  m.plan.plow_steps = int64_t(std::ceil(p.travel / (p.speed * m.dt)));
-  m.plan.log_every = std::max<int64_t>(1, std::llround(scene.output.log_interval / m.dt));
+  m.plan.plow_steps = Count(std::ceil(p.travel / (p.speed * m.dt)));
+  m.plan.log_every = std::max<int64_t>(1, Count(std::round(scene.output.log_interval / m.dt)));
 
   const OutputSpec& o = scene.output;
   m.output = {o.log_interval, o.snapshot_interval, o.windows, o.csv, o.hdf5};

@@ -131,7 +131,9 @@ struct Model {
   bool operator==(const Model&) const = default;
 };
 
-// Compiles a validated scene (app/scene_file.h checks that every count fits).
+// Compiles a validated scene (app/scene_file.h checks that every count fits). Any scene
+// with finite values compiles (a count too large for an int64 becomes INT64_MAX), so
+// that the scene checks can judge the very numbers a run would use.
 Model CompileModel(const Scene& scene);
 
 }  // namespace furrow

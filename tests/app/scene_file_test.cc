@@ -200,7 +200,8 @@ TEST(SceneFileTest, BadOverridesPointAtTheirColumn) {
   EXPECT_THAT(errors, HasSubstr("--set:1:1: noequals: no '=' in \"noequals\"; expected "
                                 "key=value"));
   EXPECT_THAT(errors, HasSubstr("--set:1:6: seed: expected an integer, got the string \"abc\""));
-  EXPECT_THAT(errors, HasSubstr("--set:1:9: threads: 0 is out of range; allowed: threads >= 1"));
+  EXPECT_THAT(errors,
+              HasSubstr("--set:1:9: threads: 0 is out of range; allowed: 1 <= threads <= 256"));
   EXPECT_EQ(load.errors.size(), 5u) << errors;
 }
 
@@ -243,7 +244,7 @@ TEST(BadSceneTest, MissingRequiredValue) {
 TEST(BadSceneTest, NegativeRadius) {
   EXPECT_THAT(ErrorsOf("negative_radius.toml"),
               HasSubstr("negative_radius.toml:5:10: grains.radius: -0.005 is out of range; "
-                        "allowed: radius > 0 m"));
+                        "allowed: 1e-5 <= radius <= 1 m"));
 }
 
 TEST(BadSceneTest, PolydispersityOfOne) {
@@ -273,8 +274,9 @@ TEST(BadSceneTest, PlateDeeperThanTheBed) {
 }
 
 TEST(BadSceneTest, PlateOutsideTheBox) {
+  // Blamed on the angle: at the default angle the plate fits (the rear gap is the default).
   EXPECT_THAT(ErrorsOf("plate_outside_box.toml"),
-              HasSubstr("plate_outside_box.toml:8:12: plate.rear_gap: plate outside the box: "
+              HasSubstr("plate_outside_box.toml:5:9: plate.angle: plate outside the box: "
                         "at the start it spans x = 0.12 .. 1.12 m"));
 }
 
@@ -419,8 +421,10 @@ speed = 0.1
   EXPECT_THAT(Joined(few.warnings),
               HasSubstr("few.toml:3:10: grains.radius: the bed holds only about 59 grains"));
 
-  const SceneLoad many =
-      ParseSceneText(std::string(kMinimal) + "[grains]\nradius = 0.0001\n", "many.toml");
+  // Grains this small settle at a lower kinetic energy than the default's.
+  const SceneLoad many = ParseSceneText(
+      std::string(kMinimal) + "[grains]\nradius = 0.0001\n[bed]\nsettle_kinetic_energy = 1e-10\n",
+      "many.toml");
   ASSERT_TRUE(many.scene.has_value()) << Joined(many.errors);
   EXPECT_THAT(Joined(many.warnings), HasSubstr("many.toml:7:10: grains.radius: the bed holds "
                                                "about 3.17e6 grains (more than 1e6)"));

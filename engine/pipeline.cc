@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <exception>
 
 namespace furrow {
@@ -39,11 +41,35 @@ const char* RunStatusName(RunStatus status) {
 Pipeline::Pipeline(const Model& model, BedSource beds, std::function<bool()> stop_requested)
     : model_(model), beds_(std::move(beds)), stop_requested_(std::move(stop_requested)) {}
 
+// When in the run the simulation is now, as the force log counts time: from the plate's
+// start, negative while the plate relaxes.
+std::string Pipeline::When() const {
+  const State& state = sim_->state();
+  char text[160];
+  switch (phase_) {
+    case Phase::kSeat:
+      return "while re-seating the bed, before the plate went in";
+    case Phase::kRelax: {
+      const int64_t left = model_.plan.relax_steps - (state.step - phase_first_step_);
+      std::snprintf(text, sizeof text, "t = %.4g s, while the plate relaxes before it moves",
+                    -double(left) * model_.dt);
+      return text;
+    }
+    case Phase::kPlow:
+      std::snprintf(text, sizeof text, "t = %.4g s, x = %.4g m of travel", sim_->plate_time(),
+                    state.plate.displacement);
+      return text;
+    default:
+      std::snprintf(text, sizeof text, "t = %.4g s", state.time);
+      return text;
+  }
+}
+
 bool Pipeline::Stopped() {
   if (outcome_.status != RunStatus::kComplete) return true;
   if (sim_ && sim_->instability()) {
     outcome_.status = RunStatus::kUnstable;
-    outcome_.message = sim_->instability()->Message();
+    outcome_.message = sim_->instability()->Message(When());
   } else if (stop_requested_ && stop_requested_()) {
     outcome_.status = RunStatus::kInterrupted;
     outcome_.message = "interrupted by signal";
@@ -54,6 +80,8 @@ bool Pipeline::Stopped() {
 const RunOutcome& Pipeline::Run(Phase last) {
   while (next_phase_ <= int(last) && !Stopped()) {
     const Phase phase = Phase(next_phase_++);
+    phase_ = phase;
+    phase_first_step_ = sim_ ? sim_->state().step : 0;
     const auto start = std::chrono::steady_clock::now();
     try {
       RunPhase(phase);
@@ -65,6 +93,36 @@ const RunOutcome& Pipeline::Run(Phase last) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
   return outcome_;
+}
+
+// A bed whose free surface is not inside the box, or so low that the plate would reach
+// through the floor, is no bed to plow: the run stops there.
+bool Pipeline::BedUsable() {
+  const double surface = bed_.free_surface;
+  const bool prepared = model_.bed.file.empty();
+  char text[400];
+  if (!(surface > 0.0) || !std::isfinite(surface) || surface > model_.height) {
+    std::snprintf(text, sizeof text,
+                  "the bed's free surface is at y = %.4g m, %s the container (0 .. %.4g m, "
+                  "container.height)%s",
+                  surface, surface > 0.0 ? "above" : "outside", model_.height,
+                  prepared ? ": the pour went unstable or did not come to rest (raise "
+                             "bed.settle_time_max, or lower time.dt)"
+                           : ": bed.file holds no bed that fits the container");
+  } else if (surface - model_.plate.shape.depth < 0.0) {
+    std::snprintf(text, sizeof text,
+                  "the bed's free surface is at y = %.4g m, so the plate's lowest point "
+                  "(plate.depth = %.4g m below it) would be below the floor; %s",
+                  surface, model_.plate.shape.depth,
+                  prepared ? "the bed settled lower than bed.depth: lower plate.depth or raise "
+                             "bed.packing_fraction"
+                           : "lower plate.depth or give a deeper bed.file");
+  } else {
+    return true;
+  }
+  outcome_.status = prepared ? RunStatus::kUnstable : RunStatus::kFailed;
+  outcome_.message = text;
+  return false;
 }
 
 void Pipeline::RunPhase(Phase phase) {
@@ -83,7 +141,7 @@ void Pipeline::RunPhase(Phase phase) {
         outcome_.message = "the bed went unstable while settling: " + bed_.unstable;
         return;
       }
-      if (Stopped()) return;
+      if (Stopped() || !BedUsable()) return;
       sim_ = std::make_unique<Simulation>(model_, bed_.grains);
       return;
     }

@@ -96,6 +96,9 @@ class Pipeline {
   void Steps(Phase phase, int64_t steps);
   // Sets the outcome when the simulation went unstable or a stop was asked for.
   bool Stopped();
+  // Sets the outcome when the bed is not one to plow (its surface outside the box).
+  bool BedUsable();
+  std::string When() const;
   template <typename F>
   void Notify(F&& call) {
     for (RunObserver* o : observers_) call(*o);
@@ -109,7 +112,9 @@ class Pipeline {
   std::unique_ptr<Simulation> sim_;
   int removed_ = 0;
   double seat_time_ = 0.0;
-  int next_phase_ = 0;  // the first phase not run yet
+  int next_phase_ = 0;            // the first phase not run yet
+  Phase phase_ = Phase::kBed;     // the phase running (or the last run)
+  int64_t phase_first_step_ = 0;  // the simulation's step when it began
   RunOutcome outcome_;
 };
 

@@ -151,6 +151,12 @@ void Simulation::Advance(int64_t steps) {
   }
   if (unfinished) FinishStep();
   lap(Stage::kIntegrate);
+  // The watchdog also looks at the last step, whatever step that is, so that no phase
+  // and no run ends between two of its looks (it only reads the state: no number changes).
+  if (!instability_ && state_.step > first_step && state_.step % kCheckInterval != 0) {
+    instability_ = watchdog_.Check(state_, Diagnose());
+    lap(Stage::kCheck);
+  }
 }
 
 // The serial end of a step: the plate's reaction, the clock, the watchdog.

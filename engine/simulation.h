@@ -34,7 +34,8 @@ class Simulation {
 
   void Step();
   // `steps` steps in one parallel region (cheaper than as many Step() calls on several
-  // threads, the same numbers); stops early when the watchdog finds the run unstable.
+  // threads, the same numbers); stops early when the watchdog finds the run unstable. The
+  // watchdog looks every kCheckInterval steps and at the last step.
   void Advance(int64_t steps);
 
   // Places the plate below the free surface (PlacePlate) and removes the grains it

@@ -17,9 +17,10 @@ std::string Format(const char* fmt, auto... args) {
 }
 }  // namespace
 
-std::string Instability::Message() const {
-  return Format("unstable at step %lld (t = %.6g s): %s; %s", (long long)step, time, cause.c_str(),
-                advice.c_str());
+std::string Instability::Message() const { return Message(Format("t = %.4g s", time)); }
+
+std::string Instability::Message(const std::string& when) const {
+  return "unstable at step " + std::to_string(step) + " (" + when + "): " + cause + "; " + advice;
 }
 
 Watchdog::Watchdog(const Model& model)

@@ -14,10 +14,13 @@ namespace furrow {
 
 struct Instability {
   int64_t step = 0;
-  double time = 0.0;
+  double time = 0.0;   // s since the simulation began
   std::string cause;   // what went wrong, with numbers and grain ids
   std::string advice;  // the setting to change
+  // "unstable at step N (t = ... s): cause; advice", the time since the simulation began.
   std::string Message() const;
+  // The same with `when` in the parentheses, e.g. the time as the force log counts it.
+  std::string Message(const std::string& when) const;
 };
 
 class Watchdog {

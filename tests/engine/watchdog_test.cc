@@ -36,7 +36,6 @@ TEST(Watchdog, TimeStepFarAboveTheStableRangeStopsTheRun) {
   RunUntilUnstable(sim, 1000);
   ASSERT_TRUE(sim.instability());
   const Instability& why = *sim.instability();
-  EXPECT_EQ(why.step % kCheckInterval, 0);
   EXPECT_LE(why.step, 1000);
   const std::string message = why.Message();
   EXPECT_THAT(message, HasSubstr("unstable at step " + std::to_string(why.step)));
@@ -58,9 +57,43 @@ TEST(Watchdog, NaNInAVelocityIsCaught) {
   const uint32_t id = sim.state().grains.id[0];
   RunUntilUnstable(sim, kCheckInterval);
   ASSERT_TRUE(sim.instability());
-  EXPECT_EQ(sim.instability()->step, kCheckInterval);
+  // Step() is an Advance of one step, whose last step the watchdog looks at: the NaN is
+  // caught at the very next step, not at the next multiple of kCheckInterval.
+  EXPECT_EQ(sim.instability()->step, 6);
   EXPECT_THAT(sim.instability()->Message(),
               HasSubstr("grain " + std::to_string(id) + " has a non-finite position or velocity"));
+}
+
+// Whatever step an Advance ends at, the watchdog has looked at it: a run cannot end
+// "complete" between two of its regular looks (every kCheckInterval steps).
+TEST(Watchdog, TheLastStepOfEveryAdvanceIsChecked) {
+  const Scene scene = testing::SmallBedScene();
+  Simulation sim(CompileModel(scene), PrepareBed(CompileModel(scene)).grains);
+  sim.Advance(kCheckInterval);  // the regular look at step 16
+  ASSERT_FALSE(sim.instability());
+  sim.mutable_state().grains.vx[0] = std::numeric_limits<double>::quiet_NaN();
+  sim.Advance(5);  // steps 17 .. 21, no regular look among them
+  ASSERT_TRUE(sim.instability());
+  EXPECT_EQ(sim.instability()->step, kCheckInterval + 5);
+  EXPECT_THAT(sim.instability()->cause, HasSubstr("non-finite"));
+}
+
+// The extra look only reads the state: chunks of any length give the same numbers.
+TEST(Watchdog, LookingAtTheLastStepChangesNoNumber) {
+  const Scene scene = testing::SmallBedScene();
+  const PreparedBed bed = PrepareBed(CompileModel(scene));
+  Simulation by_16(CompileModel(scene), bed.grains), by_7(CompileModel(scene), bed.grains);
+  for (Simulation* sim : {&by_16, &by_7}) {
+    sim->InsertPlate(bed.free_surface);
+    sim->StartPlate();
+  }
+  for (int k = 0; k < 14; ++k) by_16.Advance(16);
+  for (int k = 0; k < 32; ++k) by_7.Advance(7);
+  ASSERT_EQ(by_16.state().step, by_7.state().step);
+  ASSERT_FALSE(by_16.instability() || by_7.instability());
+  EXPECT_EQ(by_16.state().grains.x, by_7.state().grains.x);
+  EXPECT_EQ(by_16.state().grains.vy, by_7.state().grains.vy);
+  EXPECT_EQ(by_16.drag(), by_7.drag());
 }
 
 TEST(Watchdog, StaysQuietOnAStableRun) {

@@ -1,8 +1,12 @@
 #include "app/force_csv.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <utility>
@@ -26,6 +30,17 @@ void AppendInt(std::string& out, int64_t value) {
 }
 
 std::string SystemError() { return std::strerror(errno); }
+
+// A line of the comment header: a scene name may hold anything, but a newline in it would
+// end the comment and leave a bare line that no CSV reader expects.
+std::string CommentText(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    out += (u < 0x20 || u == 0x7f) ? ' ' : c;
+  }
+  return out;
+}
 
 template <class T>
 bool ParseField(const char*& begin, const char* end, T& value) {
@@ -53,20 +68,19 @@ std::string FormatForceCsvRow(const ForceLogRow& row) {
 }
 
 ForceCsv ForceCsv::Create(const std::string& path, const ForceCsvHeader& header) {
-  std::FILE* file = std::fopen(path.c_str(), "w");
-  if (!file) throw IoError(path + ": cannot create the CSV file: " + SystemError());
-  std::setvbuf(file, nullptr, _IOLBF, 1 << 14);
-  ForceCsv csv(path, file);
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd < 0) throw IoError(path + ": cannot create the CSV file: " + SystemError());
+  ForceCsv csv(path, fd);
   std::string text;
   text += "# furrow force log\n";
-  text += "# scene: " + header.scene_name + "\n";
+  text += "# scene: " + CommentText(header.scene_name) + "\n";
   text += "# seed: " + std::to_string(header.seed) + "\n";
-  text += "# version: " + header.version + "\n";
+  text += "# version: " + CommentText(header.version) + "\n";
   text += std::string("# ") + kSignConvention + "\n";
   for (const ForceLogColumn& c : ForceLogColumns()) {
     text += std::string("# ") + c.csv + " [" + c.unit + "]: " + c.meaning + "\n";
   }
-  for (const std::string& line : header.extra_lines) text += "# " + line + "\n";
+  for (const std::string& line : header.extra_lines) text += "# " + CommentText(line) + "\n";
   text += ForceCsvHeaderRow();
   text += '\n';
   csv.Write(text);
@@ -74,7 +88,9 @@ ForceCsv ForceCsv::Create(const std::string& path, const ForceCsvHeader& header)
 }
 
 ForceCsv::ForceCsv(ForceCsv&& other) noexcept
-    : path_(std::move(other.path_)), file_(std::exchange(other.file_, nullptr)) {}
+    : path_(std::move(other.path_)),
+      fd_(std::exchange(other.fd_, -1)),
+      whole_bytes_(other.whole_bytes_) {}
 
 ForceCsv& ForceCsv::operator=(ForceCsv&& other) noexcept {
   if (this != &other) {
@@ -83,7 +99,8 @@ ForceCsv& ForceCsv::operator=(ForceCsv&& other) noexcept {
     } catch (...) {
     }
     path_ = std::move(other.path_);
-    file_ = std::exchange(other.file_, nullptr);
+    fd_ = std::exchange(other.fd_, -1);
+    whole_bytes_ = other.whole_bytes_;
   }
   return *this;
 }
@@ -97,10 +114,20 @@ ForceCsv::~ForceCsv() {
 }
 
 void ForceCsv::Write(const std::string& text) {
-  if (!file_) throw IoError(path_ + ": file is closed");
-  if (std::fwrite(text.data(), 1, text.size(), file_) != text.size()) {
-    throw IoError(path_ + ": cannot write: " + SystemError());
+  if (fd_ < 0) throw IoError(path_ + ": file is closed");
+  size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd_, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const std::string why = n < 0 ? SystemError() : std::strerror(ENOSPC);
+      // What was written of this text goes again: the file ends with its last whole row.
+      if (::ftruncate(fd_, whole_bytes_) == 0) ::lseek(fd_, whole_bytes_, SEEK_SET);
+      throw IoError(path_ + ": cannot write: " + why);
+    }
+    done += size_t(n);
   }
+  whole_bytes_ += int64_t(text.size());
 }
 
 void ForceCsv::Append(const ForceLogRow& row) {
@@ -109,14 +136,13 @@ void ForceCsv::Append(const ForceLogRow& row) {
   Write(line);
 }
 
-void ForceCsv::Flush() {
-  if (file_ && std::fflush(file_) != 0) throw IoError(path_ + ": cannot write: " + SystemError());
-}
+// Every row reached the OS when it was written: nothing is held back to flush.
+void ForceCsv::Flush() {}
 
 void ForceCsv::Close() {
-  if (!file_) return;
-  std::FILE* file = std::exchange(file_, nullptr);
-  if (std::fclose(file) != 0) throw IoError(path_ + ": cannot write: " + SystemError());
+  if (fd_ < 0) return;
+  const int fd = std::exchange(fd_, -1);
+  if (::close(fd) != 0) throw IoError(path_ + ": cannot write: " + SystemError());
 }
 
 std::vector<ForceLogRow> ForceCsv::Read(const std::string& path) {

@@ -5,7 +5,6 @@
 #pragma once
 
 #include <cstdint>
-#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -32,13 +31,15 @@ class ForceCsv {
   ForceCsv& operator=(const ForceCsv&) = delete;
   ~ForceCsv();  // closes; errors are reported on stderr (call Close() to get them)
 
-  // Writes one row. The stream is line-buffered: each row reaches the OS as it is written.
+  // Writes one row, whole: each row reaches the OS as it is written (one write(2)), and a
+  // write that fails part-way (a full disk) is cut back to the last whole row before the
+  // IoError, so the file never ends mid-row.
   void Append(const ForceLogRow& row);
   void Flush();
   // Safe to call more than once. Throws IoError if the final write fails.
   void Close();
 
-  bool is_open() const { return file_ != nullptr; }
+  bool is_open() const { return fd_ >= 0; }
   const std::string& path() const { return path_; }
 
   // Reads a forces.csv back (comment lines and the header row skipped). Throws IoError with
@@ -46,10 +47,11 @@ class ForceCsv {
   static std::vector<ForceLogRow> Read(const std::string& path);
 
  private:
-  ForceCsv(std::string path, std::FILE* file) : path_(std::move(path)), file_(file) {}
+  ForceCsv(std::string path, int fd) : path_(std::move(path)), fd_(fd) {}
   void Write(const std::string& text);
   std::string path_;
-  std::FILE* file_ = nullptr;
+  int fd_ = -1;
+  int64_t whole_bytes_ = 0;  // the file's length after the last whole write
 };
 
 // One data row as written (no newline), exposed for tests.

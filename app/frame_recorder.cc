@@ -52,8 +52,8 @@ std::string FrameRecorder::Close() {
   if (closed_) return "";
   closed_ = true;
   if (!renderer_) return "no frames: " + error_;
-  const std::string e = sink_.Close();
-  if (!e.empty()) return "frames: " + e;
+  if (const std::string e = sink_.Close(); !e.empty() && error_.empty()) error_ = e;
+  if (!error_.empty()) return "frames: " + error_;
   std::string line = std::to_string(frames_) + " frames in " + out_dir_ + "/frames/";
   if (render_.video)
     line += notice().empty() ? ", video " + out_dir_ + "/video.mp4" : "; " + notice();

@@ -32,7 +32,8 @@ class FrameRecorder {
   // Renders one frame to a PNG file of its own (figures). "" or an error.
   std::string RenderPng(const Frame& frame, const std::string& path);
 
-  // Finishes the video. Returns a line for the user (where the frames went, or why not).
+  // Finishes the video. Returns a line for the user (where the frames went, or why not);
+  // a frame or the video that could not be written leaves ok() false.
   std::string Close();
 
  private:

@@ -10,10 +10,13 @@
 //                         (the PlatePose), container_*, free_surface, grain_density
 //   /fields/NNNNN/<name>  2-D datasets (ny x nx), attributes x0, y0, cell, nx, ny, units
 //
-// Nothing already written is lost when a run dies: every Flush() leaves the file consistent on
-// disk (H5Fflush), and the writer flushes by itself every few hundred rows or seconds, and
-// after every snapshot and field. The file can be read (h5dump, h5py) while the run writes it;
-// a second process that tries to write the same file is refused (IoError).
+// Nothing already written is lost when a run dies: the file is made under a temporary name
+// and renamed into place once /meta and the groups exist, so run.h5 is complete from its
+// first byte; every Flush() leaves the file consistent on disk (H5Fflush), and the writer
+// flushes by itself every few hundred rows or seconds, and after every snapshot and field.
+// The file can be read (h5dump, h5py) while the run writes it; a second process that tries
+// to write the same file is refused (IoError). Every HDF5 object is closed exactly once,
+// and nothing is thrown from a destructor, whatever failed before (a full disk).
 #pragma once
 
 #include <chrono>
@@ -139,5 +142,17 @@ Snapshot ReadSnapshotFile(const std::string& path, std::map<std::string, std::st
 
 // The name of snapshot group `index` ("00042").
 std::string SnapshotGroupName(int index);
+
+// True once HDF5 failed to close a file (its last writes failed: a full disk). HDF5 then
+// holds the file half-freed, and its H5close at exit would crash on it: such a process
+// leaves without the library's exit handlers (app/h5_io.h, CloseQuietly).
+bool Hdf5HoldsUnclosedFile();
+
+// Throws InputError when `path` is not a readable furrow run file: missing, empty, not
+// HDF5, truncated or damaged (HDF5 cannot open it), or without /meta's furrow format.
+void CheckRunFile(const std::string& path);
+
+// True when a process is writing the run file at `path` (its writer's record lock).
+bool RunFileIsBeingWritten(const std::string& path);
 
 }  // namespace furrow

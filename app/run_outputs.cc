@@ -16,6 +16,7 @@ RunOutputs::RunOutputs(const Scene& scene, const Model& model, const RenderModel
   const Simulation& sim = pipeline.simulation();
   const int64_t grains = int64_t(sim.state().grains.size());
   try {
+    reserve_.emplace(dir);
     if (model.output.hdf5) {
       h5_.emplace(
           RunFile::Create(dir + "/run.h5", MakeRunMeta(scene, Version(), model.dt, grains)));
@@ -28,6 +29,7 @@ RunOutputs::RunOutputs(const Scene& scene, const Model& model, const RenderModel
     // this run is left behind.
     h5_.reset();
     csv_.reset();
+    reserve_.reset();
     std::error_code ignored;
     std::filesystem::remove(dir + "/run.h5", ignored);
     std::filesystem::remove(dir + "/forces.csv", ignored);
@@ -37,7 +39,8 @@ RunOutputs::RunOutputs(const Scene& scene, const Model& model, const RenderModel
   if (model.analysis.wanted()) analysis_.emplace(model);
   if (render.enabled) {
     frames_.emplace(render, dir);
-    if (!frames_->ok()) std::cerr << "furrow: no frames: " << frames_->error() << "\n";
+    frames_opened_ = frames_->ok();
+    if (!frames_opened_) std::cerr << "furrow: no frames: " << frames_->error() << "\n";
   }
   figures_ = frames_ && frames_->ok() && analysis_;
 
@@ -100,29 +103,52 @@ RunSummary RunOutputs::Finish(const Pipeline& pipeline, double wall_seconds, boo
   const std::vector<ForceLogRow>& rows = log_->rows();
   s.forces = ComputeTravelWindows(rows, model_.plate.travel, model_.output.windows,
                                   model_.plate.shape.angle);
-  if (analysis_) {
-    const AnalysisSummary analysis = analysis_->Summarise(rows);
-    s.extra["analysis"] = ToJson(analysis);
-    if (figures_ && outcome.status == RunStatus::kComplete) {
-      const Snapshot snap = sim.TakeSnapshot(true);
-      WriteFigure10(model_, render_, *frames_, snap, analysis_->Analyse(snap), rows, analysis,
-                    dir_);
+  // Each output is finished on its own: one that fails is listed, the others still close.
+  const auto attempt = [this](auto&& finish) {
+    try {
+      finish();
+    } catch (const std::exception& e) {
+      failures_.push_back(e.what());
     }
+  };
+  if (analysis_) {
+    attempt([&] {
+      const AnalysisSummary analysis = analysis_->Summarise(rows);
+      s.extra["analysis"] = ToJson(analysis);
+      if (figures_ && outcome.status == RunStatus::kComplete) {
+        const Snapshot snap = sim.TakeSnapshot(true);
+        WriteFigure10(model_, render_, *frames_, snap, analysis_->Analyse(snap), rows, analysis,
+                      dir_);
+      }
+    });
   }
   if (frames_) {
     const std::string line = frames_->Close();
-    if (!quiet && !line.empty()) std::cerr << line << "\n";
+    // A renderer that never opened was said at the start; a write that failed is a failure.
+    if (frames_opened_ && !frames_->ok()) {
+      failures_.push_back(frames_->error());
+    } else if (!quiet && !line.empty()) {
+      std::cerr << line << "\n";
+    }
   }
-  const std::string status =
-      outcome.status == RunStatus::kComplete
-          ? RunStatusName(outcome.status)
-          : std::string(RunStatusName(outcome.status)) + ": " + outcome.message;
+  // The space held back since the start: room for HDF5's closing metadata and the summary.
+  if (reserve_) reserve_->Release();
+  const auto status_text = [&] {
+    if (!failures_.empty() && s.status == RunStatus::kComplete) {
+      s.status = RunStatus::kFailed;
+      s.status_message = failures_.front();
+    }
+    return s.status == RunStatus::kComplete
+               ? std::string(RunStatusName(s.status))
+               : std::string(RunStatusName(s.status)) + ": " + s.status_message;
+  };
   if (h5_) {
-    h5_->SetAttribute("status", status);
-    h5_->Close();
+    attempt([&] { h5_->SetAttribute("status", status_text()); });
+    attempt([&] { h5_->Close(); });
   }
-  if (csv_) csv_->Close();
-  WriteSummaryJson(dir_ + "/summary.json", s);
+  if (csv_) attempt([&] { csv_->Close(); });
+  status_text();
+  attempt([&] { WriteSummaryJson(dir_ + "/summary.json", s); });
   return s;
 }
 

@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "app/force_csv.h"
 #include "app/frame_recorder.h"
@@ -14,6 +15,7 @@
 #include "app/run_analysis.h"
 #include "app/run_file.h"
 #include "app/run_recorders.h"
+#include "app/space_reserve.h"
 #include "app/summary_json.h"
 #include "engine/model.h"
 #include "engine/pipeline.h"
@@ -33,11 +35,15 @@ class RunOutputs {
   void Attach(Pipeline& pipeline);
 
   // Closes everything and writes summary.json for the run's outcome. The files stay
-  // readable whatever happened. `wall_seconds` is the whole command's; `quiet` keeps the
-  // frames' line off stderr.
+  // readable whatever happened: each output is finished on its own, and one that fails
+  // (a full disk) is listed in failures() while the others still close; summary.json
+  // (marked failed then) comes last, in the space held back for it. `wall_seconds` is the
+  // whole command's; `quiet` keeps the frames' line off stderr.
   RunSummary Finish(const Pipeline& pipeline, double wall_seconds, bool quiet);
 
   const std::string& dir() const { return dir_; }
+  // What could not be finished or written (each names its file); empty when all went well.
+  const std::vector<std::string>& failures() const { return failures_; }
 
  private:
   void MaybeFigure8(const Snapshot& snapshot, const SnapshotAnalysis& analysis);
@@ -45,6 +51,7 @@ class RunOutputs {
   const Model& model_;
   const RenderModel& render_;
   std::string dir_;
+  std::optional<SpaceReserve> reserve_;  // first made, last released
   std::optional<RunFile> h5_;
   std::optional<ForceCsv> csv_;
   std::optional<RunAnalysis> analysis_;
@@ -52,9 +59,11 @@ class RunOutputs {
   std::optional<ForceLogRecorder> log_;
   std::optional<SnapshotRecorder> snapshots_;
   std::optional<FrameObserver> frame_observer_;
+  bool frames_opened_ = false;
   bool figures_ = false;  // a rendered, analysed run draws the paper's Figs. 8 and 10
   bool figure8_done_ = false;
   RunSummary summary_;
+  std::vector<std::string> failures_;
 };
 
 }  // namespace furrow

@@ -2,12 +2,16 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <sstream>
 
@@ -170,6 +174,38 @@ TEST_F(ForceCsvTest, DiskFullIsAnError) {
         csv.Close();
       },
       IoError);
+}
+
+// Issue 1: a write that fails part-way (a full disk; here a file-size limit, which fails
+// writes the same way) leaves the file ending with its last whole row, and says why.
+TEST_F(ForceCsvTest, AFailedWriteNeverCutsARow) {
+  const std::string path = Path("limited.csv");
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ::signal(SIGXFSZ, SIG_IGN);  // the write fails with EFBIG instead of killing us
+    struct rlimit limit {};
+    limit.rlim_cur = limit.rlim_max = 5000;  // the header and a few dozen rows
+    ::setrlimit(RLIMIT_FSIZE, &limit);
+    int code = 1;
+    try {
+      ForceCsv csv = ForceCsv::Create(path, TestHeader());
+      for (int k = 0; k < 100000; ++k) csv.Append(TrickyRows()[k % 3]);
+    } catch (const IoError& e) {
+      code = std::string(e.what()).find(path + ": cannot write") == 0 ? 0 : 2;
+    }
+    ::_exit(code);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status));
+  ASSERT_EQ(WEXITSTATUS(status), 0) << "1: no error, 2: an error not naming the path";
+  std::ifstream in(path, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_FALSE(text.empty());
+  EXPECT_EQ(text.back(), '\n') << "the file ends mid-row";
+  const std::vector<ForceLogRow> rows = ForceCsv::Read(path);  // every row parses
+  EXPECT_GT(rows.size(), 10u);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -481,6 +482,84 @@ TEST_F(RunFileTest, SnapshotFileRoundTripsWithAttributes) {
   ExpectSnapshotsEqual(ReadSnapshotFile(path, &attributes), bed);
   EXPECT_EQ(attributes["key"], "0123456789abcdef");
   EXPECT_EQ(attributes["format"], "test");
+}
+
+// Issue 16: run.h5 is complete from its first byte: a writer killed at once after
+// Create() leaves a file that is a readable furrow run file, and nothing is at the path
+// before Create() returns.
+TEST_F(RunFileTest, TheFileIsCompleteFromItsFirstByte) {
+  const std::string path = Path("run.h5");
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    RunFile file = RunFile::Create(path, TestMeta());
+    ::raise(SIGKILL);  // no close, no flush: as kill -9
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  EXPECT_NO_THROW(CheckRunFile(path));
+  EXPECT_EQ(RunFile::ReadSeries(path).size(), 0u);
+  EXPECT_EQ(RunFile::ReadMetaAttribute(path, "scene_name"), AttributeValue("paper_A45_V0.1"));
+  // The temporary name it was made under is gone (renamed into place).
+  for (const auto& entry : std::filesystem::directory_iterator(dir_)) {
+    EXPECT_EQ(entry.path().filename(), "run.h5");
+  }
+}
+
+TEST_F(RunFileTest, CheckRunFileTellsWhatIsWrong) {
+  const std::string good = Path("good.h5");
+  RunFile::Create(good, TestMeta()).Close();
+  EXPECT_NO_THROW(CheckRunFile(good));
+  std::ofstream(Path("empty.h5")).close();
+  std::ofstream(Path("text.h5")) << "not HDF5";
+  std::ifstream in(good, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::ofstream(Path("cut.h5"), std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  const auto why = [](const std::string& path) {
+    try {
+      CheckRunFile(path);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_THAT(why(Path("empty.h5")), HasSubstr("empty, not a furrow run file"));
+  EXPECT_THAT(why(Path("text.h5")), HasSubstr("not an HDF5 file"));
+  EXPECT_THAT(why(Path("cut.h5")), HasSubstr("truncated or damaged"));
+  EXPECT_THAT(why(Path("none.h5")), HasSubstr("no such file"));
+  // An HDF5 file of someone else's.
+  H5::H5File(Path("other.h5"), H5F_ACC_TRUNC).close();
+  EXPECT_THAT(why(Path("other.h5")), HasSubstr("not a furrow run file"));
+}
+
+// Issue 1: a file whose writes failed is closed once, with an error and without a crash,
+// however the writer ends (here: Close(), then the destructor while nothing else is open).
+TEST_F(RunFileTest, AFileThatCannotBeWrittenClosesWithoutACrash) {
+  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    // A file limited to its first 20 kB: its later writes fail as on a full disk.
+    ::signal(SIGXFSZ, SIG_IGN);
+    const std::string path = Path("limited.h5");
+    int code = 0;
+    try {
+      RunFile file = RunFile::Create(path, TestMeta(), {.buffer_rows = 1});
+      struct rlimit limit {};
+      limit.rlim_cur = limit.rlim_max = 20000;
+      ::setrlimit(RLIMIT_FSIZE, &limit);
+      for (int k = 0; k < 200000; ++k) file.Append(RowFor(k));
+      code = 4;  // no error at all
+    } catch (const IoError& e) {
+      code = std::string(e.what()).find(Path("limited.h5")) == 0 ? 0 : 5;
+    }
+    ::exit(code);  // the exit handlers run (HDF5's H5close too): they must not crash
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status)) << "signal " << WTERMSIG(status);
+  EXPECT_EQ(WEXITSTATUS(status), 0) << "4: no error, 5: an error not naming the path";
 }
 
 }  // namespace

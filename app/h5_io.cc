@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 
 namespace furrow::h5io {
 
@@ -31,10 +33,14 @@ void SilenceHdf5() {
   (void)silenced;
 }
 
-[[noreturn]] void ThrowIo(const std::string& path, const std::string& what,
-                          const H5::Exception& e) {
-  std::string detail = e.getDetailMsg();
-  throw IoError(path + ": " + what + (detail.empty() ? "" : ": " + detail));
+[[noreturn]] void ThrowIo(const std::string& path, const std::string& what, const H5::Exception& e,
+                          int system_error) {
+  const std::string detail = e.getDetailMsg();
+  // HDF5 says only "H5Fflush failed"; the system's reason is the one a user can act on.
+  const bool disk = system_error == ENOSPC || system_error == EDQUOT || system_error == EFBIG ||
+                    system_error == EIO || system_error == EROFS;
+  throw IoError(path + ": " + what + (detail.empty() ? "" : ": " + detail) +
+                (disk ? std::string(" (") + std::strerror(system_error) + ")" : ""));
 }
 
 namespace {
@@ -174,8 +180,8 @@ std::string ReadStringAttribute(const H5::H5Object& object, const std::string& n
   return value;
 }
 
-H5::DataSet CreateArray(H5::Group& group, const std::string& name, const H5::DataType& type,
-                        size_t n, const char* units, const char* description) {
+QuietId CreateArray(H5::Group& group, const std::string& name, const H5::DataType& type, size_t n,
+                    const char* units, const char* description) {
   hsize_t dims[1] = {static_cast<hsize_t>(n)};
   H5::DataSpace space(1, dims);
   H5::DSetCreatPropList plist;
@@ -186,9 +192,10 @@ H5::DataSet CreateArray(H5::Group& group, const std::string& name, const H5::Dat
     plist.setDeflate(4);
   }
   H5::DataSet dataset = group.createDataSet(name, type, space, plist);
+  QuietId kept(dataset);
   WriteStringAttribute(dataset, "units", units);
   WriteStringAttribute(dataset, "description", description);
-  return dataset;
+  return kept;
 }
 
 size_t DatasetLength(const H5::DataSet& dataset) {

@@ -7,6 +7,7 @@
 
 #include <H5Cpp.h>
 
+#include <cerrno>
 #include <cstdint>
 #include <string>
 #include <type_traits>
@@ -23,16 +24,20 @@ inline constexpr hsize_t kSnapshotChunk = 16384;
 // HDF5 prints its error stack to stderr by default; we turn errors into IoError instead.
 void SilenceHdf5();
 
-[[noreturn]] void ThrowIo(const std::string& path, const std::string& what, const H5::Exception& e);
+// An IoError naming the path and the action, with the system's reason when a write
+// failed for want of space (errno as the failed call left it).
+[[noreturn]] void ThrowIo(const std::string& path, const std::string& what, const H5::Exception& e,
+                          int system_error);
 
 // Runs f, turning an HDF5 exception into an IoError that names the path and the action.
 template <class F>
 auto Guarded(const std::string& path, const std::string& what, F&& f) -> decltype(f()) {
   SilenceHdf5();
+  errno = 0;  // what a failed write leaves here is its reason, not an older one
   try {
     return f();
   } catch (const H5::Exception& e) {
-    ThrowIo(path, what, e);
+    ThrowIo(path, what, e, errno);
   }
 }
 
@@ -68,16 +73,42 @@ const H5::PredType& NativeType() {
   if constexpr (std::is_same_v<T, int32_t>) return H5::PredType::NATIVE_INT32;
 }
 
+// One reference to an HDF5 object, closed quietly (CloseQuietly) when it goes. The C++
+// API's objects close in their destructors and print to stderr when that fails (a full
+// disk): a writer keeps what it creates in one of these and works on C++ views of it
+// (H5::DataSet(id.id())), which only drop their own reference.
+class QuietId {
+ public:
+  QuietId() = default;
+  explicit QuietId(const H5::IdComponent& object) : id_(object.getId()) { H5Iinc_ref(id_); }
+  ~QuietId() { CloseQuietly(id_); }
+  QuietId(const QuietId&) = delete;
+  QuietId& operator=(const QuietId&) = delete;
+  QuietId(QuietId&& other) noexcept : id_(other.id_) { other.id_ = -1; }
+  QuietId& operator=(QuietId&& other) noexcept {
+    if (this != &other) {
+      CloseQuietly(id_);
+      id_ = other.id_;
+      other.id_ = -1;
+    }
+    return *this;
+  }
+  hid_t id() const { return id_; }
+
+ private:
+  hid_t id_ = -1;
+};
+
 // A 1-D dataset of n elements, chunked and compressed (shuffle + deflate 4) when n > 0.
-H5::DataSet CreateArray(H5::Group& group, const std::string& name, const H5::DataType& type,
-                        size_t n, const char* units, const char* description);
+QuietId CreateArray(H5::Group& group, const std::string& name, const H5::DataType& type, size_t n,
+                    const char* units, const char* description);
 
 template <class T>
 void WriteArray(H5::Group& group, const std::string& name, const std::vector<T>& values,
                 const char* units, const char* description) {
-  H5::DataSet dataset =
+  const QuietId dataset =
       CreateArray(group, name, NativeType<T>(), values.size(), units, description);
-  if (!values.empty()) dataset.write(values.data(), NativeType<T>());
+  if (!values.empty()) H5::DataSet(dataset.id()).write(values.data(), NativeType<T>());
 }
 
 size_t DatasetLength(const H5::DataSet& dataset);

@@ -374,8 +374,10 @@ void RunFile::WriteField(int snapshot_index, const std::string& name, const Fiel
     plist.setChunk(2, chunk);
     plist.setShuffle();
     plist.setDeflate(4);
+    QuietId kept;  // closes last, quietly
     H5::DataSet dataset =
         group.createDataSet(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(2, dims), plist);
+    kept = QuietId(dataset);
     dataset.write(values.data(), H5::PredType::NATIVE_DOUBLE);
     WriteStringAttribute(dataset, "units", units);
     WriteStringAttribute(dataset, "description",

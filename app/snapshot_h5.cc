@@ -92,12 +92,12 @@ void WriteSnapshotGroup(H5::Group& group, const Snapshot& s) {
   WriteArray(group, "dy", s.dy, "m", "displacement y since the plate started moving");
   if (!s.contacts.empty()) {
     H5::CompType type = ContactType();
-    H5::DataSet dataset =
+    const QuietId dataset =
         CreateArray(group, "contacts", type, s.contacts.size(), "i, j: 1; fx, fy: N; cx, cy: m",
                     "contact forces on grain i (array index); j >= 0 another grain's index, "
                     "j < 0 a wall or the plate: -1 left wall, -2 right wall, -3 bottom, -4 plate "
                     "(engine/boundary.h)");
-    dataset.write(s.contacts.data(), type);
+    H5::DataSet(dataset.id()).write(s.contacts.data(), type);
   }
 }
 

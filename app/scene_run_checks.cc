@@ -421,10 +421,14 @@ void SceneValidator::CheckAnalysis(const Scene& s) {
 
 void SceneValidator::CheckRender(const Scene& s) {
   if (!s.render.enabled) return;
+  if (Usable({"render.layers"}) && s.render.layers.empty()) {
+    Warn(Where({"render.layers", "render.enabled"}).second, "render.layers",
+         "no layer: every frame would be blank; list the layers to draw");
+  }
   if (s.render.video && Usable({"render.video_fps"}) &&
       s.render.video_fps != std::round(s.render.video_fps)) {
     Warn(Where({"render.video_fps"}).second, "render.video_fps",
-         Number(s.render.video_fps) + " is encoded as " +
+         FormatNumber(s.render.video_fps) + " is encoded as " +
              std::to_string(std::lround(s.render.video_fps)) +
              " frames per second (a video has whole frames per second)");
   }

@@ -475,5 +475,69 @@ TEST(BadSceneTest, BulldozerBladeNeedsRoomBehindIt) {
   EXPECT_TRUE(load.scene.has_value()) << Joined(load.errors);
 }
 
+// Issue 8 (items 4, 5, 7, 9, 10, 11): values the schema used to accept, or blamed on
+// another key, refused at their own key, line and column, with numbers of a few digits.
+TEST(BadSceneTest, HostileValuesAreRefusedAtTheirKey) {
+  struct Case {
+    const char* table;
+    const char* line;   // written as the 7th line of the file
+    const char* where;  // "7:C: key"
+    const char* what;   // in the message
+  };
+  const Case cases[] = {
+      {"plate", "speed = 9223372036854775807", "7:9: plate.speed", "9.22e18 m/s"},
+      {"plate", "speed = 1e-308", "7:9: plate.speed", "steps of dt"},
+      {"time", "dt = 1e-308", "7:6: time.dt", "steps of the pour's dt"},
+      {"output", "log_interval = 1e308", "7:16: output.log_interval", "longer than the plow"},
+      {"container", "width = 1e308", "7:9: container.width", "out of range"},
+      {"plate", "thickness = 1e20", "7:13: plate.thickness", "no length"},
+      {"bed", "settle_kinetic_energy = 1e308", "7:25: bed.settle_kinetic_energy",
+       "grains still falling would count as settled"},
+      {"bed", "settle_time_max = 1e-308", "7:19: bed.settle_time_max", "need to land"},
+      {"contact", "tangential_stiffness_ratio = 1e-5", "7:30: contact.tangential_stiffness_ratio",
+       "energy appeared"},
+      {"analysis", "kernel_cutoff = 0.5", "7:17: analysis.kernel_cutoff", "1 <= kernel_cutoff"},
+      {"render", "video_fps = 0.4", "7:13: render.video_fps", "1 <= video_fps <= 240"},
+      {"grains", "radius = 1e308", "7:10: grains.radius", "1e-5 <= radius <= 1 m"},
+      {"grains", "density = 1e308", "7:11: grains.density", "10 <= density"},
+      {"contact", "friction = 1e308", "7:12: contact.friction", "0 <= friction <= 10"},
+      {"contact", "friction = 8", "7:12: contact.friction", "travel into the far wall"},
+      {"contact", "stiffness = 1e3", "7:13: contact.stiffness", "more than a whole radius"},
+      {"plate", "speed = 100", "7:9: plate.speed", "sinks about 13.4 of its radius"},
+      {"", "threads = 100000", "7:11: threads", "1 <= threads <= 256"},
+  };
+  for (const Case& c : cases) {
+    // The plate's table comes first, the key under test on line 7.
+    std::string text = "name = \"h\"\n[plate]\nangle = 60\ndepth = 0.08\nspeed = 0.1\n";
+    if (std::string(c.table) == "plate") {
+      text = std::string("name = \"h\"\n[plate]\nangle = 60\ndepth = 0.08\nrear_gap = 0.12\n\n") +
+             c.line + "\n";
+      if (std::string(c.line).rfind("speed", 0) != 0) text += "speed = 0.1\n";
+    } else if (std::string(c.table).empty()) {
+      text = std::string("name = \"h\"\n\n\n\n\n\n") + c.line +
+             "\n[plate]\nangle = 60\ndepth = 0.08\nspeed = 0.1\n";
+    } else {
+      text += std::string("[") + c.table + "]\n" + c.line + "\n";
+    }
+    const SceneLoad load = ParseSceneText(text, "h.toml");
+    const std::string errors = Joined(load.errors);
+    EXPECT_FALSE(load.scene.has_value()) << c.line;
+    EXPECT_THAT(errors, HasSubstr(std::string("h.toml:") + c.where + ": ")) << c.line;
+    EXPECT_THAT(errors, HasSubstr(c.what)) << c.line;
+    // Never a number of 300 digits.
+    EXPECT_THAT(errors, Not(::testing::ContainsRegex("[0-9]{25}"))) << c.line;
+  }
+}
+
+// Issue 10: a frame rate that is not whole is encoded rounded, and said so.
+TEST(BadSceneTest, AVideoRateThatIsNotWholeIsWarned) {
+  const SceneLoad load = ParseSceneText(
+      std::string(kMinimal) + "[render]\nenabled = true\nvideo_fps = 29.97\n", "fps.toml");
+  ASSERT_TRUE(load.scene.has_value()) << Joined(load.errors);
+  EXPECT_THAT(Joined(load.warnings),
+              HasSubstr("fps.toml:8:13: render.video_fps: 29.97 is encoded as 30 frames per "
+                        "second"));
+}
+
 }  // namespace
 }  // namespace furrow

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <set>
@@ -94,6 +95,20 @@ TEST(SceneSchemaTest, DefaultsAreAllowed) {
             }
           },
           key.field);
+    }
+  }
+}
+
+// Limits are physical, not just representable (issue 8): every bound beyond the plain
+// "positive" or "not negative" says why it is there.
+TEST(SceneSchemaTest, EveryLimitSaysWhy) {
+  for (const TableSpec& table : SceneSchema()) {
+    for (const KeySpec& key : table.keys) {
+      const bool bounded = std::isfinite(key.range.max) || std::isfinite(key.range2.max) ||
+                           (std::isfinite(key.range.min) && key.range.min != 0.0);
+      if (!bounded) continue;
+      EXPECT_FALSE(key.range_reason.empty())
+          << table.name << "." << key.name << ": " << DescribeAllowed(key) << " has no reason";
     }
   }
 }

@@ -9,6 +9,7 @@
 #include "app/bed_cache.h"
 #include "app/exit_codes.h"
 #include "app/interrupt.h"
+#include "app/machine.h"
 #include "app/run_command.h"
 #include "app/run_recorders.h"
 #include "engine/errors.h"
@@ -31,7 +32,8 @@ int BedCommand(const BedOptions& options) {
                      "; furrow bed prepares beds for the cache only");
   }
   const std::string key = BedCacheKey(scene);
-  omp_set_num_threads(model.threads);  // as `furrow run`: the scene's, not every core
+  // As `furrow run`: the scene's threads, at most the cores (app/machine.h).
+  omp_set_num_threads(UsableThreads(model.threads, model.bed.grain_count));
   // The run's own bed phase (engine/pipeline.h).
   ProgressObserver progress(!options.quiet);
   Pipeline pipeline(model, CachedBedSource(scene), InterruptRequested);

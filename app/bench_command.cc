@@ -2,13 +2,19 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <filesystem>
+#include <string>
 #include <vector>
 
 #include "app/bed_cache.h"
 #include "app/exit_codes.h"
+#include "app/interrupt.h"
+#include "app/machine.h"
 #include "app/run_command.h"
 #include "engine/errors.h"
 #include "engine/model.h"
@@ -27,18 +33,24 @@ struct BenchResult {
   StageTimes stages;
 };
 
+// A bench whose run went unstable measures nothing worth a number: it stops (exit 3).
+[[noreturn]] void Unstable(const std::string& why) {
+  throw IoError("bench: the run went unstable, no speed is reported: " + why);
+}
+
 // Plow-phase throughput: the run's own pipeline through the relaxation, then the plate
 // started and run for a warm-up before the timed steps, so the lists and caches are in
 // their steady state.
 BenchResult Measure(const Scene& scene, const Model& model, int threads, int steps) {
   omp_set_num_threads(threads);
-  Pipeline pipeline(model, CachedBedSource(scene));
+  Pipeline pipeline(model, CachedBedSource(scene), InterruptRequested);
   if (pipeline.Run(Phase::kRelax).status != RunStatus::kComplete) {
     throw IoError("bench: the run stopped before plowing: " + pipeline.outcome().message);
   }
   Simulation& sim = pipeline.simulation();
   sim.StartPlate();
   sim.Advance(1000);
+  if (sim.instability()) Unstable(sim.instability()->Message());
   sim.ResetStageTimes();
   const std::clock_t cpu0 = std::clock();
   const auto t0 = std::chrono::steady_clock::now();
@@ -50,17 +62,46 @@ BenchResult Measure(const Scene& scene, const Model& model, int threads, int ste
   r.cpu = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
   r.grain_steps_per_second = double(steps) * double(r.grains) / r.wall;
   r.stages = sim.stage_times();
-  if (sim.instability())
-    std::fprintf(stderr, "warning: %s\n", sim.instability()->Message().c_str());
+  if (sim.instability()) Unstable(sim.instability()->Message());
+  if (!std::isfinite(r.grain_steps_per_second)) Unstable("no time was measured");
   return r;
 }
 
 }  // namespace
 
+std::string DefaultBenchScene() {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  std::vector<fs::path> places = {fs::path(kBenchScene)};
+  const fs::path self = fs::read_symlink("/proc/self/exe", error);
+  if (!error) {
+    places.push_back(self.parent_path() / ".." / kBenchScene);  // build/furrow
+    places.push_back(self.parent_path() / kBenchScene);
+  }
+  places.push_back(fs::path(FURROW_SOURCE_TREE) / kBenchScene);
+  std::string looked;
+  for (const fs::path& place : places) {
+    if (fs::is_regular_file(place, error)) return place.lexically_normal().string();
+    looked += (looked.empty() ? "" : ", ") + place.lexically_normal().string();
+  }
+  throw InputError("no scene given and the default " + std::string(kBenchScene) +
+                   " is not found (looked at " + looked +
+                   "); give a scene file: furrow bench "
+                   "SCENE");
+}
+
 int BenchCommand(const BenchOptions& options) {
-  const Scene scene = LoadSceneForCommand(options.scene_path, {});
+  InterruptGuard interrupt_guard;
+  const std::string path = options.scene_path.empty() ? DefaultBenchScene() : options.scene_path;
+  const Scene scene = LoadSceneForCommand(path, {});
   const Model model = CompileModel(scene);
-  const int max_threads = options.max_threads > 0 ? options.max_threads : omp_get_num_procs();
+  // At most the cores: threads beyond them only wait (results do not depend on the count).
+  const int cores = AvailableCores();
+  const int max_threads = options.max_threads > 0 ? std::min(options.max_threads, cores) : cores;
+  if (options.max_threads > cores) {
+    std::fprintf(stderr, "furrow: note: %d threads asked for, %d cores here: up to %d\n",
+                 options.max_threads, cores, cores);
+  }
   std::vector<BenchResult> results;
   for (int threads = 1; threads <= max_threads; threads *= 2) {
     results.push_back(Measure(scene, model, threads, options.steps));

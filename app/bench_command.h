@@ -6,12 +6,21 @@
 
 namespace furrow {
 
+// The scene bench runs when given none: found in the working folder, else next to the
+// executable (build/furrow -> scenes/ of its checkout), else in the source tree it was
+// built from.
+inline constexpr const char* kBenchScene = "scenes/paper/A60_V0.10.toml";
+
 struct BenchOptions {
-  std::string scene_path = "scenes/paper/A60_V0.10.toml";
-  int steps = 4000;     // timed plow steps per thread count
-  int max_threads = 0;  // 0 = all the machine has
+  std::string scene_path;  // "" = kBenchScene
+  int steps = 4000;        // timed plow steps per thread count
+  int max_threads = 0;     // 0 = all the machine has
 };
 
+// Returns the exit code: 3 when the bench's run went unstable (no speed is reported then).
 int BenchCommand(const BenchOptions& options);
+
+// kBenchScene where it is found (see above); InputError naming the places looked at.
+std::string DefaultBenchScene();
 
 }  // namespace furrow

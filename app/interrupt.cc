@@ -14,6 +14,7 @@ static_assert(std::atomic<int>::is_always_lock_free);
 
 struct sigaction g_old_int;
 struct sigaction g_old_term;
+struct sigaction g_old_hup;
 
 void OnSignal(int signal_number) {
   if (g_requested.exchange(1) != 0) {
@@ -39,11 +40,14 @@ InterruptGuard::InterruptGuard() {
   action.sa_flags = SA_RESTART;
   sigaction(SIGINT, &action, &g_old_int);
   sigaction(SIGTERM, &action, &g_old_term);
+  // A closed terminal (or an ssh session that drops) stops the run as SIGTERM does.
+  sigaction(SIGHUP, &action, &g_old_hup);
 }
 
 InterruptGuard::~InterruptGuard() {
   sigaction(SIGINT, &g_old_int, nullptr);
   sigaction(SIGTERM, &g_old_term, nullptr);
+  sigaction(SIGHUP, &g_old_hup, nullptr);
 }
 
 bool InterruptRequested() { return g_requested.load(std::memory_order_relaxed) != 0; }

@@ -1,7 +1,7 @@
-// Ctrl-C (SIGINT) and SIGTERM stop a run cleanly: the handler only sets a flag, the run loop
-// polls InterruptRequested() and stops at the end of a step, closes its files and marks the
-// summary "interrupted" (exit code 3). A second signal while the first is pending gives up on
-// the clean stop and terminates the process the default way.
+// Ctrl-C (SIGINT), SIGTERM and SIGHUP (the terminal closed) stop a run cleanly: the handler only
+// sets a flag, the run loop polls InterruptRequested() and stops at the end of a step, closes its
+// files and marks the summary "interrupted" (exit code 3). A second signal while the first is
+// pending gives up on the clean stop and terminates the process the default way.
 #pragma once
 
 namespace furrow {
@@ -16,9 +16,9 @@ class InterruptGuard {
   InterruptGuard& operator=(const InterruptGuard&) = delete;
 };
 
-// True once SIGINT or SIGTERM arrived (or RequestInterrupt was called). Lock-free, cheap.
+// True once SIGINT, SIGTERM or SIGHUP arrived (or RequestInterrupt was called). Lock-free, cheap.
 bool InterruptRequested();
-// The signal that asked (SIGINT, SIGTERM), or 0 (none, or RequestInterrupt).
+// The signal that asked (SIGINT, SIGTERM, SIGHUP), or 0 (none, or RequestInterrupt).
 int InterruptSignal();
 // Asks for a clean stop from code (tests, a watchdog of the caller's).
 void RequestInterrupt();

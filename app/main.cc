@@ -1,9 +1,13 @@
 // furrow: DEM of an inclined plate dragged through a granular bed.
 // The command line: parses arguments and hands each subcommand to its module.
 #include <CLI/CLI.hpp>
+#include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <iostream>
+#include <limits>
+#include <optional>
 
 #include "app/bed_command.h"
 #include "app/bench_command.h"
@@ -12,30 +16,67 @@
 #include "app/merge_command.h"
 #include "app/replay_commands.h"
 #include "app/run_command.h"
+#include "app/scene_schema.h"
 #include "app/study_command.h"
 #include "engine/errors.h"
 
 namespace furrow {
 const char* Version();
+
+namespace {
+
+// A number option must be a finite number: CLI11's range checks let nan through.
+const CLI::Validator kFinite(
+    [](std::string& text) {
+      char* end = nullptr;
+      const double value = std::strtod(text.c_str(), &end);
+      return (end && *end == '\0' && std::isfinite(value)) ? std::string()
+                                                           : "not a finite number: " + text;
+    },
+    "FINITE");
+
+// A seed as a scene file can hold it: 0 .. INT64_MAX (TOML's integers), given in digits.
+// CLI11 would turn a larger number into INT64_MAX without a word.
+std::optional<uint64_t> ParseSeed(const std::optional<std::string>& text) {
+  if (!text) return std::nullopt;
+  int64_t value = 0;
+  const char* end = text->data() + text->size();
+  const auto [ptr, ec] = std::from_chars(text->data(), end, value);
+  if (text->empty() || ec != std::errc() || ptr != end || value < 0) {
+    throw InputError("--seed " + *text + ": expected an integer from 0 to " +
+                     std::to_string(std::numeric_limits<int64_t>::max()));
+  }
+  return uint64_t(value);
 }
 
-int main(int argc, char** argv) {
-  using namespace furrow;
+int Dispatch(int argc, char** argv);
+
+}  // namespace
+}  // namespace furrow
+
+int main(int argc, char** argv) { return furrow::Dispatch(argc, argv); }
+
+namespace furrow {
+namespace {
+
+int Dispatch(int argc, char** argv) {
   CLI::App app{"furrow: an inclined plate dragged through a granular bed (2D DEM)"};
   app.set_version_flag("--version", Version());
   app.require_subcommand(1);
 
   RunOptions run;
-  std::optional<int64_t> seed;
+  std::optional<std::string> seed;
   CLI::App* run_cmd = app.add_subcommand("run", "simulate a scene and write its outputs");
   run_cmd->add_option("scene", run.scene_path, "scene file (TOML)")->required();
   run_cmd->add_option("-o,--out", run.out_dir, "output folder (default out/<scene name>)");
-  run_cmd->add_option("--seed", seed, "random seed (overrides the scene's)")
-      ->check(CLI::NonNegativeNumber);
+  run_cmd->add_option("--seed", seed, "random seed (overrides the scene's)");
   run_cmd->add_option("--threads", run.threads, "OpenMP threads (overrides the scene's)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1, kMaxThreads));
   run_cmd->add_option("--set", run.overrides, "override a scene value: key=value (repeatable)");
   run_cmd->add_flag("-q,--quiet", run.quiet, "no progress output");
+  run_cmd->add_flag("--force", run.force,
+                    "replace a run already in the output folder (what furrow wrote there is "
+                    "removed first)");
 
   std::string check_path;
   std::vector<std::string> check_overrides;
@@ -50,7 +91,7 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--steps", bench.steps, "timed steps per thread count")
       ->check(CLI::PositiveNumber);
   bench_cmd->add_option("--threads", bench.max_threads, "largest thread count (default: all)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1, kMaxThreads));
 
   RenderOptions render;
   std::vector<std::string> layers;
@@ -76,29 +117,29 @@ int main(int argc, char** argv) {
   CLI::App* fit_cmd = app.add_subcommand("fit", "fit phi_d of the wedge model to a run's forces");
   fit_cmd->add_option("run_dir", fit.run_dir, "folder a run wrote")->required();
   fit_cmd->add_option("--repose", fit_repose, "alpha_r in degrees (default: measured)")
-      ->check(CLI::Range(0.1, 89.9));
+      ->check(kFinite & CLI::Range(0.1, 89.9));
   fit_cmd->add_flag("--printed", fit.printed, "Eq. 6 as printed instead of the derived form");
 
   ModelOptions model;
   CLI::App* model_cmd = app.add_subcommand("model", "the wedge model's curve (Eqs. 3-8) as CSV");
   model_cmd->add_option("--angle", model.angle_deg, "plate angle A, degrees")
       ->required()
-      ->check(CLI::Range(0.1, 179.9));
+      ->check(kFinite & CLI::Range(0.1, 179.9));
   model_cmd->add_option("--depth", model.depth, "immersion depth Z, m")
       ->required()
-      ->check(CLI::PositiveNumber);
+      ->check(kFinite & CLI::PositiveNumber);
   model_cmd->add_option("--phi-d", model.phi_d_deg, "dynamic friction angle, degrees")
       ->required()
-      ->check(CLI::Range(0.0, 89.9));
+      ->check(kFinite & CLI::Range(0.0, 89.9));
   model_cmd->add_option("--repose", model.repose_deg, "angle of repose alpha_r, degrees")
       ->required()
-      ->check(CLI::Range(0.1, 89.9));
+      ->check(kFinite & CLI::Range(0.1, 89.9));
   model_cmd->add_option("--travel", model.travel, "largest plate displacement, m (default 0.1)")
-      ->check(CLI::PositiveNumber);
+      ->check(kFinite & CLI::PositiveNumber);
   model_cmd->add_option("--points", model.points, "rows (default 101)")
       ->check(CLI::Range(2, 100000));
   model_cmd->add_option("--bulk-density", model.bulk_density, "rho*, kg/m^3 (default 0.84*2550)")
-      ->check(CLI::PositiveNumber);
+      ->check(kFinite & CLI::PositiveNumber);
   model_cmd->add_flag("--printed", model.printed, "Eq. 6 as printed instead of the derived form");
 
   StudyOptions study;
@@ -122,28 +163,26 @@ int main(int argc, char** argv) {
   merge_cmd->add_flag("-q,--quiet", merge.quiet, "no closing summary");
 
   BedOptions bed;
-  std::optional<int64_t> bed_seed;
+  std::optional<std::string> bed_seed;
   CLI::App* bed_cmd =
       app.add_subcommand("bed", "prepare a scene's bed into the cache, and run nothing else");
   bed_cmd->add_option("scene", bed.scene_path, "scene file (TOML)")->required();
-  bed_cmd->add_option("--seed", bed_seed, "random seed (overrides the scene's)")
-      ->check(CLI::NonNegativeNumber);
+  bed_cmd->add_option("--seed", bed_seed, "random seed (overrides the scene's)");
   bed_cmd->add_option("--set", bed.overrides, "override a scene value: key=value (repeatable)");
   bed_cmd->add_flag("-q,--quiet", bed.quiet, "no progress output");
 
   ExportLammpsOptions export_lammps;
-  std::optional<int64_t> export_seed;
+  std::optional<std::string> export_seed;
   CLI::App* export_cmd =
       app.add_subcommand("export-lammps", "write a scene and its bed as a LAMMPS input deck");
   export_cmd->add_option("scene", export_lammps.scene_path, "scene file (TOML)")->required();
   export_cmd->add_option("-o,--out", export_lammps.out_dir, "output folder")->required();
-  export_cmd->add_option("--seed", export_seed, "random seed (overrides the scene's)")
-      ->check(CLI::NonNegativeNumber);
+  export_cmd->add_option("--seed", export_seed, "random seed (overrides the scene's)");
   export_cmd->add_option("--set", export_lammps.overrides, "override a scene value: key=value");
   export_cmd
       ->add_option("--disc-spacing", export_lammps.disc_spacing,
                    "plate disk spacing, m (default plate.thickness / 4)")
-      ->check(CLI::PositiveNumber);
+      ->check(kFinite & CLI::PositiveNumber);
   export_cmd->add_flag("-q,--quiet", export_lammps.quiet, "no progress output");
 
   ImportLammpsOptions import_lammps;
@@ -165,7 +204,7 @@ int main(int argc, char** argv) {
   // subcommand, anything that stops a run or a replay part-way is exit 3.
   try {
     if (*run_cmd) {
-      if (seed) run.seed = uint64_t(*seed);
+      run.seed = ParseSeed(seed);
       return RunCommand(run);
     }
     if (*check_cmd) {
@@ -177,7 +216,7 @@ int main(int argc, char** argv) {
     if (*study_cmd) return StudyCommand(study);
     if (*merge_cmd) return MergeCommand(merge);
     if (*bed_cmd) {
-      if (bed_seed) bed.seed = uint64_t(*bed_seed);
+      bed.seed = ParseSeed(bed_seed);
       return BedCommand(bed);
     }
     if (*render_cmd) {
@@ -193,7 +232,7 @@ int main(int argc, char** argv) {
     }
     if (*model_cmd) return ModelCommand(model);
     if (*export_cmd) {
-      if (export_seed) export_lammps.seed = uint64_t(*export_seed);
+      export_lammps.seed = ParseSeed(export_seed);
       return ExportLammpsCommand(export_lammps);
     }
     if (*import_cmd) return ImportLammpsCommand(import_lammps);
@@ -206,3 +245,6 @@ int main(int argc, char** argv) {
   }
   return kExitOk;
 }
+
+}  // namespace
+}  // namespace furrow

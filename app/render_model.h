@@ -33,8 +33,13 @@ inline constexpr std::array<std::string_view, 9> kLayerNames = {
     "grains", "walls", "arrows", "inertial_number", "shear_band",
     "pile",   "text",  "chart",  "scalebar"};
 
-// The mask of named layers; nothing (and *error says which name) for an unknown one.
+// The mask of named layers; nothing (and *error says which name) for an unknown one, one
+// named twice, or none at all.
 std::optional<LayerMask> ParseLayers(const std::vector<std::string>& names, std::string* error);
+
+// A picture size "WxH" (e.g. "1920x1080") within render.size's range, both even; false
+// (and *error says why) otherwise.
+bool ParseRenderSize(const std::string& text, int* width, int* height, std::string* error);
 
 enum class GrainColoring { kFlat, kSpeed, kDisplacement, kSize };
 inline constexpr std::array<std::string_view, 4> kGrainColoringNames = {"flat", "speed",

@@ -7,6 +7,7 @@
 
 #include "app/exit_codes.h"
 #include "app/frame_recorder.h"
+#include "app/model_curve.h"
 #include "app/render_model.h"
 #include "app/run_analysis.h"
 #include "app/run_file.h"
@@ -28,6 +29,7 @@ std::string RunFilePath(const std::string& dir) {
   if (!std::filesystem::exists(h5)) {
     throw InputError(h5 + ": no such file (give the folder a run wrote)");
   }
+  CheckRunFile(h5);  // not HDF5, empty or truncated: bad input
   return h5;
 }
 
@@ -45,13 +47,10 @@ Scene SceneOfRun(const std::string& h5) {
 
 // "1920x1080" -> width, height.
 void ParseSize(const std::string& text, RenderModel& render) {
-  int w = 0, h = 0;
-  char rest = 0;
-  if (std::sscanf(text.c_str(), "%dx%d%c", &w, &h, &rest) != 2) {
-    throw InputError("--size " + text + ": expected WxH, e.g. 1920x1080");
+  std::string error;
+  if (!ParseRenderSize(text, &render.width, &render.height, &error)) {
+    throw InputError("--size " + text + ": " + error);
   }
-  render.width = w;
-  render.height = h;
 }
 
 }  // namespace
@@ -156,7 +155,9 @@ int ModelCommand(const ModelOptions& o) {
   p.bulk_density = o.bulk_density;
   p.form = o.printed ? WedgeForm::kPrinted : WedgeForm::kDerived;
   ValidateWedgeModel(p);  // InputError names the parameter
-  std::cout << FormatWedgeCurveCsv(WedgeModelCurve(p, o.travel, o.points));
+  std::string locked;
+  std::cout << FormatWedgeCurveCsv(RowsWithForce(WedgeModelCurve(p, o.travel, o.points), &locked));
+  if (!locked.empty()) std::cerr << "furrow: " << locked << "\n";
   return kExitOk;
 }
 

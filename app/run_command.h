@@ -19,6 +19,7 @@ struct RunOptions {
   std::optional<int> threads;          // overrides the scene's threads
   std::vector<std::string> overrides;  // --set key=value
   bool quiet = false;                  // no progress output
+  bool force = false;                  // replace a run already in the output folder
 };
 
 // The scene with the command line's overrides; every problem goes to stderr and a scene

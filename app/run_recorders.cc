@@ -71,7 +71,10 @@ void ForceLogRecorder::Append(const Simulation& sim, double time) {
 }
 
 void ForceLogRecorder::PhaseStarted(Phase phase, const Simulation& sim) {
-  if (phase == Phase::kPlow) Append(sim, 0.0);
+  // The plow's first row is at t = 0, unless the relaxation logged its last step there
+  // already (the same state: the plate has not moved yet).
+  const bool logged = !rows_.empty() && rows_.back().step == sim.state().step;
+  if (phase == Phase::kPlow && !logged) Append(sim, 0.0);
 }
 
 void ForceLogRecorder::Advanced(const PhaseTick& tick, const Simulation& sim) {

@@ -47,6 +47,21 @@ TEST_F(InterruptTest, SigtermSetsTheFlag) {
   EXPECT_EQ(InterruptSignal(), SIGTERM);
 }
 
+// A closed terminal stops a run as SIGTERM does (issue 8, item 16).
+TEST_F(InterruptTest, SighupSetsTheFlag) {
+  struct sigaction saved {};
+  sigaction(SIGHUP, nullptr, &saved);
+  {
+    InterruptGuard guard;
+    raise(SIGHUP);
+    EXPECT_TRUE(InterruptRequested());
+    EXPECT_EQ(InterruptSignal(), SIGHUP);
+  }
+  struct sigaction after {};
+  sigaction(SIGHUP, nullptr, &after);
+  EXPECT_EQ(after.sa_handler, saved.sa_handler) << "the guard restores SIGHUP's handler";
+}
+
 TEST_F(InterruptTest, GuardRestoresThePreviousHandlers) {
   { InterruptGuard guard; }
   raise(SIGINT);

@@ -57,7 +57,7 @@ class RunCommandTest : public ::testing::Test {
   std::string Out(const std::string& name = "run") const { return (dir_ / name).string(); }
   // The tiny scene with its bed cached inside the test's folder.
   std::string Tiny(const std::string& extra = "", const std::string& out = "run") const {
-    return "run " + kTiny + " -q -o " + Out(out) + " --set 'bed.cache_dir=\"" +
+    return "run " + kTiny + " -q --force -o " + Out(out) + " --set 'bed.cache_dir=\"" +
            (dir_ / "cache").string() + "\"' " + extra;
   }
   nlohmann::json Summary(const std::string& out = "run") const {

@@ -4,7 +4,7 @@ BUILD ?= build
 JOBS ?= 2
 DEMO_OUT ?= out/demo
 
-.PHONY: deps build test test-slurm demo bench update-golden validate-lammps clean
+.PHONY: deps build test test-slurm fuzz demo bench update-golden validate-lammps clean
 
 deps:
 	@./scripts/install-deps
@@ -23,8 +23,14 @@ test: build
 test-slurm: deps
 	BUILD=$(BUILD) ./scripts/test-slurm
 
+# The scene files' libFuzzer target (scripts/fuzz): clang and its sanitizers in build-fuzz/,
+# installed when missing; FUZZ_SECONDS of fuzzing, fails on a crash. Not part of `make test`.
+FUZZ_SECONDS ?= 180
+fuzz:
+	FUZZ_SECONDS=$(FUZZ_SECONDS) JOBS=$(JOBS) ./scripts/fuzz
+
 demo: build
-	./$(BUILD)/furrow run scenes/demo.toml -o $(DEMO_OUT)
+	./$(BUILD)/furrow run scenes/demo.toml -o $(DEMO_OUT) --force
 	@echo "demo outputs in $(DEMO_OUT)/ (run.h5, forces.csv, summary.json, frames/, video.mp4)"
 
 bench: build

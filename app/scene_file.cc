@@ -22,6 +22,7 @@
 #include "app/did_you_mean.h"
 #include "app/scene_schema.h"
 #include "app/scene_validator.h"
+#include "app/toml_guard.h"
 
 namespace furrow {
 
@@ -459,30 +460,37 @@ void ApplyOverrides(const std::vector<std::string>& overrides, toml::table* root
       errors->push_back({kOverrideSource, 1, value_column, key, "no value after '='" + example});
       continue;
     }
+    // A bare word is taken as a string: --set name=trial rather than --set 'name="trial"'.
+    // Not a number TOML refuses (99999999999999999999, 1e999): its own error says why.
+    const bool number_like = value.find_first_not_of("0123456789+-.eE_") == std::string::npos;
+    const bool bare_word = !number_like && value.find_first_of("\"'[]{}#\n") == std::string::npos;
+    const std::string quoted = text.substr(0, equals + 1) + QuoteTomlString(value);
+    std::string error;
+    int error_column = 1;
     toml::table doc;
-    try {
-      doc = toml::parse(std::string_view(text), std::string_view(kOverrideSource));
-    } catch (const toml::parse_error& error) {
-      // A bare word is taken as a string: --set name=trial rather than --set 'name="trial"'.
-      // Not a number TOML refuses (99999999999999999999, 1e999): its own error says why.
-      const bool number_like = value.find_first_not_of("0123456789+-.eE_") == std::string::npos;
-      bool parsed = false;
-      if (!number_like && value.find_first_of("\"'[]{}#\n") == std::string::npos) {
-        try {
-          doc = toml::parse(std::string_view(text.substr(0, equals + 1) + QuoteTomlString(value)),
-                            std::string_view(kOverrideSource));
-          parsed = true;
-        } catch (const toml::parse_error&) {
-        }
+    if (const std::optional<TextPosition> at = NonAsciiOutsideStrings(text)) {
+      error = "a non-ASCII character outside a string";  // never given to toml++ (toml_guard.h)
+      error_column = at->column;
+    } else {
+      try {
+        doc = toml::parse(std::string_view(text), std::string_view(kOverrideSource));
+      } catch (const toml::parse_error& e) {
+        error = std::string(e.description());
+        error_column = std::max(1, static_cast<int>(e.source().begin.column));
       }
-      if (!parsed) {
-        const auto& begin = error.source().begin;
-        errors->push_back(
-            {kOverrideSource, 1, std::max(1, static_cast<int>(begin.column)), key,
-             std::string(error.description()) +
-                 "; the value must be TOML, e.g. 45, true, \"text\" or [\"a\", \"b\"]"});
-        continue;
+    }
+    if (!error.empty() && bare_word && !NonAsciiOutsideStrings(quoted)) {
+      try {
+        doc = toml::parse(std::string_view(quoted), std::string_view(kOverrideSource));
+        error.clear();
+      } catch (const toml::parse_error&) {
       }
+    }
+    if (!error.empty()) {
+      errors->push_back({kOverrideSource, 1, error_column, key,
+                         error + "; the value must be TOML, e.g. 45, true, \"text\" or "
+                                 "[\"a\", \"b\"]"});
+      continue;
     }
     // The time step is given one way: a --set of either replaces the other from the file.
     if (const toml::table* time = doc["time"].as_table()) {
@@ -513,6 +521,12 @@ std::string SceneIssue::Format() const {
 SceneLoad ParseSceneText(const std::string& text, const std::string& source_name,
                          const std::vector<std::string>& overrides) {
   SceneLoad out;
+  if (const std::optional<TextPosition> at = NonAsciiOutsideStrings(text)) {
+    out.errors.push_back({source_name, at->line, at->column, "",
+                          "TOML syntax error: a non-ASCII character outside a string or a "
+                          "comment (keys are ASCII; quote the key or the value)"});
+    return out;
+  }
   toml::table root;
   try {
     root = toml::parse(std::string_view(text), std::string_view(source_name));

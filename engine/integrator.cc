@@ -24,7 +24,9 @@ double KickDrift(const Model& model, State& state, Range slice) {
   // Each thread updates its own slice, then packs the same slice: no barrier between.
   // Two passes because the packed copy does not vectorise and would keep the update
   // from vectorising too.
-  const auto [begin, end] = slice;
+  // Plain variables, not a structured binding: clang 14 cannot refer to one inside an
+  // OpenMP loop (the fuzz target is built with clang, scripts/fuzz).
+  const int64_t begin = slice.begin, end = slice.end;
   const double* __restrict xb = state.x_build.data();
   const double* __restrict yb = state.y_build.data();
   double max_d2 = 0.0;

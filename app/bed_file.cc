@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "app/run_file.h"
+#include "app/text_file.h"
 
 namespace furrow {
 namespace {
@@ -180,12 +181,15 @@ Snapshot ToSnapshot(const std::vector<RawGrain>& grains, const Scene& scene) {
   return s;
 }
 
+// A bed of a million grains is ~100 MB of CSV; a bed file is read with a bound of 1 GB and
+// never from a device or a pipe (/dev/zero would be read for ever).
 std::string ReadText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw BedFileError(path + ": cannot open the bed file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+  constexpr int64_t kLargestBedFile = int64_t(1) << 30;
+  std::string text;
+  if (const std::string why = ReadBoundedFile(path, kLargestBedFile, "bed file", &text); !why.empty()) {
+    throw BedFileError(path + ": " + why);
+  }
+  return text;
 }
 
 bool EndsWith(const std::string& s, const std::string& tail) {

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "app/scene_file.h"
+#include "app/text_file.h"
 #include "engine/model.h"
 #include "engine/plate.h"
 
@@ -51,12 +52,14 @@ int64_t Integer(const std::string& text, const std::string& name, int line, cons
   return v;
 }
 
+// LAMMPS's log and dumps of a large run are big, but never a device or a pipe.
 std::string ReadText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) Fail(path, 0, "cannot open");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+  constexpr int64_t kLargestLammpsFile = int64_t(4) << 30;  // 4 GB
+  std::string text;
+  if (const std::string why = ReadBoundedFile(path, kLargestLammpsFile, "LAMMPS output file", &text); !why.empty()) {
+    Fail(path, 0, why);
+  }
+  return text;
 }
 
 }  // namespace

@@ -1,6 +1,5 @@
 #include "app/scene_file.h"
 
-#include <sys/stat.h>
 #include <toml++/toml.h>
 
 #include <algorithm>
@@ -22,6 +21,7 @@
 #include "app/did_you_mean.h"
 #include "app/scene_schema.h"
 #include "app/scene_validator.h"
+#include "app/text_file.h"
 #include "app/toml_guard.h"
 
 namespace furrow {
@@ -559,32 +559,14 @@ SceneLoad ParseSceneText(const std::string& text, const std::string& source_name
 }
 
 SceneLoad LoadSceneFile(const std::string& path, const std::vector<std::string>& overrides) {
-  auto refuse = [&](const std::string& why) {
+  // Scene files are read whole and with a bound: a device (/dev/zero), a pipe or a huge
+  // file is refused before a byte of it is read.
+  std::string text;
+  if (const std::string why = ReadBoundedFile(path, kMaxSceneFileBytes, "scene file", &text);
+      !why.empty()) {
     SceneLoad out;
     out.errors.push_back({path, 1, 1, "", why});
     return out;
-  };
-  // Scene files are read whole and with a bound: a device (/dev/zero), a pipe or a huge
-  // file is refused before a byte of it is read.
-  struct stat info {};
-  if (::stat(path.c_str(), &info) != 0) {
-    return refuse(std::string("cannot open the scene file: ") + std::strerror(errno));
-  }
-  if (S_ISDIR(info.st_mode)) return refuse("is a directory, not a scene file");
-  if (!S_ISREG(info.st_mode)) {
-    return refuse("is not a regular file (a device, a pipe or a socket); give a scene file");
-  }
-  if (info.st_size > kMaxSceneFileBytes) {
-    return refuse("is " + std::to_string(info.st_size) + " bytes; a scene file is at most " +
-                  std::to_string(kMaxSceneFileBytes) + " bytes (1 MB)");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return refuse(std::string("cannot open the scene file: ") + std::strerror(errno));
-  std::string text(static_cast<size_t>(kMaxSceneFileBytes) + 1, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  text.resize(static_cast<size_t>(in.gcount()));
-  if (text.size() > static_cast<size_t>(kMaxSceneFileBytes)) {
-    return refuse("grew beyond " + std::to_string(kMaxSceneFileBytes) + " bytes while read");
   }
   return ParseSceneText(text, path, overrides);
 }

@@ -13,7 +13,9 @@
 #include <tuple>
 
 #include "app/did_you_mean.h"
+#include "app/scene_file.h"
 #include "app/scene_schema.h"
+#include "app/text_file.h"
 
 namespace furrow {
 namespace {
@@ -192,15 +194,14 @@ class StudyParser {
     if (std::filesystem::is_directory(base, ignored)) {
       return Error(node.source(), "scene", spec->scene_path + " is a directory, not a scene file");
     }
-    std::ifstream in(base, std::ios::binary);
-    if (!in) {
+    std::string text;
+    if (const std::string why = ReadBoundedFile(base.string(), kMaxSceneFileBytes,
+                                                 "base scene " + spec->scene_path, &text);
+        !why.empty()) {
       return Error(node.source(), "scene",
-                   "cannot open the base scene " + spec->scene_path + ": " + std::strerror(errno) +
-                       " (the path is relative to the study file's folder)");
+                   why + " (the path is relative to the study file's folder)");
     }
-    std::ostringstream text;
-    text << in.rdbuf();
-    spec->scene_text = text.str();
+    spec->scene_text = text;
   }
 
   void ParseSeeds(const toml::node& node, StudySpec* spec) {
@@ -433,16 +434,15 @@ StudyLoad LoadStudyFile(const std::string& path) {
     out.errors.push_back({path, 1, 1, "", "is a directory, not a study file"});
     return out;
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
+  // A study file is read with the bound of a scene file: never a device or a pipe.
+  std::string text;
+  if (const std::string why = ReadBoundedFile(path, kMaxSceneFileBytes, "study file", &text);
+      !why.empty()) {
     StudyLoad out;
-    out.errors.push_back(
-        {path, 1, 1, "", std::string("cannot open the study file: ") + std::strerror(errno)});
+    out.errors.push_back({path, 1, 1, "", why});
     return out;
   }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return ParseStudyText(text.str(), path);
+  return ParseStudyText(text, path);
 }
 
 }  // namespace furrow

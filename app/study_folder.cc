@@ -14,6 +14,7 @@
 
 #include "app/run_file.h"  // IoError
 #include "app/summary_json.h"
+#include "app/text_file.h"
 #include "engine/fnv1a.h"
 
 namespace furrow {
@@ -39,11 +40,11 @@ std::string Trimmed(std::string text) {
 }  // namespace
 
 std::optional<std::string> ReadWholeFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+  // A study's records are small; a device or a huge file put in their place is not one.
+  constexpr int64_t kLargestRecord = int64_t(1) << 28;  // 256 MB
+  std::string text;
+  if (!ReadBoundedFile(path, kLargestRecord, "study record", &text).empty()) return std::nullopt;
+  return text;
 }
 
 void WriteFileAtomically(const std::string& path, const std::string& text) {

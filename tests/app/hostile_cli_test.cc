@@ -237,6 +237,19 @@ TEST_F(HostileCliTest, TheRowAtTheStartOfThePlowIsLoggedOnce) {
   EXPECT_EQ(RunFile::ReadSeries(Out() + "/run.h5").size(), rows.size());
 }
 
+// Issue 8: a bed that ran out of bed.settle_time_max is said, whatever -q, and not cached.
+TEST_F(HostileCliTest, AnUnsettledBedIsSaidAndNotCached) {
+  const BinaryResult r = Run({"bed.settle_kinetic_energy=1e-300", "bed.settle_time_max=0.6"});
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("the bed did not settle within bed.settle_time_max = 0.6 s"));
+  EXPECT_THAT(r.output, HasSubstr("it is not cached"));
+  if (fs::exists(dir_ / "cache")) {
+    for (const auto& entry : fs::directory_iterator(dir_ / "cache")) {
+      EXPECT_NE(entry.path().extension(), ".h5") << "an unsettled bed must not be cached";
+    }
+  }
+}
+
 // Issue 16: scene files are read with a bound; no device, pipe or huge file is read.
 TEST_F(HostileCliTest, CheckReadsOnlyRegularFilesOfAtMostAMegabyte) {
   const BinaryResult zero = RunFurrow({"check", "/dev/zero"}, 20);

@@ -22,6 +22,7 @@ file(GLOB engine_sources CONFIGURE_DEPENDS ${FURROW_ROOT}/engine/*.cc
 file(GLOB scene_sources CONFIGURE_DEPENDS ${FURROW_ROOT}/app/scene_*.cc)
 list(APPEND scene_sources
     ${FURROW_ROOT}/app/toml_guard.cc
+    ${FURROW_ROOT}/app/text_file.cc
     ${FURROW_ROOT}/app/did_you_mean.cc
     ${FURROW_ROOT}/app/render_model.cc
     ${FURROW_ROOT}/app/machine.cc

@@ -14,6 +14,7 @@
 #include "app/compare_command.h"
 #include "app/exit_codes.h"
 #include "app/frame_recorder.h"
+#include "app/render_model.h"
 #include "app/replay_commands.h"
 #include "app/run_replay.h"
 #include "app/side_by_side.h"
@@ -29,13 +30,10 @@ namespace {
 
 // "1920x1080" -> width, height.
 void ParseSize(const std::string& text, RenderModel& render) {
-  int w = 0, h = 0;
-  char rest = 0;
-  if (std::sscanf(text.c_str(), "%dx%d%c", &w, &h, &rest) != 2) {
-    throw InputError("--size " + text + ": expected WxH, e.g. 1920x1080");
+  std::string error;
+  if (!ParseRenderSize(text, &render.width, &render.height, &error)) {
+    throw InputError("--size " + text + ": " + error);
   }
-  render.width = w;
-  render.height = h;
 }
 
 // "3x1" -> columns, rows, with room for `panels`.

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "app/exit_codes.h"
+#include "app/model_curve.h"
 #include "app/run_analysis.h"
 #include "app/run_file.h"
 #include "app/run_replay.h"
@@ -65,7 +66,9 @@ int ModelCommand(const ModelOptions& o) {
   p.bulk_density = o.bulk_density;
   p.form = o.printed ? WedgeForm::kPrinted : WedgeForm::kDerived;
   ValidateWedgeModel(p);  // InputError names the parameter
-  std::cout << FormatWedgeCurveCsv(WedgeModelCurve(p, o.travel, o.points));
+  std::string locked;
+  std::cout << FormatWedgeCurveCsv(RowsWithForce(WedgeModelCurve(p, o.travel, o.points), &locked));
+  if (!locked.empty()) std::cerr << "furrow: " << locked << "\n";
   return kExitOk;
 }
 

@@ -21,6 +21,7 @@ std::string RunFilePath(const std::string& dir) {
   if (!std::filesystem::exists(h5)) {
     throw InputError(h5 + ": no such file (give the folder a run wrote)");
   }
+  CheckRunFile(h5);  // not HDF5, empty or truncated: bad input
   return h5;
 }
 

@@ -322,15 +322,14 @@ void SceneValidator::CheckSettling(const Scene& s) {
     return c.bed.settle_time_max >= LandingTime(c, &ignored);
   };
   if (!lands(s)) {
-    ErrorAt({"bed.settle_time_max", "bed.depth", "bed.drag", "grains.radius", "container.width"},
-            s, lands,
+    ErrorAt({"bed.settle_time_max", "bed.depth", "bed.drag", "grains.radius", "container.width"}, s,
+            lands,
             "bed.settle_time_max = " + Amount(s.bed.settle_time_max, "s") +
                 " is shorter than the " + Amount(landing, "s") +
                 " the poured grains need to land (the highest starts at y = " + Amount(top, "m") +
-                (s.bed.drag > 0.0
-                     ? " and falls at most " + Amount(kGravity / s.bed.drag, "m/s") +
-                           " through the pour's drag, bed.drag"
-                     : std::string(" and falls freely, bed.drag = 0")) +
+                (s.bed.drag > 0.0 ? " and falls at most " + Amount(kGravity / s.bed.drag, "m/s") +
+                                        " through the pour's drag, bed.drag"
+                                  : std::string(" and falls freely, bed.drag = 0")) +
                 "); give at least " + Amount(2.0 * landing, "s") +
                 " so that they also come to rest");
   }

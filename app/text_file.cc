@@ -19,7 +19,8 @@ std::string ReadBoundedFile(const std::string& path, int64_t max_bytes, const st
   if (!S_ISREG(info.st_mode)) {
     return "is not a regular file (a device, a pipe or a socket); give a " + what;
   }
-  if (info.st_size > max_bytes) return "is " + std::to_string(info.st_size) + " bytes; " + too_large;
+  if (info.st_size > max_bytes)
+    return "is " + std::to_string(info.st_size) + " bytes; " + too_large;
   std::ifstream in(path, std::ios::binary);
   if (!in) return "cannot open the " + what + ": " + std::strerror(errno);
   // Read up to one byte past the bound: a file that grows while it is read is refused too.

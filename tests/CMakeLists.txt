@@ -20,5 +20,10 @@ furrow_test_program(analysis_tests analysis furrow_analysis furrow_engine)
 furrow_test_program(render_tests render furrow_render)
 furrow_test_program(app_tests app furrow_app)
 
+# One OpenMP thread unless a test asks for more (single_thread.cc says why).
+foreach(program engine_tests analysis_tests app_tests)
+  target_sources(${program} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/single_thread.cc)
+endforeach()
+
 # The command-line tests run the furrow program itself.
 add_dependencies(app_tests furrow)

@@ -14,23 +14,16 @@
 #include "app/run_file.h"
 #include "engine/fnv1a.h"
 #include "engine/model.h"
+#include "tests/app/test_folder.h"
 
 namespace furrow {
 namespace {
 
 using ::testing::HasSubstr;
 
-class BedCacheTest : public ::testing::Test {
+class BedCacheTest : public testing_support::TestFolder {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = std::filesystem::temp_directory_path() /
-           ("furrow_bed_cache_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    std::filesystem::remove_all(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
   std::string Dir() const { return (dir_ / "cache").string(); }
-  std::filesystem::path dir_;
 };
 
 PreparedBed TestBed(int n) {

@@ -13,6 +13,7 @@
 #include "app/run_command.h"
 #include "app/run_file.h"
 #include "engine/model.h"
+#include "tests/app/test_folder.h"
 
 namespace furrow {
 namespace {
@@ -179,18 +180,9 @@ TEST(BedFileLammps, ExportedBedReadsBackExactly) {
   EXPECT_EQ(s.omega, bed.grains.omega);
 }
 
-class BedFileOnDisk : public ::testing::Test {
+class BedFileOnDisk : public testing_support::TestFolder {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = std::filesystem::temp_directory_path() /
-           ("furrow_bed_file_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
   std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-  std::filesystem::path dir_;
 };
 
 TEST_F(BedFileOnDisk, DispatchesOnTheFileName) {

@@ -13,6 +13,7 @@
 
 #include "render/image.h"
 #include "render/png_io.h"
+#include "tests/app/test_folder.h"
 
 namespace furrow {
 namespace {
@@ -21,22 +22,8 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-struct Result {
-  int code = -1;
-  std::string output;
-};
-
-Result Furrow(const std::string& args) {
-  const std::string command = std::string(FURROW_BINARY) + " " + args + " 2>&1";
-  Result r;
-  FILE* pipe = popen(command.c_str(), "r");
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) r.output.append(buf, n);
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using testing_support::Furrow;
+using Result = testing_support::ShellResult;
 
 // A smooth 80 x 60 picture.
 Image Gradient(int w = 80, int h = 60) {
@@ -56,22 +43,17 @@ Image Gradient(int w = 80, int h = 60) {
   return img;
 }
 
-class CompareCommandTest : public ::testing::Test {
+class CompareCommandTest : public testing_support::TestFolder {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("furrow_compare_test_" + std::to_string(getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
+    TestFolder::SetUp();
     fs::create_directories(dir_ / "actual");
     fs::create_directories(dir_ / "golden");
   }
-  void TearDown() override { fs::remove_all(dir_); }
   std::string Path(const std::string& name) const { return (dir_ / name).string(); }
   void Write(const Image& img, const std::string& name) const {
     ASSERT_EQ(WritePng(img, Path(name)), "");
   }
-  fs::path dir_;
 };
 
 TEST_F(CompareCommandTest, IdenticalPicturesMatch) {

@@ -18,6 +18,7 @@
 #include "app/force_log.h"
 #include "engine/errors.h"
 #include "tests/app/generated_docs.h"
+#include "tests/app/test_folder.h"
 
 namespace furrow {
 namespace {
@@ -25,18 +26,9 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
-class ForceCsvTest : public ::testing::Test {
+class ForceCsvTest : public testing_support::TestFolder {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = std::filesystem::temp_directory_path() /
-           ("furrow_force_csv_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
   std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-  std::filesystem::path dir_;
 };
 
 std::vector<std::string> Lines(const std::string& path) {

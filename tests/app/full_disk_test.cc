@@ -17,6 +17,7 @@
 #include "app/force_csv.h"
 #include "app/run_file.h"
 #include "tests/app/furrow_binary.h"
+#include "tests/app/test_folder.h"
 
 namespace furrow {
 namespace {
@@ -35,18 +36,15 @@ std::string ReadFile(const fs::path& path) {
   return text.str();
 }
 
-class FullDiskTest : public ::testing::Test {
+class FullDiskTest : public testing_support::TestFolder {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("furrow_full_disk_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
+    TestFolder::SetUp();
     fs::create_directories(dir_ / "disk");
   }
   void TearDown() override {
     if (mounted_) ::umount2((dir_ / "disk").c_str(), MNT_DETACH);
-    fs::remove_all(dir_);
+    TestFolder::TearDown();
   }
   // A tmpfs of `size` ("2m", "600k") at disk/; skips the test when it cannot be mounted.
   bool Mount(const std::string& size) {
@@ -87,7 +85,6 @@ class FullDiskTest : public ::testing::Test {
     EXPECT_FALSE(fs::exists(out + "/.furrow-reserve"));
   }
 
-  fs::path dir_;
   bool mounted_ = false;
 };
 

@@ -19,6 +19,7 @@
 #include "app/force_csv.h"
 #include "app/run_file.h"
 #include "tests/app/furrow_binary.h"
+#include "tests/app/test_folder.h"
 
 namespace furrow {
 namespace {
@@ -38,17 +39,8 @@ std::string ReadFile(const fs::path& path) {
   return text.str();
 }
 
-class HostileCliTest : public ::testing::Test {
+class HostileCliTest : public testing_support::TestFolder {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("furrow_hostile_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   std::string Out(const std::string& name = "run") const { return (dir_ / name).string(); }
   std::string Cache() const { return "bed.cache_dir=\"" + (dir_ / "cache").string() + "\""; }
   // `furrow run` of the tiny scene, 2 mm of travel, into Out(out), with --set overrides.
@@ -63,7 +55,6 @@ class HostileCliTest : public ::testing::Test {
     args.insert(args.end(), extra.begin(), extra.end());
     return RunFurrow(args);
   }
-  fs::path dir_;
 };
 
 // Issue 3: thread counts beyond a sane bound are refused; more than the cores is not slow.

@@ -10,6 +10,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "tests/app/test_folder.h"
+
 namespace furrow {
 namespace {
 
@@ -18,22 +20,8 @@ using ::testing::HasSubstr;
 
 const std::string kData = std::string(FURROW_TEST_DATA) + "/lammps";
 
-struct Result {
-  int code = -1;
-  std::string output;  // stdout and stderr
-};
-
-Result Furrow(const std::string& args) {
-  const std::string command = std::string(FURROW_BINARY) + " " + args + " 2>&1";
-  Result r;
-  FILE* pipe = popen(command.c_str(), "r");
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) r.output.append(buf, n);
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using testing_support::Furrow;
+using Result = testing_support::ShellResult;
 
 std::string Text(const std::string& path) {
   std::ifstream in(path);
@@ -42,18 +30,9 @@ std::string Text(const std::string& path) {
   return s.str();
 }
 
-class LammpsCommandTest : public ::testing::Test {
+class LammpsCommandTest : public testing_support::TestFolder {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("furrow_lammps_cmd_" + std::to_string(getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   std::string Out(const std::string& name) const { return (dir_ / name).string(); }
-  fs::path dir_;
 };
 
 TEST_F(LammpsCommandTest, ExportWritesTheDeckAndARunStartsFromItsBed) {

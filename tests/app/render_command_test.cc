@@ -12,6 +12,7 @@
 #include "render/frame_json.h"
 #include "render/image.h"
 #include "render/png_io.h"
+#include "tests/app/test_folder.h"
 
 namespace furrow {
 namespace {
@@ -21,28 +22,8 @@ using ::testing::HasSubstr;
 
 const std::string kTiny = std::string(FURROW_TEST_DATA) + "/scenes/tiny.toml";
 
-struct Result {
-  int code = -1;
-  std::string output;
-};
-
-// Runs a shell command line, stdout and stderr together.
-Result Shell(const std::string& line) {
-  const std::string command = line + " 2>&1";
-  Result r;
-  FILE* pipe = popen(command.c_str(), "r");
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) r.output.append(buf, n);
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-// The furrow program with these arguments; `env` variables before it.
-Result Furrow(const std::string& args, const std::string& env = "") {
-  return Shell((env.empty() ? "" : "env " + env + " ") + FURROW_BINARY + " " + args);
-}
+using testing_support::Furrow;
+using Result = testing_support::ShellResult;
 
 int CountPngs(const fs::path& dir) {
   int n = 0;
@@ -50,16 +31,8 @@ int CountPngs(const fs::path& dir) {
   return n;
 }
 
-class RenderCommandTest : public ::testing::Test {
+class RenderCommandTest : public testing_support::TestFolder {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("furrow_render_test_" + std::to_string(getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   std::string Out(const std::string& name) const { return (dir_ / name).string(); }
   // The tiny scene (3 snapshots over 10 mm) with its bed cached in the test's folder.
   void Run(const std::string& name, const std::string& extra = "") const {
@@ -67,7 +40,6 @@ class RenderCommandTest : public ::testing::Test {
                             Out("cache") + "\"' " + extra);
     ASSERT_EQ(r.code, 0) << r.output;
   }
-  fs::path dir_;
 };
 
 TEST_F(RenderCommandTest, SeveralRunsSideBySideAlignedOnTravel) {

@@ -17,6 +17,7 @@
 
 #include "app/force_csv.h"
 #include "app/run_file.h"
+#include "tests/app/test_folder.h"
 
 namespace furrow {
 namespace {
@@ -26,34 +27,11 @@ using ::testing::HasSubstr;
 
 const std::string kTiny = std::string(FURROW_TEST_DATA) + "/scenes/tiny.toml";
 
-struct Result {
-  int code = -1;
-  std::string output;  // stdout and stderr
-};
+using testing_support::Furrow;
+using Result = testing_support::ShellResult;
 
-// Runs the furrow binary with `args` (a shell fragment), the bed cache in `dir`.
-Result Furrow(const std::string& args) {
-  const std::string command = std::string(FURROW_BINARY) + " " + args + " 2>&1";
-  Result r;
-  FILE* pipe = popen(command.c_str(), "r");
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) r.output.append(buf, n);
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-class RunCommandTest : public ::testing::Test {
+class RunCommandTest : public testing_support::TestFolder {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("furrow_run_test_" + std::to_string(getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   std::string Out(const std::string& name = "run") const { return (dir_ / name).string(); }
   // The tiny scene with its bed cached inside the test's folder.
   std::string Tiny(const std::string& extra = "", const std::string& out = "run") const {
@@ -64,7 +42,6 @@ class RunCommandTest : public ::testing::Test {
     std::ifstream in(Out(out) + "/summary.json");
     return nlohmann::json::parse(in);
   }
-  fs::path dir_;
 };
 
 TEST_F(RunCommandTest, ARunWritesItsFiles) {

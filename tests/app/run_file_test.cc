@@ -15,24 +15,17 @@
 #include <iterator>
 #include <limits>
 
+#include "tests/app/test_folder.h"
+
 namespace furrow {
 namespace {
 
 using ::testing::HasSubstr;
 
 // A fresh directory per test, removed afterwards.
-class RunFileTest : public ::testing::Test {
+class RunFileTest : public testing_support::TestFolder {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = std::filesystem::temp_directory_path() /
-           ("furrow_run_file_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
   std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-  std::filesystem::path dir_;
 };
 
 RunMeta TestMeta() {

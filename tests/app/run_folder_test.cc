@@ -10,6 +10,7 @@
 #include <fstream>
 
 #include "engine/errors.h"
+#include "tests/app/test_folder.h"
 
 namespace furrow {
 namespace {
@@ -33,15 +34,8 @@ TEST(RunFolderTest, SafeFileNamesStayOnePathComponent) {
   EXPECT_LE(SafeFileName(std::string(5000, 'x')).size(), 100u);
 }
 
-class RunFolderFiles : public ::testing::Test {
+class RunFolderFiles : public testing_support::TestFolder {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("furrow_run_folder_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
 };
 
 TEST_F(RunFolderFiles, AFolderWithARunIsRefusedUnlessForced) {

@@ -15,6 +15,7 @@
 
 #include "app/bed_cache.h"
 #include "app/scene_file.h"
+#include "tests/app/test_folder.h"
 
 namespace furrow {
 namespace {
@@ -23,17 +24,8 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-class StudyBedLockTest : public ::testing::Test {
+class StudyBedLockTest : public testing_support::TestFolder {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("furrow_bed_lock_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
 };
 
 // In a child process: whether the lock file can be locked right now (exit 0) or not (exit 1).

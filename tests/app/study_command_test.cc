@@ -19,6 +19,7 @@
 
 #include "app/run_file.h"
 #include "app/study_folder.h"
+#include "tests/app/test_folder.h"
 
 namespace furrow {
 namespace {
@@ -29,22 +30,8 @@ using ::testing::Not;
 
 const std::string kTiny = std::string(FURROW_TEST_DATA) + "/scenes/tiny.toml";
 
-struct Result {
-  int code = -1;
-  std::string output;  // stdout and stderr
-};
-
-Result Furrow(const std::string& args) {
-  const std::string command = std::string(FURROW_BINARY) + " " + args + " 2>&1";
-  Result r;
-  FILE* pipe = popen(command.c_str(), "r");
-  char buffer[4096];
-  size_t n;
-  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) r.output.append(buffer, n);
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using testing_support::Furrow;
+using Result = testing_support::ShellResult;
 
 std::string Read(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -88,18 +75,13 @@ std::vector<std::vector<std::string>> CsvRows(const fs::path& path) {
   return rows;
 }
 
-class StudyCommandTest : public ::testing::Test {
+class StudyCommandTest : public testing_support::TestFolder {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("furrow_study_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    TestFolder::SetUp();
     // A private bed cache: the runs find it through $XDG_CACHE_HOME.
     ::setenv("XDG_CACHE_HOME", (dir_ / "cache").c_str(), 1);
   }
-  void TearDown() override { fs::remove_all(dir_); }
   // Writes a study of the tiny scene: the given seeds and the rest of the file.
   std::string WriteStudy(const std::string& name, const std::string& seeds,
                          const std::string& rest) const {
@@ -110,7 +92,6 @@ class StudyCommandTest : public ::testing::Test {
     return path.string();
   }
   std::string Out(const std::string& name) const { return (dir_ / name).string(); }
-  fs::path dir_;
 };
 
 TEST_F(StudyCommandTest, TheSmallStudyRunsEveryRunAndWritesTheEnsemble) {

@@ -9,6 +9,8 @@
 #include <fstream>
 #include <string>
 
+#include "tests/app/test_folder.h"
+
 namespace furrow {
 namespace {
 
@@ -22,17 +24,13 @@ std::string Joined(const std::vector<SceneIssue>& issues) {
 }
 
 // Study files in a temporary folder, next to a copy of the tiny scene as base.scene.
-class StudyFileTest : public ::testing::Test {
+class StudyFileTest : public testing_support::TestFolder {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("furrow_study_file_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
+    TestFolder::SetUp();
     fs::create_directories(dir_ / "scenes");
     fs::copy_file(std::string(FURROW_TEST_DATA) + "/scenes/tiny.toml", dir_ / "scenes/base.toml");
   }
-  void TearDown() override { fs::remove_all(dir_); }
   // Parses `text` as dir/study.toml.
   StudyLoad Parse(const std::string& text) const {
     return ParseStudyText(text, (dir_ / "study.toml").string());
@@ -47,7 +45,6 @@ class StudyFileTest : public ::testing::Test {
       out.replace(at, path.size(), "study.toml");
     return out;
   }
-  fs::path dir_;
 };
 
 constexpr char kGood[] = R"(name = "trial"

@@ -10,6 +10,7 @@
 #include <numbers>
 
 #include "app/run_file.h"  // IoError
+#include "tests/app/test_folder.h"
 
 namespace furrow {
 namespace {
@@ -84,16 +85,8 @@ TEST(ComputeTravelWindows, RejectsBadArguments) {
   EXPECT_THROW(ComputeTravelWindows(HandRows(), 0.1, 0, 0.5), std::invalid_argument);
 }
 
-class SummaryJsonTest : public ::testing::Test {
+class SummaryJsonTest : public testing_support::TestFolder {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("furrow_summary_json_" + std::to_string(::getpid()));
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-  std::filesystem::path dir_;
 };
 
 TEST_F(SummaryJsonTest, WritesEveryFieldAndLeavesNoTemporaryFile) {

@@ -90,16 +90,26 @@ std::vector<std::string> WriteFigure10(const Model& model, const RenderModel& re
                 Degrees(summary.band_angle.value), Degrees(summary.band_angle.sigma),
                 Degrees(theta), Degrees(summary.repose.value), Degrees(summary.repose.sigma));
 
-  // (a) pile height: measured at the snapshots against Eq. (3).
-  {
+  // One panel: the last snapshot under `title`, the angles' line and a chart of `y_label`
+  // against the plate's travel, the chart as an inset of `inset_width`.
+  const auto panel = [&](const std::string& title, const char* y_label, const char* y_unit,
+                         Chart chart, double inset_width) {
     Frame frame = BuildFrame(model, r, snapshot, {}, overlays);
-    frame.title = "Pile-up height (cf. paper Fig. 10a): " + frame.title;
+    frame.title = title + ": " + frame.title;
     frame.texts.push_back({angles});
-    Chart chart;
     chart.x_label = "plate displacement x";
     chart.x_unit = "mm";
-    chart.y_label = "pile height h";
-    chart.y_unit = "mm";
+    chart.y_label = y_label;
+    chart.y_unit = y_unit;
+    chart.inset_width = inset_width;
+    chart.inset_height = 0.27;
+    frame.chart = chart;
+    frame.world.y1 += 0.04;
+    return frame;
+  };
+  // (a) pile height: measured at the snapshots against Eq. (3).
+  {
+    Chart chart;
     ChartSeries measured{"measured", {}, {}};
     for (const AnalysisRow& row : summary.snapshots) {
       if (!std::isfinite(row.h)) continue;
@@ -107,10 +117,8 @@ std::vector<std::string> WriteFigure10(const Model& model, const RenderModel& re
       measured.y.push_back(1e3 * row.h);
     }
     chart.series = {measured, Series("Eq. 3", wedge->derived, &WedgePoint::h, 1e3)};
-    chart.inset_width = 0.34;
-    chart.inset_height = 0.27;
-    frame.chart = chart;
-    frame.world.y1 += 0.04;
+    const Frame frame =
+        panel("Pile-up height (cf. paper Fig. 10a)", "pile height h", "mm", chart, 0.34);
     if (measured.x.size() >= 2) {
       if (std::string p = Save(recorder, frame, dir + "/fig10a_pile_height.png"); !p.empty()) {
         written.push_back(p);
@@ -119,14 +127,7 @@ std::vector<std::string> WriteFigure10(const Model& model, const RenderModel& re
   }
   // (b) total force: the run's |F| against Eq. (6), derived and printed forms.
   {
-    Frame frame = BuildFrame(model, r, snapshot, {}, overlays);
-    frame.title = "Total force on the plate (cf. paper Fig. 10b): " + frame.title;
-    frame.texts.push_back({angles});
     Chart chart;
-    chart.x_label = "plate displacement x";
-    chart.x_unit = "mm";
-    chart.y_label = "total force F";
-    chart.y_unit = "N/m";
     ChartSeries measured{"DEM", {}, {}};
     for (const ForceLogRow& row : rows) {
       if (row.time < 0.0) continue;
@@ -137,10 +138,8 @@ std::vector<std::string> WriteFigure10(const Model& model, const RenderModel& re
     std::snprintf(label, sizeof label, "Eq. 6, φ_d = %.1f°", Degrees(wedge->fit.phi_d));
     chart.series = {measured, Series(label, wedge->derived, &WedgePoint::force, 1.0),
                     Series("as printed", wedge->printed, &WedgePoint::force, 1.0)};
-    chart.inset_width = 0.42;
-    chart.inset_height = 0.27;
-    frame.chart = chart;
-    frame.world.y1 += 0.04;
+    const Frame frame =
+        panel("Total force on the plate (cf. paper Fig. 10b)", "total force F", "N/m", chart, 0.42);
     if (std::string p = Save(recorder, frame, dir + "/fig10b_total_force.png"); !p.empty()) {
       written.push_back(p);
     }

@@ -7,8 +7,6 @@
 #include <cmath>
 
 namespace furrow {
-namespace {
-
 std::string FormatDuration(double seconds) {
   if (!std::isfinite(seconds) || seconds < 0.0) return "?";
   char text[32];
@@ -22,8 +20,6 @@ std::string FormatDuration(double seconds) {
   }
   return text;
 }
-
-}  // namespace
 
 ProgressOptions::Mode ResolveProgressMode(std::FILE* out, ProgressOptions::Mode mode) {
   if (!out) return ProgressOptions::Mode::kSilent;

@@ -21,6 +21,9 @@ struct ProgressOptions {
   std::function<double()> clock;  // wall seconds; default steady_clock (tests inject one)
 };
 
+// "42 s", "3 min 05 s", "2 h 07 min"; "?" for a negative or unknown time.
+std::string FormatDuration(double seconds);
+
 // What every progress display shares (this one and the study's, app/study_progress.h):
 // kAuto resolved by whether `out` is a terminal, no stream silent ...
 ProgressOptions::Mode ResolveProgressMode(std::FILE* out, ProgressOptions::Mode mode);

@@ -12,20 +12,6 @@ constexpr double kRedrawSeconds = 0.25;  // terminal
 constexpr double kPlainSeconds = 30.0;   // plain: at least this often ...
 constexpr int64_t kPlainParts = 10;      // ... and every tenth of the phase
 
-std::string Duration(double seconds) {
-  if (!std::isfinite(seconds) || seconds < 0.0) return "?";
-  const long s = std::lround(seconds);
-  char text[32];
-  if (s < 60) {
-    std::snprintf(text, sizeof(text), "%ld s", s);
-  } else if (s < 3600) {
-    std::snprintf(text, sizeof(text), "%ld min %02ld s", s / 60, s % 60);
-  } else {
-    std::snprintf(text, sizeof(text), "%ld h %02ld min", s / 3600, (s % 3600) / 60);
-  }
-  return text;
-}
-
 }  // namespace
 
 StudyProgress::StudyProgress(std::FILE* out, ProgressOptions::Mode mode,
@@ -43,7 +29,7 @@ std::string StudyProgress::Line(const std::string& phase, int64_t done, int64_t 
   if (skipped > 0) detail += std::to_string(skipped) + " skipped";
   if (failed > 0) detail += (detail.empty() ? "" : ", ") + std::to_string(failed) + " failed";
   if (!detail.empty()) line += " (" + detail + ")";
-  return line + "  elapsed " + Duration(elapsed) + "  ETA " + Duration(eta);
+  return line + "  elapsed " + FormatDuration(elapsed) + "  ETA " + FormatDuration(eta);
 }
 
 void StudyProgress::Begin(const std::string& phase, int64_t total, int64_t skipped) {

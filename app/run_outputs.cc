@@ -11,6 +11,31 @@ namespace furrow {
 
 const char* Version();
 
+namespace {
+
+// The run's largest overlap for summary.json (the largest the watchdog saw: it looks every
+// kCheckInterval steps and at each phase's last), said on stderr, whatever -q, when it went
+// past watchdog.max_overlap: the run held, but its grains were softer than the bound trusts.
+nlohmann::json LargestOverlap(const Simulation& sim) {
+  const Watchdog& w = sim.watchdog();
+  const OverlapPeak& peak = w.peak();
+  const bool beyond = peak.ratio > w.max_overlap();
+  if (beyond) {
+    std::cerr << "furrow: warning: an overlap reached " << peak.ratio
+              << " of a grain radius at step " << peak.step << " (x = " << peak.plate_x
+              << " m), beyond watchdog.max_overlap = " << w.max_overlap()
+              << ", with the energy balance intact: soft grains under load, not an "
+                 "instability; raise contact.stiffness (not time.dt) for stiffer grains\n";
+  }
+  return {{"ratio", peak.ratio},
+          {"step", peak.step},
+          {"plate_x_m", peak.plate_x},
+          {"bound", w.max_overlap()},
+          {"beyond_bound", beyond}};
+}
+
+}  // namespace
+
 RunOutputs::RunOutputs(const Scene& scene, const Model& model, const RenderModel& render,
                        const std::string& dir, Pipeline& pipeline)
     : model_(model), render_(render), dir_(dir) {
@@ -104,6 +129,7 @@ RunSummary RunOutputs::Finish(const Pipeline& pipeline, double wall_seconds, boo
   s.forces = ComputeTravelWindows(rows, model_.plate.travel, model_.output.windows,
                                   model_.plate.shape.angle);
   s.energy = SummariseEnergy(rows);
+  s.extra["largest_overlap"] = LargestOverlap(sim);
   // Each output is finished on its own: one that fails is listed, the others still close.
   const auto attempt = [this](auto&& finish) {
     try {

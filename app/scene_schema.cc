@@ -230,8 +230,14 @@ std::vector<TableSpec> BuildSchema() {
   schema.push_back(TableSpec{"watchdog", "bounds that stop an unstable run", {
       {.name = "max_overlap", .field = FURROW_FIELD(double, watchdog.max_overlap),
        .unit = "of the radius", .range = Between(0, 1, true, false), .origin = ours,
-       .meaning = "largest overlap / radius before the run stops (pouring reaches ~0.4)",
+       .meaning = "largest overlap / radius the linear spring is trusted to (pouring reaches "
+                  "~0.4); beyond it see on_overlap. Past a whole radius a run always stops",
        .range_reason = "an overlap of a whole radius means two grains pass through each other"},
+      {.name = "on_overlap", .field = FURROW_FIELD(std::string, watchdog.on_overlap),
+       .choices = {"warn", "stop"}, .origin = ours,
+       .meaning = "an overlap beyond max_overlap while the energy balance holds is soft grains "
+                  "under load, not an instability: warn (the run goes on, summary.json's "
+                  "largest_overlap says where) or stop the run"},
       {.name = "energy_tolerance", .field = FURROW_FIELD(double, watchdog.energy_tolerance),
        .range = Above(0), .origin = ours,
        .meaning = "stop when energy appears beyond the plate's work by more than this times the "

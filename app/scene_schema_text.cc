@@ -28,7 +28,13 @@ std::string Join(const std::vector<std::string_view>& items, std::string_view se
   return out;
 }
 
-std::string Quoted(std::string_view s) { return "\"" + std::string(s) + "\""; }
+// Built by appends: GCC 12 warns (-Wrestrict, a false positive) on "\"" + s + "\"".
+std::string Quoted(std::string_view s) {
+  std::string out = "\"";
+  out += s;
+  out += '"';
+  return out;
+}
 
 // Spans as TOML: [{from = 0, to = 0.01, text = "..."}, ...].
 std::string TravelSpansText(const std::vector<TravelSpan>& spans, std::string_view span_key) {

@@ -107,7 +107,8 @@ Model CompileModel(const Scene& scene) {
 
   const OutputSpec& o = scene.output;
   m.output = {o.log_interval, o.snapshot_interval, o.windows, o.csv, o.hdf5};
-  m.watchdog = {scene.watchdog.max_overlap, scene.watchdog.energy_tolerance};
+  m.watchdog = {scene.watchdog.max_overlap, scene.watchdog.energy_tolerance,
+                scene.watchdog.on_overlap == "stop"};
 
   const AnalysisSpec& a = scene.analysis;
   m.analysis.fields = FieldsNeeded(scene);

@@ -96,6 +96,7 @@ struct OutputModel {
 struct WatchdogModel {
   double max_overlap = 0.0;       // of the radius
   double energy_tolerance = 0.0;  // engine/watchdog.h
+  bool overlap_stops = false;     // beyond max_overlap: stop (true) or record and go on
   bool operator==(const WatchdogModel&) const = default;
 };
 

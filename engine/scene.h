@@ -80,10 +80,11 @@ struct OutputSpec {
 };
 
 struct WatchdogSpec {
-  double max_overlap = 0.5;       // largest overlap / radius before the run stops (settling
-                                  // impacts at K_n = 1e5 reach ~0.4)
-  double energy_tolerance = 0.1;  // stop when energy appears beyond the work put in by more
-                                  // than this x the energy scale (engine/watchdog.h)
+  double max_overlap = 0.5;         // largest overlap / radius the model is trusted to (settling
+                                    // impacts at K_n = 1e5 reach ~0.4)
+  std::string on_overlap = "warn";  // beyond max_overlap under load: "warn" or "stop"
+  double energy_tolerance = 0.1;    // stop when energy appears beyond the work put in by more
+                                    // than this x the energy scale (engine/watchdog.h)
 };
 
 struct AnalysisSpec {

@@ -57,6 +57,8 @@ class Simulation {
   Diagnostics Diagnose() const { return furrow::Diagnose(model_, state_); }
   void ArmWatchdog() { watchdog_.Arm(state_, Diagnose()); }
   const std::optional<Instability>& instability() const { return instability_; }
+  // The largest overlap the watchdog saw, and its bound (engine/watchdog.h).
+  const Watchdog& watchdog() const { return watchdog_; }
 
   double drag() const { return -state_.plate.fx; }  // N, opposing the motion (+x)
   double lift() const { return state_.plate.fy; }   // N, up

@@ -25,6 +25,7 @@ std::string Instability::Message(const std::string& when) const {
 
 Watchdog::Watchdog(const Model& model)
     : max_overlap_(model.watchdog.max_overlap),
+      overlap_stops_(model.watchdog.overlap_stops),
       energy_tolerance_(model.watchdog.energy_tolerance),
       dt_over_tc_(model.dt / model.critical_dt),
       width_(model.width),
@@ -54,7 +55,7 @@ std::string Watchdog::TimeStepAdvice() const {
       dt_over_tc_, kMaxStableTimeStepFraction);
 }
 
-std::optional<Instability> Watchdog::Check(const State& state, const Diagnostics& d) const {
+std::optional<Instability> Watchdog::Check(const State& state, const Diagnostics& d) {
   auto unstable = [&](std::string cause, std::string advice) {
     return Instability{state.step, state.time, std::move(cause), std::move(advice)};
   };
@@ -64,11 +65,23 @@ std::optional<Instability> Watchdog::Check(const State& state, const Diagnostics
     return unstable(Format("grain %u has a non-finite position or velocity", g.id[k]),
                     TimeStepAdvice());
   }
-  if (d.max_overlap_ratio > max_overlap_) {
+  if (d.max_overlap_ratio > peak_.ratio) {
+    peak_ = {d.max_overlap_ratio, state.step, state.plate.displacement};
+  }
+  // Soft grains under load overlap more without any instability: the stiffness is the
+  // setting, not the time step (an unstable step shows as energy appearing, below).
+  const char* kStiffer = "raise contact.stiffness (soft grains under load), or lower plate.speed";
+  if (d.max_overlap_ratio > kThroughOverlap) {
+    return unstable(Format("an overlap reached %.3g of a grain radius: a grain's centre inside "
+                           "another's, where the contact law means nothing",
+                           d.max_overlap_ratio),
+                    std::string(kStiffer) + "; if energy also appears, lower time.dt");
+  }
+  if (overlap_stops_ && d.max_overlap_ratio > max_overlap_) {
     return unstable(Format("an overlap reached %.3g of a grain radius (bound "
-                           "watchdog.max_overlap = %.3g)",
+                           "watchdog.max_overlap = %.3g, watchdog.on_overlap = \"stop\")",
                            d.max_overlap_ratio, max_overlap_),
-                    TimeStepAdvice() + ", or raise contact.stiffness");
+                    kStiffer);
   }
   for (size_t k = 0; k < g.size(); ++k) {
     const double r = g.radius[k];

@@ -1,6 +1,9 @@
 // Stops a run that has gone unstable, at once, with the step, the cause and the setting
-// to change: non-finite numbers, an overlap beyond the scene's bound, energy appearing
-// with no work put in, or grains leaving the box.
+// to change: non-finite numbers, energy appearing with no work put in, grains leaving the
+// box, or an overlap past a whole radius. An overlap beyond the scene's bound
+// (watchdog.max_overlap) while the energy balance holds is not an instability but soft
+// grains under load, the linear spring's limit: it is recorded (the run's largest overlap,
+// where it was) and stops the run only when watchdog.on_overlap = "stop".
 #pragma once
 
 #include <optional>
@@ -23,6 +26,16 @@ struct Instability {
   std::string Message(const std::string& when) const;
 };
 
+// The largest overlap the watchdog has seen, and when.
+struct OverlapPeak {
+  double ratio = 0.0;  // overlap / radius
+  int64_t step = 0;
+  double plate_x = 0.0;  // m, the plate's displacement then
+};
+
+// Past this overlap / radius a grain's centre is inside another grain: no bound may allow it.
+inline constexpr double kThroughOverlap = 1.0;
+
 class Watchdog {
  public:
   explicit Watchdog(const Model& model);
@@ -31,12 +44,19 @@ class Watchdog {
   // work the plate does from now on.
   void Arm(const State& state, const Diagnostics& diagnostics);
 
-  std::optional<Instability> Check(const State& state, const Diagnostics& diagnostics) const;
+  // Also keeps the largest overlap it is shown (peak()).
+  std::optional<Instability> Check(const State& state, const Diagnostics& diagnostics);
+
+  // The largest overlap of every Check so far (not reset by Arm: one run's).
+  const OverlapPeak& peak() const { return peak_; }
+  double max_overlap() const { return max_overlap_; }
 
  private:
   std::string TimeStepAdvice() const;
 
   double max_overlap_;
+  bool overlap_stops_;
+  OverlapPeak peak_;
   double energy_tolerance_;
   double dt_over_tc_;
   double width_, height_, y_limit_ = 0.0;

@@ -23,6 +23,9 @@ using testing_support::ShellResult;
 
 const std::string kTiny = std::string(FURROW_TEST_DATA) + "/scenes/tiny.toml";
 const std::string kLammps = std::string(FURROW_TEST_DATA) + "/lammps";
+// Beyond watchdog.max_overlap a run goes on unless told to stop (engine/watchdog.h): the
+// soft plate below is then a run that stops.
+const std::string kStopOnOverlap = " --set 'watchdog.on_overlap=\"stop\"'";
 
 class ExitCodes : public testing_support::TestFolder {
  protected:
@@ -63,8 +66,9 @@ TEST_F(ExitCodes, Run) {
   EXPECT_THAT(bad.output, HasSubstr("plate.sped"));
   ExpectNothingWritten("ok");
   // A plate so soft that the plow blows up: the watchdog stops it, its files kept.
-  const ShellResult stopped = Furrow("run " + kTiny + " -q --threads 1 -o " + Out("soft") +
-                                     " --set plate.stiffness_factor=0.05" + Cache());
+  const ShellResult stopped =
+      Furrow("run " + kTiny + " -q --threads 1 -o " + Out("soft") +
+             " --set plate.stiffness_factor=0.05" + kStopOnOverlap + Cache());
   EXPECT_EQ(stopped.code, 3) << stopped.output;
   EXPECT_TRUE(fs::exists(Out("soft") + "/forces.csv"));
   EXPECT_TRUE(fs::exists(Out("soft") + "/summary.json"));
@@ -95,6 +99,7 @@ TEST_F(ExitCodes, Bench) {
   std::ifstream in(kTiny);
   std::string soft((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   soft.replace(soft.find("[plate]\n"), 8, "[plate]\nstiffness_factor = 0.05\n");
+  soft += "\n[watchdog]\non_overlap = \"stop\"\n";
   std::ofstream(dir_ / "soft.toml") << soft;
   const ShellResult unstable =
       Furrow("bench " + Out("soft.toml") + " --steps 10 --threads 1", cache);
@@ -168,7 +173,9 @@ TEST_F(ExitCodes, StudyAndMerge) {
   EXPECT_EQ(Furrow("merge " + Out("nothing") + " -q -o " + Out("M2")).code, 2);
   EXPECT_FALSE(fs::exists(Out("M2")));
   // A case whose runs all stop: the study goes on and ends with 3.
-  const std::string failing = WriteStudy("failing", "[axes]\nwatchdog.max_overlap = [0.5, 1e-6]\n");
+  const std::string failing = WriteStudy(
+      "failing",
+      "[set]\nwatchdog.on_overlap = \"stop\"\n[axes]\nwatchdog.max_overlap = [0.5, 1e-6]\n");
   EXPECT_EQ(Study(failing + " -q -o " + Out("F")).code, 3);
 }
 

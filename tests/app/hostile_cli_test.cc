@@ -85,7 +85,8 @@ TEST_F(HostileCliTest, ASeedBeyondInt64IsRefused) {
 // Issue 11: an unstable run says when, counting time as forces.csv does (from the plate's
 // start), and where the plate was.
 TEST_F(HostileCliTest, AnInstabilityIsTimedAsTheForceLogIs) {
-  const BinaryResult r = Run({"plate.stiffness_factor=0.05", "plate.travel=0.01"});
+  const BinaryResult r =
+      Run({"plate.stiffness_factor=0.05", "plate.travel=0.01", "watchdog.on_overlap=\"stop\""});
   ASSERT_EQ(r.code, 3) << r.output;
   std::smatch m;
   const std::regex when(R"(unstable at step (\d+) \(t = ([0-9.e+-]+) s, x = ([0-9.e+-]+) m)");
@@ -294,6 +295,7 @@ TEST_F(HostileCliTest, BenchFindsItsSceneAndReportsNoSpeedWhenUnstable) {
   // The tiny scene with a plate so soft that plowing blows up within the warm-up.
   std::string soft = ReadFile(kTiny);
   soft.replace(soft.find("[plate]\n"), 8, "[plate]\nstiffness_factor = 0.05\n");
+  soft += "\n[watchdog]\non_overlap = \"stop\"\n";
   std::ofstream(dir_ / "soft.toml") << soft;
   const BinaryResult unstable = RunFurrow(
       {"bench", (dir_ / "soft.toml").string(), "--steps", "10", "--threads", "1"}, 600, env);

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -105,7 +106,8 @@ TEST_F(RunCommandTest, AnUnstableRunStopsWithCodeThreeAndKeepsItsFiles) {
   // A plate 20 times softer than the grains: pushing the pile, its contacts overlap
   // beyond the bound (a tenth of the force the paper's plate feels needs 2 cm of overlap).
   ASSERT_EQ(Furrow(Tiny()).code, 0);  // the bed, settled and cached
-  const Result r = Furrow(Tiny("--set plate.stiffness_factor=0.05"));
+  const Result r =
+      Furrow(Tiny("--set plate.stiffness_factor=0.05 --set 'watchdog.on_overlap=\"stop\"'"));
   EXPECT_EQ(r.code, 3) << r.output;
   EXPECT_THAT(r.output, HasSubstr("unstable at step"));
   EXPECT_THAT(r.output, HasSubstr("watchdog.max_overlap"));
@@ -116,11 +118,36 @@ TEST_F(RunCommandTest, AnUnstableRunStopsWithCodeThreeAndKeepsItsFiles) {
   EXPECT_GT(ForceCsv::Read(Out() + "/forces.csv").size(), 10u);
 }
 
+// Issue 11: the same soft plate under the default watchdog.on_overlap = "warn" is not an
+// instability: the energy balance holds, the run completes, says so and records its
+// largest overlap.
+TEST_F(RunCommandTest, SoftGrainsUnderLoadWarnAndTheRunCompletes) {
+  const Result r = Furrow(Tiny("--set plate.stiffness_factor=0.05"));
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("beyond watchdog.max_overlap = 0.5, with the energy balance "
+                                  "intact: soft grains under load"));
+  const nlohmann::json summary = Summary();
+  EXPECT_EQ(summary["status"]["state"], "complete");
+  const nlohmann::json& peak = summary["extra"]["largest_overlap"];
+  EXPECT_GT(peak["ratio"].get<double>(), 0.5);
+  EXPECT_LE(peak["ratio"].get<double>(), 1.0);
+  EXPECT_EQ(peak["bound"].get<double>(), 0.5);
+  EXPECT_TRUE(peak["beyond_bound"].get<bool>());
+  // The force log's rows are looked at by the watchdog too: none above the peak.
+  double logged = 0.0;
+  for (const ForceLogRow& row : ForceCsv::Read(Out() + "/forces.csv")) {
+    logged = std::max(logged, row.max_overlap_ratio);
+  }
+  EXPECT_GT(logged, 0.5);
+  EXPECT_LE(logged, peak["ratio"].get<double>());
+}
+
 // Settling is watched like plowing: a pour that goes unstable stops the run there, with
 // the watchdog's message, and summary.json says so.
 TEST_F(RunCommandTest, AnUnstablePourStopsTheRunBeforeThePlateGoesIn) {
   // An overlap bound no contact can respect: the watchdog stops at its first check.
-  const Result r = Furrow(Tiny("--set watchdog.max_overlap=1e-6"));
+  const Result r =
+      Furrow(Tiny("--set watchdog.max_overlap=1e-6 --set 'watchdog.on_overlap=\"stop\"'"));
   EXPECT_EQ(r.code, 3) << r.output;
   EXPECT_THAT(r.output, HasSubstr("the bed went unstable while settling"));
   EXPECT_THAT(r.output, HasSubstr("watchdog.max_overlap"));

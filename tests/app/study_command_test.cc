@@ -243,8 +243,9 @@ TEST_F(StudyCommandTest, AKilledStudyResumesWithoutRedoingFinishedRuns) {
 
 TEST_F(StudyCommandTest, AFailedRunIsRecordedAndTheStudyGoesOn) {
   // An overlap bound no contact respects: the watchdog stops every run of case 1 at once.
-  const std::string study =
-      WriteStudy("failing", "[1]", "[axes]\nwatchdog.max_overlap = [0.5, 1e-6]\n");
+  const std::string study = WriteStudy(
+      "failing", "[1]",
+      "[set]\nwatchdog.on_overlap = \"stop\"\n[axes]\nwatchdog.max_overlap = [0.5, 1e-6]\n");
   const Result r = Furrow("study " + study + " -o " + Out("F"));
   EXPECT_EQ(r.code, 3) << r.output;
   EXPECT_THAT(r.output, HasSubstr("failed: runs/case-001/seed-0001 (watchdog.max_overlap=1e-6, "

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <optional>
 #include <string>
 
 #include "engine/bed.h"
@@ -118,6 +119,44 @@ TEST(Watchdog, EnergyFromNowhereIsCaught) {
   RunUntilUnstable(sim, kCheckInterval);
   ASSERT_TRUE(sim.instability());
   EXPECT_THAT(sim.instability()->cause, HasSubstr("of energy appeared"));
+}
+
+// Issue 11: an overlap beyond watchdog.max_overlap with the energy balance intact is soft
+// grains under load: recorded, and a stop only when the scene asks for one; past a whole
+// radius it always stops. The diagnostics are the bed's own with the overlap set.
+TEST(Watchdog, AnOverlapBeyondTheBoundUnderLoadIsRecordedAndStopsOnlyWhenAsked) {
+  const Scene scene = testing::SmallBedScene();
+  Model model = CompileModel(scene);
+  Simulation sim(model, PrepareBed(model).grains);
+  for (int step = 0; step < 5; ++step) sim.Step();
+  sim.mutable_state().plate.displacement = 0.0123;  // where the peak is said to be
+  Diagnostics d = sim.Diagnose();
+  ASSERT_LT(d.max_overlap_ratio, model.watchdog.max_overlap);
+
+  Watchdog warn(model);  // the default: watchdog.on_overlap = "warn"
+  warn.Arm(sim.state(), d);
+  d.max_overlap_ratio = 0.7;
+  EXPECT_FALSE(warn.Check(sim.state(), d)) << "0.7 > 0.5 with the energy balance intact";
+  d.max_overlap_ratio = 0.6;
+  EXPECT_FALSE(warn.Check(sim.state(), d));
+  EXPECT_EQ(warn.peak().ratio, 0.7);  // the largest, not the last
+  EXPECT_EQ(warn.peak().step, sim.state().step);
+  EXPECT_EQ(warn.peak().plate_x, 0.0123);
+  d.max_overlap_ratio = 1.2;  // a centre inside another grain
+  const std::optional<Instability> through = warn.Check(sim.state(), d);
+  ASSERT_TRUE(through);
+  EXPECT_THAT(through->cause, HasSubstr("1.2 of a grain radius"));
+  EXPECT_THAT(through->advice, HasSubstr("contact.stiffness"));
+
+  model.watchdog.overlap_stops = true;  // watchdog.on_overlap = "stop"
+  Watchdog stop(model);
+  d.max_overlap_ratio = sim.Diagnose().max_overlap_ratio;
+  stop.Arm(sim.state(), d);
+  d.max_overlap_ratio = 0.7;
+  const std::optional<Instability> stopped = stop.Check(sim.state(), d);
+  ASSERT_TRUE(stopped);
+  EXPECT_THAT(stopped->cause, HasSubstr("watchdog.max_overlap = 0.5"));
+  EXPECT_THAT(stopped->advice, HasSubstr("raise contact.stiffness"));
 }
 
 }  // namespace

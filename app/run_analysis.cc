@@ -162,7 +162,7 @@ InertialNumberCensus CensusOfInertialNumber(const CoarseFields& f, const Snapsho
   InertialNumberCensus c;
   c.x = s.plate_displacement;
   c.window = window;
-  std::vector<double> values;
+  std::vector<double> values, near;
   int below = 0, near_above = 0, far_below = 0;
   const double d = f.mean_diameter;
   for (int j = 0; j < f.grid.ny; ++j) {
@@ -178,6 +178,7 @@ InertialNumberCensus CensusOfInertialNumber(const CoarseFields& f, const Snapsho
       if (gap < 2.0 * d && s.plate.FaceSide(x, y) > 0.0) {
         ++c.near_cells;
         near_above += v > 1e-3;
+        near.push_back(v);
       }
       if (gap > 10.0 * d) {
         ++c.far_cells;
@@ -190,6 +191,7 @@ InertialNumberCensus CensusOfInertialNumber(const CoarseFields& f, const Snapsho
   c.median = Median(values);
   c.below = double(below) / c.cells;
   if (c.near_cells) c.near_above = double(near_above) / c.near_cells;
+  c.near_median = Median(near);
   if (c.far_cells) c.far_below = double(far_below) / c.far_cells;
   return c;
 }
@@ -282,6 +284,7 @@ nlohmann::json ToJson(const AnalysisSummary& s) {
                       {"fraction_below_1e-3", NumberOrNull(c.below)},
                       {"near_plate_cells", c.near_cells},
                       {"near_plate_fraction_above_1e-3", NumberOrNull(c.near_above)},
+                      {"near_plate_median_inertial_number", NumberOrNull(c.near_median)},
                       {"far_cells", c.far_cells},
                       {"far_fraction_below_1e-3", NumberOrNull(c.far_below)},
                       {"regions",

@@ -77,6 +77,7 @@ struct InertialNumberCensus {
   double below = NAN;       // share of them with I < 1e-3
   int near_cells = 0;       // cells within 2 d of the plate's face, in front of it
   double near_above = NAN;  // share of those with I > 1e-3 (dense flow)
+  double near_median = NAN; // median I over those
   int far_cells = 0;        // cells more than 10 d from the plate
   double far_below = NAN;   // share of those with I < 1e-3
 };

@@ -16,6 +16,9 @@ namespace furrow {
 struct Canvas {
   int columns = 1, rows = 1;  // the grid; panels fill it row by row
   std::vector<Frame> panels;  // at most columns * rows; each Frame's background is ignored
+  // A figure of charts alone (no world): with no panels, these fill the grid's cells row by
+  // row, each with its own axes, title and legend. A canvas holds panels or charts.
+  std::vector<Chart> charts;
 
   std::string title;
   std::vector<TextItem> texts;  // header texts under the title (kHeader and kPixel)

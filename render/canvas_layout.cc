@@ -51,6 +51,21 @@ CanvasLayout ComputeCanvasLayout(const Canvas& canvas, int width, int height, Fo
       std::round(LayoutHeader(canvas.title, canvas.texts, canvas.notes, canvas.note_lines, m.margin,
                               m.margin, width - 2 * m.margin, font, &H));
 
+  // A figure of charts: they tile what the header leaves, a small gap between them.
+  if (!canvas.charts.empty()) {
+    const int cols = std::max(1, canvas.columns), rows = std::max(1, canvas.rows);
+    const double cell_w = std::floor((width - 2 * m.margin) / cols);
+    const double cell_h = std::floor(std::max(1.0, height - m.margin - header_bottom) / rows);
+    const double inner = std::round(0.25 * gap);
+    for (size_t i = 0; i < canvas.charts.size(); ++i) {
+      const int col = static_cast<int>(i) % cols, row = static_cast<int>(i) / cols;
+      C.chart_cells.push_back(PixelRect{m.margin + col * cell_w + inner,
+                                        header_bottom + row * cell_h + inner, cell_w - 2 * inner,
+                                        cell_h - 2 * inner});
+    }
+    return C;
+  }
+
   // The shared colour bars, in a column right of the panels.
   const std::optional<ColorScale> circles = SharedScale(canvas, &ResolvedCircleScale);
   const std::optional<ColorScale> grid = SharedScale(canvas, &ResolvedGridScale);

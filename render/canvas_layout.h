@@ -18,6 +18,7 @@ struct CanvasLayout {
   std::vector<ColorBarLayout> bars;  // the shared bars (circles' first)
   bool shared_circle_bar = false, shared_grid_bar = false;
   std::optional<PixelRect> chart;
+  std::vector<PixelRect> chart_cells;  // a canvas of charts: where each chart goes
 };
 
 // The canvas must have columns, rows >= 1, at most columns * rows panels, and panels

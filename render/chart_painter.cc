@@ -33,14 +33,27 @@ void DrawChart(Painter& p, const Chart& c, const PixelRect& P, const Layout& L) 
   // Data range: every finite point of every series; y always includes 0 (forces).
   double xlo = INFINITY, xhi = -INFINITY, ylo = 0.0, yhi = 0.0;
   bool any = false;
+  auto extend = [&](double x, double y) {
+    if (!Finite(x) || !Finite(y)) return;
+    any = true;
+    xlo = std::min(xlo, x);
+    xhi = std::max(xhi, x);
+    ylo = std::min(ylo, y);
+    yhi = std::max(yhi, y);
+  };
   for (const ChartSeries& s : c.series) {
     for (size_t i = 0; i < s.x.size(); ++i) {
       if (!Finite(s.x[i]) || !Finite(s.y[i])) continue;
-      any = true;
-      xlo = std::min(xlo, s.x[i]);
-      xhi = std::max(xhi, s.x[i]);
-      ylo = std::min(ylo, s.y[i]);
-      yhi = std::max(yhi, s.y[i]);
+      extend(s.x[i], s.y[i]);
+      // Bands and error bars are part of what the chart shows: they stay inside the axes.
+      if (!s.band_lo.empty()) {
+        extend(s.x[i], s.band_lo[i]);
+        extend(s.x[i], s.band_hi[i]);
+      }
+      const double ex = s.x_err.empty() || !Finite(s.x_err[i]) ? 0.0 : std::fabs(s.x_err[i]);
+      const double ey = s.y_err.empty() || !Finite(s.y_err[i]) ? 0.0 : std::fabs(s.y_err[i]);
+      extend(s.x[i] - ex, s.y[i] - ey);
+      extend(s.x[i] + ex, s.y[i] + ey);
     }
   }
   if (!any) {
@@ -56,6 +69,9 @@ void DrawChart(Painter& p, const Chart& c, const PixelRect& P, const Layout& L) 
   if (Finite(c.y_max)) yhi = std::max(c.y_max, 0.0);
   bool legend = false;
   for (const ChartSeries& s : c.series) legend = legend || !s.label.empty();
+  const int tp = L.body_px;
+  const double title_h =
+      c.title.empty() ? 0.0 : font.Ascent(tp) + font.Descent(tp) + std::round(pad * 0.5);
   const std::string xtitle = AxisTitle(c.x_label, c.x_unit);
   const std::string ytitle = AxisTitle(c.y_label, c.y_unit);
   // x spans the data exactly; y the data and 0, with 5 % room above and below (a flat or
@@ -79,8 +95,8 @@ void DrawChart(Painter& p, const Chart& c, const PixelRect& P, const Layout& L) 
     const double last_half = xticks.empty() ? 0.0 : 0.5 * font.Measure(xticks.back().label, sp);
     A.x = std::round(P.x + pad + (ytitle.empty() ? 0.0 : asc + desc + pad * 0.6) + ylab_w + tick +
                      pad * 0.5);
-    // Below the legend row (and half a label, so the top tick label fits).
-    A.y = std::round(P.y + pad + (!legend ? 0.0 : asc + desc + pad * 0.5) + asc * 0.5);
+    // Below the title and the legend row (and half a label, so the top tick label fits).
+    A.y = std::round(P.y + pad + title_h + (!legend ? 0.0 : asc + desc + pad * 0.5) + asc * 0.5);
     const double right = std::round(P.Right() - pad - std::max(0.0, last_half - pad));
     const double bottom =
         std::round(P.Bottom() - pad - (xtitle.empty() ? 0.0 : asc + desc + pad * 0.4) -
@@ -122,17 +138,53 @@ void DrawChart(Painter& p, const Chart& c, const PixelRect& P, const Layout& L) 
   if (!ytitle.empty()) {
     p.Text(ytitle, P.x + pad + asc, A.y + 0.5 * (A.h + font.Measure(ytitle, sp)), sp, kInk, true);
   }
+  if (!c.title.empty()) p.Text(c.title, P.x + pad, std::round(P.y + pad + font.Ascent(tp)), tp, kInk);
   p.FlushTri();
   p.FlushText();
 
-  // Series, clipped to the axes box.
+  // Series, clipped to the axes box: the bands first, under every line.
   p.Scissor(A);
   const double sw = std::max(1.2, 2.2 * L.scale_factor);
   int palette = 0;
   std::vector<Rgba> colors;
   for (const ChartSeries& s : c.series) {
-    Rgba col = s.color.a > 0.0f ? s.color : kPalette[palette++ % 6];
-    colors.push_back(col);
+    colors.push_back(s.color.a > 0.0f ? s.color : kPalette[palette++ % 6]);
+  }
+  for (size_t k = 0; k < c.series.size(); ++k) {
+    const ChartSeries& s = c.series[k];
+    if (s.band_lo.empty()) continue;
+    Rgba fill = colors[k];
+    fill.a *= 0.22f;
+    auto ok = [&](size_t i) {
+      return Finite(s.x[i]) && Finite(s.band_lo[i]) && Finite(s.band_hi[i]);
+    };
+    for (size_t i = 0; i + 1 < s.x.size(); ++i) {
+      if (!ok(i) || !ok(i + 1)) continue;
+      const double x0 = X(s.x[i]), x1 = X(s.x[i + 1]);
+      p.Triangle(x0, Y(s.band_lo[i]), x0, Y(s.band_hi[i]), x1, Y(s.band_hi[i + 1]), fill);
+      p.Triangle(x0, Y(s.band_lo[i]), x1, Y(s.band_hi[i + 1]), x1, Y(s.band_lo[i + 1]), fill);
+    }
+  }
+  p.FlushTri();
+  const double dot = std::max(2.5, 5.0 * L.scale_factor);
+  for (size_t k = 0; k < c.series.size(); ++k) {
+    const ChartSeries& s = c.series[k];
+    const Rgba col = colors[k];
+    if (s.markers) {
+      // A scatter: error bars, then a dot on each point.
+      for (size_t i = 0; i < s.x.size(); ++i) {
+        if (!Finite(s.x[i]) || !Finite(s.y[i])) continue;
+        const double px = X(s.x[i]), py = Y(s.y[i]);
+        if (!s.x_err.empty() && Finite(s.x_err[i])) {
+          p.Line(X(s.x[i] - s.x_err[i]), py, X(s.x[i] + s.x_err[i]), py, 0.6 * sw, col, 0);
+        }
+        if (!s.y_err.empty() && Finite(s.y_err[i])) {
+          p.Line(px, Y(s.y[i] - s.y_err[i]), px, Y(s.y[i] + s.y_err[i]), 0.6 * sw, col, 0);
+        }
+        p.Disk(px, py, dot, 1.0, col, kInk);
+      }
+      continue;
+    }
     std::vector<std::array<double, 2>> pts;
     for (size_t i = 0; i < s.x.size(); ++i) {
       if (!Finite(s.x[i]) || !Finite(s.y[i])) {
@@ -146,6 +198,7 @@ void DrawChart(Painter& p, const Chart& c, const PixelRect& P, const Layout& L) 
     if (pts.size() == 1) p.Rect(pts[0][0] - sw, pts[0][1] - sw, 2 * sw, 2 * sw, col);
   }
   p.FlushTri();
+  p.FlushDisks();
   p.NoScissor();
 
   // Legend: one row above the axes, right-aligned, so that it never hides a curve.
@@ -156,11 +209,13 @@ void DrawChart(Painter& p, const Chart& c, const PixelRect& P, const Layout& L) 
       if (!s.label.empty()) total += sample + pad * 0.5 + font.Measure(s.label, sp) + space;
     }
     double lx = std::max(A.x, A.Right() - (total - space));
-    const double base = std::round(P.y + pad + asc);
+    const double base = std::round(P.y + pad + title_h + asc);
     for (size_t i = 0; i < c.series.size(); ++i) {
       if (c.series[i].label.empty()) continue;
       const double ly = base - asc * 0.4;
-      if (c.series[i].dashed) {
+      if (c.series[i].markers) {
+        p.Disk(lx + 0.5 * sample, ly, dot, 1.0, colors[i], kInk);
+      } else if (c.series[i].dashed) {
         p.Path({{lx, ly}, {lx + sample, ly}}, sw, colors[i], true);
       } else {
         p.Line(lx, ly, lx + sample, ly, sw, colors[i], 0);
@@ -169,6 +224,7 @@ void DrawChart(Painter& p, const Chart& c, const PixelRect& P, const Layout& L) 
       lx += p.Text(c.series[i].label, lx, base, sp, kInk) + space;
     }
     p.FlushTri();
+    p.FlushDisks();
     p.FlushText();
   }
 }

@@ -112,6 +112,14 @@ struct ChartSeries {
   std::vector<double> x, y;
   Rgba color = {0.0f, 0.0f, 0.0f, 0.0f};  // alpha 0: the next palette colour
   bool dashed = false;
+  // A band around the series (e.g. mean +- one standard error): the area between band_lo
+  // and band_hi filled in the series' colour, translucent, under every line. Empty: none;
+  // else one value each per x (a NaN leaves a gap).
+  std::vector<double> band_lo = {}, band_hi = {};
+  // A scatter: each point a dot, no line between them; x_err and y_err (empty, or one
+  // half-length per point) draw error bars.
+  bool markers = false;
+  std::vector<double> x_err = {}, y_err = {};
 };
 
 enum class ChartPlacement {
@@ -123,6 +131,7 @@ enum class ChartPlacement {
 
 // An x-y chart with real axes: e.g. drag and lift (N/m) against plate displacement (mm).
 struct Chart {
+  std::string title;  // "" = none; else a line above the legend row (a figure's panel)
   std::vector<ChartSeries> series;
   std::string x_label, x_unit;  // "plate displacement x", "mm"
   std::string y_label, y_unit;  // "force", "N/m"

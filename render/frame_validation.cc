@@ -1,5 +1,6 @@
 #include "render/frame_validation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -8,6 +9,29 @@ namespace furrow {
 namespace {
 
 bool Finite(double a) { return std::isfinite(a); }
+
+// Every series' arrays agree in length (the optional ones empty or as long as x).
+std::string ValidateChart(const Chart& c, const std::string& what) {
+  for (const ChartSeries& s : c.series) {
+    const std::string name = what + ": series '" + s.label + "'";
+    if (s.x.size() != s.y.size()) {
+      return name + " has " + std::to_string(s.x.size()) + " x values and " +
+             std::to_string(s.y.size()) + " y values";
+    }
+    const std::pair<const char*, const std::vector<double>*> optional[] = {
+        {"band_lo", &s.band_lo}, {"band_hi", &s.band_hi}, {"x_err", &s.x_err}, {"y_err", &s.y_err}};
+    for (const auto& [key, values] : optional) {
+      if (!values->empty() && values->size() != s.x.size()) {
+        return name + " has " + std::to_string(values->size()) + " " + key + " values for " +
+               std::to_string(s.x.size()) + " points (give one per point, or none)";
+      }
+    }
+    if (s.band_lo.empty() != s.band_hi.empty()) {
+      return name + ": a band needs both band_lo and band_hi";
+    }
+  }
+  return "";
+}
 
 }  // namespace
 
@@ -40,12 +64,7 @@ std::string ValidateFrame(const Frame& f) {
     }
   }
   if (f.chart) {
-    for (const ChartSeries& s : f.chart->series) {
-      if (s.x.size() != s.y.size()) {
-        return "frame.chart: series '" + s.label + "' has " + std::to_string(s.x.size()) +
-               " x values and " + std::to_string(s.y.size()) + " y values";
-      }
-    }
+    if (std::string e = ValidateChart(*f.chart, "frame.chart"); !e.empty()) return e;
   }
   if (!Finite(f.arrows.scale) || f.arrows.scale < 0.0) {
     return "frame.arrows.scale must be finite and >= 0";
@@ -84,10 +103,15 @@ std::string ValidateCanvas(const Canvas& c) {
     return "canvas: columns and rows must be in [1, 16] (got " + std::to_string(c.columns) + " x " +
            std::to_string(c.rows) + ")";
   }
-  if (c.panels.empty()) return "canvas: no panels";
-  if (c.panels.size() > static_cast<size_t>(c.columns) * c.rows) {
-    return "canvas: " + std::to_string(c.panels.size()) + " panels do not fit a " +
-           std::to_string(c.columns) + " x " + std::to_string(c.rows) + " grid";
+  if (c.panels.empty() && c.charts.empty()) return "canvas: no panels and no charts";
+  if (!c.panels.empty() && !c.charts.empty()) {
+    return "canvas: holds panels or charts, not both (" + std::to_string(c.panels.size()) +
+           " panels, " + std::to_string(c.charts.size()) + " charts)";
+  }
+  const size_t cells = std::max(c.panels.size(), c.charts.size());
+  if (cells > static_cast<size_t>(c.columns) * c.rows) {
+    return "canvas: " + std::to_string(cells) + (c.panels.empty() ? " charts" : " panels") +
+           " do not fit a " + std::to_string(c.columns) + " x " + std::to_string(c.rows) + " grid";
   }
   for (size_t i = 0; i < c.panels.size(); ++i) {
     if (std::string e = ValidateFrame(c.panels[i]); !e.empty()) {
@@ -103,12 +127,11 @@ std::string ValidateCanvas(const Canvas& c) {
     }
   }
   if (c.chart) {
-    for (const ChartSeries& s : c.chart->series) {
-      if (s.x.size() != s.y.size()) {
-        return "canvas.chart: series '" + s.label + "' has " + std::to_string(s.x.size()) +
-               " x values and " + std::to_string(s.y.size()) + " y values";
-      }
-    }
+    if (std::string e = ValidateChart(*c.chart, "canvas.chart"); !e.empty()) return e;
+  }
+  for (size_t i = 0; i < c.charts.size(); ++i) {
+    const std::string what = "canvas chart " + std::to_string(i + 1);
+    if (std::string e = ValidateChart(c.charts[i], what); !e.empty()) return e;
   }
   return "";
 }

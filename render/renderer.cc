@@ -111,6 +111,10 @@ std::string Renderer::Render(const Canvas& canvas, Image* image) {
     p.FlushTriOpaque();
     DrawFramePart(p, frame, L, &stats_);
   }
+  for (size_t i = 0; i < canvas.charts.size(); ++i) {
+    DrawChart(p, canvas.charts[i], C.chart_cells[i], C.header);
+  }
+  p.FlushAll();
   DrawHeader(p, canvas.title, canvas.texts, C.header, &stats_);
   DrawNotes(p, C.header);
   DrawColorBars(p, C.bars, C.header);

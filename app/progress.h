@@ -21,6 +21,17 @@ struct ProgressOptions {
   std::function<double()> clock;  // wall seconds; default steady_clock (tests inject one)
 };
 
+// "42 s", "3 min 05 s", "2 h 07 min"; "?" for a negative or unknown time.
+std::string FormatDuration(double seconds);
+
+// What every progress display shares (this one and the study's, app/study_progress.h):
+// kAuto resolved by whether `out` is a terminal, no stream silent ...
+ProgressOptions::Mode ResolveProgressMode(std::FILE* out, ProgressOptions::Mode mode);
+// ... wall seconds on `clock`, or on the steady clock when it is empty ...
+double ProgressSeconds(const std::function<double()>& clock);
+// ... and the open terminal line ended when the display goes.
+void EndProgressLine(std::FILE* out, bool line_open);
+
 class ProgressReporter {
  public:
   explicit ProgressReporter(std::FILE* out = stderr, ProgressOptions options = {});

@@ -12,43 +12,15 @@ constexpr double kRedrawSeconds = 0.25;  // terminal
 constexpr double kPlainSeconds = 30.0;   // plain: at least this often ...
 constexpr int64_t kPlainParts = 10;      // ... and every tenth of the phase
 
-std::string Duration(double seconds) {
-  if (!std::isfinite(seconds) || seconds < 0.0) return "?";
-  const long s = std::lround(seconds);
-  char text[32];
-  if (s < 60) {
-    std::snprintf(text, sizeof(text), "%ld s", s);
-  } else if (s < 3600) {
-    std::snprintf(text, sizeof(text), "%ld min %02ld s", s / 60, s % 60);
-  } else {
-    std::snprintf(text, sizeof(text), "%ld h %02ld min", s / 3600, (s % 3600) / 60);
-  }
-  return text;
-}
-
 }  // namespace
 
 StudyProgress::StudyProgress(std::FILE* out, ProgressOptions::Mode mode,
                              std::function<double()> clock)
-    : out_(out), mode_(mode), clock_(std::move(clock)) {
-  if (mode_ == ProgressOptions::Mode::kAuto) {
-    mode_ = out_ && ::isatty(::fileno(out_)) ? ProgressOptions::Mode::kTerminal
-                                             : ProgressOptions::Mode::kPlain;
-  }
-  if (!out_) mode_ = ProgressOptions::Mode::kSilent;
-}
+    : out_(out), mode_(ResolveProgressMode(out, mode)), clock_(std::move(clock)) {}
 
-StudyProgress::~StudyProgress() {
-  if (line_open_) {
-    std::fputc('\n', out_);
-    std::fflush(out_);
-  }
-}
+StudyProgress::~StudyProgress() { EndProgressLine(out_, line_open_); }
 
-double StudyProgress::Now() const {
-  if (clock_) return clock_();
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+double StudyProgress::Now() const { return ProgressSeconds(clock_); }
 
 std::string StudyProgress::Line(const std::string& phase, int64_t done, int64_t total,
                                 int64_t skipped, int64_t failed, double elapsed, double eta) {
@@ -57,7 +29,7 @@ std::string StudyProgress::Line(const std::string& phase, int64_t done, int64_t 
   if (skipped > 0) detail += std::to_string(skipped) + " skipped";
   if (failed > 0) detail += (detail.empty() ? "" : ", ") + std::to_string(failed) + " failed";
   if (!detail.empty()) line += " (" + detail + ")";
-  return line + "  elapsed " + Duration(elapsed) + "  ETA " + Duration(eta);
+  return line + "  elapsed " + FormatDuration(elapsed) + "  ETA " + FormatDuration(eta);
 }
 
 void StudyProgress::Begin(const std::string& phase, int64_t total, int64_t skipped) {

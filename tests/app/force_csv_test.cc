@@ -2,16 +2,23 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <sstream>
 
+#include "app/force_log.h"
 #include "engine/errors.h"
+#include "tests/app/generated_docs.h"
+#include "tests/app/test_folder.h"
 
 namespace furrow {
 namespace {
@@ -19,18 +26,9 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
-class ForceCsvTest : public ::testing::Test {
+class ForceCsvTest : public testing_support::TestFolder {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = std::filesystem::temp_directory_path() /
-           ("furrow_force_csv_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
   std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-  std::filesystem::path dir_;
 };
 
 std::vector<std::string> Lines(const std::string& path) {
@@ -186,6 +184,44 @@ TEST_F(ForceCsvTest, DiskFullIsAnError) {
         csv.Close();
       },
       IoError);
+}
+
+// The README's table of the columns is made from the same column table as the files.
+TEST(ForceLogDocs, ReadmeTableIsGenerated) {
+  testing::ExpectGeneratedSection(std::string(FURROW_SOURCE_DIR) + "/README.md", "force-log",
+                                  "ForceLogMarkdown", ForceLogMarkdown());
+}
+
+// Issue 1: a write that fails part-way (a full disk; here a file-size limit, which fails
+// writes the same way) leaves the file ending with its last whole row, and says why.
+TEST_F(ForceCsvTest, AFailedWriteNeverCutsARow) {
+  const std::string path = Path("limited.csv");
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ::signal(SIGXFSZ, SIG_IGN);  // the write fails with EFBIG instead of killing us
+    struct rlimit limit {};
+    limit.rlim_cur = limit.rlim_max = 5000;  // the header and a few dozen rows
+    ::setrlimit(RLIMIT_FSIZE, &limit);
+    int code = 1;
+    try {
+      ForceCsv csv = ForceCsv::Create(path, TestHeader());
+      for (int k = 0; k < 100000; ++k) csv.Append(TrickyRows()[k % 3]);
+    } catch (const IoError& e) {
+      code = std::string(e.what()).find(path + ": cannot write") == 0 ? 0 : 2;
+    }
+    ::_exit(code);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status));
+  ASSERT_EQ(WEXITSTATUS(status), 0) << "1: no error, 2: an error not naming the path";
+  std::ifstream in(path, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_FALSE(text.empty());
+  EXPECT_EQ(text.back(), '\n') << "the file ends mid-row";
+  const std::vector<ForceLogRow> rows = ForceCsv::Read(path);  // every row parses
+  EXPECT_GT(rows.size(), 10u);
 }
 
 }  // namespace

@@ -16,6 +16,7 @@
 #include "app/lammps_commands.h"
 #include "app/merge_command.h"
 #include "app/replay_commands.h"
+#include "app/report_command.h"
 #include "app/run_command.h"
 #include "app/scene_schema.h"
 #include "app/study_command.h"
@@ -175,6 +176,14 @@ int Dispatch(int argc, char** argv) {
                         "run only part K of N (K from 0) of the runs, for a job array");
   study_cmd->add_flag("-q,--quiet", study.quiet, "no progress line");
 
+  ReportOptions report;
+  CLI::App* report_cmd = app.add_subcommand(
+      "report", "the paper's figures, Table 1 and its claims checked against a study's ensemble");
+  report_cmd->add_option("study", report.study_dir, "study folder (what furrow study wrote)")
+      ->required();
+  report_cmd->add_option("-o,--out", report.out_dir, "report folder (default STUDY/report)");
+  report_cmd->add_flag("-q,--quiet", report.quiet, "no progress lines");
+
   MergeOptions merge;
   CLI::App* merge_cmd =
       app.add_subcommand("merge", "join a study's shard folders into one, with its ensemble");
@@ -235,6 +244,7 @@ int Dispatch(int argc, char** argv) {
     if (*bench_cmd) return BenchCommand(bench);
     if (*study_cmd) return StudyCommand(study);
     if (*merge_cmd) return MergeCommand(merge);
+    if (*report_cmd) return ReportCommand(report);
     if (*bed_cmd) {
       bed.seed = ParseSeed(bed_seed);
       return BedCommand(bed);

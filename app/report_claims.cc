@@ -5,16 +5,11 @@
 #include <cstdio>
 #include <set>
 
+#include "app/printf.h"
 #include "engine/units.h"
 
 namespace furrow {
 namespace {
-
-std::string Printf(const char* format, auto... args) {
-  char text[512];
-  std::snprintf(text, sizeof text, format, args...);
-  return text;
-}
 
 Estimate EstimateOf(const BinStats& s) { return {s.mean, s.se}; }
 
@@ -142,9 +137,11 @@ ClaimResult LiftLinearInAngle(const ReportData& d, const TestMargins& m) {
   TrendAtEachLevel(d, kMeasureLift, &ReportCase::speed, &ReportCase::angle_deg,
                    TrendTest::kIncreases, m.relative, &v, &n, "lift ");
   // Linearity: the quadratic term against the rise, at each speed with three angles.
+  int bends = 0;
   for (double speed : Levels(d, &ReportCase::speed)) {
     const Series s = Along(d, &ReportCase::speed, speed, &ReportCase::angle_deg, kMeasureLift);
     if (s.x.size() < 3) continue;
+    ++bends;
     const Trend rise = FitTrend(s.x, s.y);
     const Trend bend = FitCurvature(s.x, s.y);
     Verdict linear = Verdict::kNotResolved;
@@ -154,6 +151,11 @@ ClaimResult LiftLinearInAngle(const ReportData& d, const TestMargins& m) {
                 (bend.ok ? FormatEstimate(bend.change.value, bend.change.se) + " N/m"
                          : "not tested (" + bend.why_not + ")") +
                 " → " + VerdictText(linear));
+  }
+  // A rise through two angles says nothing of its shape.
+  if (bends == 0) {
+    v.push_back(Verdict::kNotResolved);
+    n.push_back("linearity not tested (needs three angles at one V)");
   }
   return Make(ClaimId::kLiftLinearInAngle,
               "The lift force increases linearly with the inclination angle A.",

@@ -8,18 +8,13 @@
 
 #include "app/report_claims.h"  // FormatEstimate, PooledRatioOverTanA
 #include "engine/errors.h"
+#include "app/printf.h"
 #include "engine/units.h"
 #include "render/png_io.h"
 #include "render/renderer.h"
 
 namespace furrow {
 namespace {
-
-std::string Printf(const char* format, auto... args) {
-  char text[512];
-  std::snprintf(text, sizeof text, format, args...);
-  return text;
-}
 
 std::string CaseName(const ReportCase& c) {
   return Printf("A = %g°, V = %g m/s", c.angle_deg, c.speed);

@@ -61,7 +61,7 @@ std::optional<FigureSpec> BuildInertialFigure(const ReportData& d, std::string* 
   f.file = "fig8_inertial_number.png";
   f.title = "Fig. 8: the inertial number at x = 6 d, averaged over seeds";
   f.width = 1920;
-  f.height = 820;
+  f.height = 640;
   char letter = 'a';
   std::string missing;
   for (const auto& fc : kFigure8Cases) {

@@ -16,6 +16,11 @@
 namespace furrow {
 namespace {
 
+// "22.0 ± 3.8°", or "n/a" without a value.
+std::string DegreesText(const BinStats& s) {
+  return std::isfinite(s.mean) ? FormatEstimate(s.mean, s.se) + "°" : "n/a";
+}
+
 std::string CaseName(const ReportCase& c) {
   return Printf("A = %g°, V = %g m/s", c.angle_deg, c.speed);
 }
@@ -243,7 +248,7 @@ std::optional<FigureSpec> BuildPileFigure(const ReportData& d, std::string* why_
       if (const auto p = CaseWedge(*c, false, WedgeForm::kDerived)) {
         chart.series.push_back(ModelSeries("Eq. 3", *p, c->travel, false));
       }
-      chart.title = CaseName(*c) + ", α_r = " + FormatEstimate(alpha.mean, alpha.se) + "°";
+      chart.title = CaseName(*c) + ", α_r = " + DegreesText(alpha);
       f.canvas.charts.push_back(chart);
     }
   }
@@ -292,7 +297,7 @@ std::optional<FigureSpec> BuildTotalForceFigure(const ReportData& d, std::string
         printed.dashed = true;
         chart.series.push_back(printed);
       }
-      chart.title = CaseName(*c) + ", φ_d = " + FormatEstimate(phi.mean, phi.se) + "°";
+      chart.title = CaseName(*c) + ", φ_d = " + DegreesText(phi);
       f.canvas.charts.push_back(chart);
     }
   }

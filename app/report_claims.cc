@@ -94,8 +94,8 @@ void TrendAtEachLevel(const ReportData& data, int measure, double ReportCase::*f
   }
   if (tested == 0) {
     verdicts->push_back(Verdict::kNotResolved);
-    numbers->push_back("no " + AxisName(fixed) + " with two values of " +
-                       AxisName(varied) + " in the study");
+    numbers->push_back("no " + AxisName(fixed) + " with two values of " + AxisName(varied) +
+                       " in the study");
   }
 }
 
@@ -181,10 +181,10 @@ ClaimResult RatioIsTanA(const ReportData& d, const TestMargins& m) {
   }
   const Estimate pooled = PooledRatioOverTanA(d);
   if (pooled.ok()) {
-    n.insert(n.begin(), "pooled (drag / lift) / tan A = " + FormatEstimate(pooled.value, pooled.se));
+    n.insert(n.begin(),
+             "pooled (drag / lift) / tan A = " + FormatEstimate(pooled.value, pooled.se));
   }
-  return Make(ClaimId::kRatioIsTanA,
-              "The ratio of drag and lift forces is exactly equal to tan A.",
+  return Make(ClaimId::kRatioIsTanA, "The ratio of drag and lift forces is exactly equal to tan A.",
               "each case's mean of the runs' whole-travel drag / lift against tan A; exactly", v,
               n);
 }
@@ -272,10 +272,10 @@ ClaimResult ConsistencyLiftFalls(const ReportData& d, const TestMargins& m) {
     const auto lo = std::min_element(drag.x.begin(), drag.x.end()) - drag.x.begin();
     const auto hi = std::max_element(drag.x.begin(), drag.x.end()) - drag.x.begin();
     const double implied = std::tan(Radians(drag.x[lo])) / std::tan(Radians(drag.x[hi]));
-    n.push_back(Printf("V = %g m/s: lift(A = %g°) / lift(A = %g°) = %.2f measured, %.2f if the "
-                       "drag were the same and drag / lift = tan A",
-                       speed, drag.x[hi], drag.x[lo], lift.y[hi].value / lift.y[lo].value,
-                       implied));
+    n.push_back(
+        Printf("V = %g m/s: lift(A = %g°) / lift(A = %g°) = %.2f measured, %.2f if the "
+               "drag were the same and drag / lift = tan A",
+               speed, drag.x[hi], drag.x[lo], lift.y[hi].value / lift.y[lo].value, implied));
   }
   return Make(ClaimId::kConsistencyLiftFalls,
               "The paper's own consistency: a drag that does not depend on A and drag / lift "

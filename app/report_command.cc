@@ -55,26 +55,26 @@ std::string CasesText(const ReportData& d) {
   }
   std::string axes;
   for (const std::string& a : d.axes) axes += (axes.empty() ? "" : ", ") + ("`" + a + "`");
-  return Printf("Study `%s` (hash `%s`, furrow %s), read from `%s`: %zu cases (axes: %s) x %zu "
-                "seeds, %lld of %lld runs complete. Every number below is computed from the "
-                "study's files by `furrow report`; nothing is copied from the paper except the "
-                "paper's own values, which are labelled as such.",
-                d.name.c_str(), d.study_hash.c_str(), d.version.c_str(), d.study_dir.c_str(),
-                d.cases.size(), axes.empty() ? "none" : axes.c_str(), d.seeds.size(),
-                static_cast<long long>(complete), static_cast<long long>(runs));
+  return Printf(
+      "Study `%s` (hash `%s`, furrow %s), read from `%s`: %zu cases (axes: %s) x %zu "
+      "seeds, %lld of %lld runs complete. Every number below is computed from the "
+      "study's files by `furrow report`; nothing is copied from the paper except the "
+      "paper's own values, which are labelled as such.",
+      d.name.c_str(), d.study_hash.c_str(), d.version.c_str(), d.study_dir.c_str(), d.cases.size(),
+      axes.empty() ? "none" : axes.c_str(), d.seeds.size(), static_cast<long long>(complete),
+      static_cast<long long>(runs));
 }
 
 std::vector<std::vector<std::string>> CaseRows(const ReportData& d) {
   std::vector<std::vector<std::string>> rows;
   for (const ReportCase& c : d.cases) {
-    rows.push_back({c.dir, Printf("%g", c.angle_deg), Printf("%g", c.speed),
-                    Printf("%lld / %lld", static_cast<long long>(c.complete),
-                           static_cast<long long>(c.runs)),
-                    Cell(c.measures[kMeasureDrag]), Cell(c.measures[kMeasureLift]),
-                    Cell(c.measures[kMeasureDragOverLift]),
-                    Printf("%.3f", std::tan(Radians(c.angle_deg))),
-                    Cell(c.measures[kMeasureRepose]), Cell(c.measures[kMeasureTheta]),
-                    Cell(c.measures[kMeasureWedgeMass])});
+    rows.push_back(
+        {c.dir, Printf("%g", c.angle_deg), Printf("%g", c.speed),
+         Printf("%lld / %lld", static_cast<long long>(c.complete), static_cast<long long>(c.runs)),
+         Cell(c.measures[kMeasureDrag]), Cell(c.measures[kMeasureLift]),
+         Cell(c.measures[kMeasureDragOverLift]), Printf("%.3f", std::tan(Radians(c.angle_deg))),
+         Cell(c.measures[kMeasureRepose]), Cell(c.measures[kMeasureTheta]),
+         Cell(c.measures[kMeasureWedgeMass])});
   }
   return rows;
 }
@@ -82,8 +82,7 @@ std::vector<std::vector<std::string>> CaseRows(const ReportData& d) {
 }  // namespace
 
 const std::vector<std::string> kPhiDTableHeader = {
-    "A (deg)", "V (m/s)", "runs fitted", "φ_d ours (deg, ± SE)", "φ_d paper (deg)",
-    "ours − paper"};
+    "A (deg)", "V (m/s)", "runs fitted", "φ_d ours (deg, ± SE)", "φ_d paper (deg)", "ours − paper"};
 
 std::vector<std::vector<std::string>> PhiDTableRows(const ReportData& d) {
   std::vector<std::vector<std::string>> rows;
@@ -124,23 +123,26 @@ ReportDocument BuildReportDocument(const ReportData& d, const std::vector<ClaimR
   }
 
   doc.Heading(2, "Cases");
-  doc.Paragraph("Mean over each case's complete runs ± one standard error of that mean. Forces "
-                "over the whole travel; α_r over the second half of each run's travel; θ the "
-                "measured shear band; the wedge mass at the end of the travel.");
+  doc.Paragraph(
+      "Mean over each case's complete runs ± one standard error of that mean. Forces "
+      "over the whole travel; α_r over the second half of each run's travel; θ the "
+      "measured shear band; the wedge mass at the end of the travel.");
   doc.Table({"case", "A (deg)", "V (m/s)", "runs", "drag (N/m)", "lift (N/m)", "drag / lift",
              "tan A", "α_r (deg)", "θ (deg)", "wedge mass (kg/m)"},
             CaseRows(d));
 
   doc.Heading(2, "Table 1: the dynamic friction angle φ_d");
-  doc.Paragraph("φ_d fitted by least squares of Eq. (6) to each run's total force over its "
-                "travel (the run's summary.json), mean over seeds ± one standard error, next "
-                "to the paper's Table 1. The last column is our mean minus the paper's value "
-                "in our standard errors.");
+  doc.Paragraph(
+      "φ_d fitted by least squares of Eq. (6) to each run's total force over its "
+      "travel (the run's summary.json), mean over seeds ± one standard error, next "
+      "to the paper's Table 1. The last column is our mean minus the paper's value "
+      "in our standard errors.");
   doc.Table(kPhiDTableHeader, PhiDTableRows(d));
 
   doc.Heading(2, "The paper's claims");
-  doc.Paragraph("Each verdict is computed from the ensemble by the test named in its row "
-                "(rules below): holds, does not hold, or not resolved at this ensemble size.");
+  doc.Paragraph(
+      "Each verdict is computed from the ensemble by the test named in its row "
+      "(rules below): holds, does not hold, or not resolved at this ensemble size.");
   std::vector<std::vector<std::string>> rows;
   for (size_t k = 0; k < claims.size(); ++k) {
     const ClaimResult& c = claims[k];

@@ -21,17 +21,17 @@ namespace furrow {
 
 // A case's numbers over its complete runs: mean and standard error over seeds.
 enum CaseMeasure {
-  kMeasureDrag,         // N/m, mean over the whole travel
-  kMeasureLift,         // N/m
-  kMeasureDragOverLift, // 1, each run's whole-travel drag / lift
-  kMeasureRepose,       // degrees, alpha_r over the travel's second half
-  kMeasureTheta,        // degrees, the measured shear band
-  kMeasureWedgeMass,    // kg/m, at the end of the travel
-  kMeasurePhiD,         // degrees, fitted to each run's total force
-  kMeasureBedBelow,     // share of the bed with I < 1e-3 at x = 6 d
-  kMeasureFarBelow,     // the same, more than 10 d from the plate
-  kMeasureNearAbove,    // share within 2 d of the plate's face with I > 1e-3
-  kMeasureNearI,        // median I within 2 d of the plate's face
+  kMeasureDrag,          // N/m, mean over the whole travel
+  kMeasureLift,          // N/m
+  kMeasureDragOverLift,  // 1, each run's whole-travel drag / lift
+  kMeasureRepose,        // degrees, alpha_r over the travel's second half
+  kMeasureTheta,         // degrees, the measured shear band
+  kMeasureWedgeMass,     // kg/m, at the end of the travel
+  kMeasurePhiD,          // degrees, fitted to each run's total force
+  kMeasureBedBelow,      // share of the bed with I < 1e-3 at x = 6 d
+  kMeasureFarBelow,      // the same, more than 10 d from the plate
+  kMeasureNearAbove,     // share within 2 d of the plate's face with I > 1e-3
+  kMeasureNearI,         // median I within 2 d of the plate's face
   kCaseMeasures
 };
 
@@ -49,8 +49,8 @@ struct EnsembleCurve {
 
 struct ReportCase {
   int index = 0;
-  std::string label;  // "plate.angle=30 plate.speed=0.02"
-  std::string dir;    // "case-000"
+  std::string label;       // "plate.angle=30 plate.speed=0.02"
+  std::string dir;         // "case-000"
   double angle_deg = 0.0;  // A
   double speed = 0.0;      // V, m/s
   double travel = 0.0;     // m
@@ -81,8 +81,8 @@ struct ReportData {
   std::vector<std::string> axes;
   std::vector<uint64_t> seeds;
   std::vector<ReportCase> cases;
-  std::vector<InertialMap> maps;  // the paper's Fig. 8 cases that the study holds
-  std::vector<std::string> notes; // what is missing or could not be read, for the reader
+  std::vector<InertialMap> maps;   // the paper's Fig. 8 cases that the study holds
+  std::vector<std::string> notes;  // what is missing or could not be read, for the reader
 };
 
 // The case with plate angle A (deg) and speed V (m/s), or nullptr.

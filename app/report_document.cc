@@ -151,8 +151,7 @@ std::string RenderMarkdown(const ReportDocument& doc) {
         }
         break;
       case ReportBlock::kFigure:
-        out << "![" << b.text << "](" << b.file << ")\n\n*" << b.text << ".* " << b.caption
-            << "\n";
+        out << "![" << b.text << "](" << b.file << ")\n\n*" << b.text << ".* " << b.caption << "\n";
         break;
     }
   }
@@ -202,7 +201,8 @@ std::string RenderHtml(const ReportDocument& doc, const std::string& figure_dir)
         out << "</tr>\n";
         for (const auto& row : b.rows) {
           out << "<tr>";
-          for (const std::string& c : row) out << "<td" << VerdictClass(c) << ">" << Inline(c) << "</td>";
+          for (const std::string& c : row)
+            out << "<td" << VerdictClass(c) << ">" << Inline(c) << "</td>";
           out << "</tr>\n";
         }
         out << "</table>\n";

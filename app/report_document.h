@@ -12,11 +12,11 @@ namespace furrow {
 struct ReportBlock {
   enum Kind { kHeading, kParagraph, kList, kTable, kFigure };
   Kind kind = kParagraph;
-  int level = 2;                                // heading: 1..3
-  std::string text;                             // heading, paragraph, figure title
-  std::vector<std::string> items;               // list items; table header
-  std::vector<std::vector<std::string>> rows;   // table rows
-  std::string file, caption;                    // figure: PNG next to the report
+  int level = 2;                               // heading: 1..3
+  std::string text;                            // heading, paragraph, figure title
+  std::vector<std::string> items;              // list items; table header
+  std::vector<std::vector<std::string>> rows;  // table rows
+  std::string file, caption;                   // figure: PNG next to the report
 };
 
 struct ReportDocument {

@@ -49,8 +49,8 @@ Frame MapPanel(const InertialMap& map, const ReportCase& c, char letter) {
   frame.title = title;
   frame.texts.push_back({"I < 10⁻³ in " + Percent(c.measures[kMeasureBedBelow]) + " of the bed"});
   frame.texts.push_back({"(far: " + Percent(c.measures[kMeasureFarBelow]) + ")"});
-  frame.texts.push_back({"I > 10⁻³ in " + Percent(c.measures[kMeasureNearAbove]) +
-                         " within 2 d of the face"});
+  frame.texts.push_back(
+      {"I > 10⁻³ in " + Percent(c.measures[kMeasureNearAbove]) + " within 2 d of the face"});
   return frame;
 }
 
@@ -79,8 +79,9 @@ std::optional<FigureSpec> BuildInertialFigure(const ReportData& d, std::string* 
     f.canvas.panels.push_back(MapPanel(*map, *CaseOf(d, map->case_index), letter++));
   }
   if (f.canvas.panels.empty()) {
-    *why_not = "the study has none of the paper's Fig. 8 cases with the inertial number "
-               "stored (analysis.fields = [\"inertial_number\"])";
+    *why_not =
+        "the study has none of the paper's Fig. 8 cases with the inertial number "
+        "stored (analysis.fields = [\"inertial_number\"])";
     return std::nullopt;
   }
   f.canvas.columns = static_cast<int>(f.canvas.panels.size());

@@ -6,9 +6,9 @@
 #include <filesystem>
 #include <set>
 
+#include "app/printf.h"
 #include "app/report_claims.h"  // FormatEstimate, PooledRatioOverTanA
 #include "engine/errors.h"
-#include "app/printf.h"
 #include "engine/units.h"
 #include "render/png_io.h"
 #include "render/renderer.h"
@@ -138,9 +138,10 @@ std::optional<FigureSpec> BuildForceFigure(const ReportData& d, bool fixed_angle
   f.file = fixed_angle ? "fig5_speed.png" : "fig6_angle.png";
   f.title = fixed_angle ? "Fig. 5: the effect of the speed V on (a) drag and (b) lift, " + at
                         : "Fig. 6: the effect of the angle A on (a) drag and (b) lift, " + at;
-  f.caption = "Each line is a case's mean over its seeds in each travel bin of study.h5; the "
-              "shaded band is one standard error of that mean (" +
-              SeedsText(d) + ").";
+  f.caption =
+      "Each line is a case's mean over its seeds in each travel bin of study.h5; the "
+      "shaded band is one standard error of that mean (" +
+      SeedsText(d) + ").";
   f.width = 1800;
   f.height = 760;
   Chart drag = ForceChart("(a) drag", "drag F_d"), lift = ForceChart("(b) lift", "lift F_l");
@@ -205,11 +206,12 @@ std::optional<FigureSpec> BuildRatioFigure(const ReportData& d, std::string* why
   }
   c.x_min = 0.0;
   c.title = "whole-travel means over seeds, error bars one standard error";
-  f.caption = "Each dot is a case: its whole-travel mean drag against its mean lift times "
-              "tan A, with error bars of one standard error over seeds (" +
-              SeedsText(d) +
-              "). Dashed: the paper's F_d = F_l tan A. Red: the measured ratio, the "
-              "weighted mean of the cases' (drag / lift) / tan A.";
+  f.caption =
+      "Each dot is a case: its whole-travel mean drag against its mean lift times "
+      "tan A, with error bars of one standard error over seeds (" +
+      SeedsText(d) +
+      "). Dashed: the paper's F_d = F_l tan A. Red: the measured ratio, the "
+      "weighted mean of the cases' (drag / lift) / tan A.";
   f.canvas.title = f.title;
   f.canvas.charts = {c};
   return f;
@@ -259,9 +261,10 @@ std::optional<FigureSpec> BuildPileFigure(const ReportData& d, std::string* why_
   f.canvas.columns = std::max<int>(1, static_cast<int>(angles.size()));
   f.canvas.rows = std::max<int>(1, static_cast<int>(speeds.size()));
   f.canvas.title = f.title;
-  f.caption = "Dots: the pile height measured at the snapshots, mean over seeds with error "
-              "bars of one standard error. Line: Eq. (3) with the case's mean angle of repose "
-              "α_r (measured over the second half of each run's travel).";
+  f.caption =
+      "Dots: the pile height measured at the snapshots, mean over seeds with error "
+      "bars of one standard error. Line: Eq. (3) with the case's mean angle of repose "
+      "α_r (measured over the second half of each run's travel).";
   return f;
 }
 
@@ -304,11 +307,12 @@ std::optional<FigureSpec> BuildTotalForceFigure(const ReportData& d, std::string
   f.canvas.columns = std::max<int>(1, static_cast<int>(angles.size()));
   f.canvas.rows = static_cast<int>(speeds.size());
   f.canvas.title = f.title;
-  f.caption = "Line and band: the total force |(F_d, F_l)| per travel bin, mean over seeds "
-              "and one standard error (each run's force log binned as study.h5 bins drag and "
-              "lift). Model: Eq. (6) with the case's mean fitted φ_d and mean α_r, in the "
-              "derived form (cos θ − μ sin θ) and as printed (cos θ + μ sin θ), both with the "
-              "weight S ρ* g.";
+  f.caption =
+      "Line and band: the total force |(F_d, F_l)| per travel bin, mean over seeds "
+      "and one standard error (each run's force log binned as study.h5 bins drag and "
+      "lift). Model: Eq. (6) with the case's mean fitted φ_d and mean α_r, in the "
+      "derived form (cos θ − μ sin θ) and as printed (cos θ + μ sin θ), both with the "
+      "weight S ρ* g.";
   return f;
 }
 

@@ -174,7 +174,8 @@ struct MapSums {
     if (!map) return;
     map->mean_i.assign(sum.size(), kNaN);
     for (size_t k = 0; k < sum.size(); ++k) {
-      if (count[k] > 0 && 2 * count[k] >= map->runs) map->mean_i[k] = std::pow(10.0, sum[k] / count[k]);
+      if (count[k] > 0 && 2 * count[k] >= map->runs)
+        map->mean_i[k] = std::pow(10.0, sum[k] / count[k]);
     }
   }
 };
@@ -201,7 +202,8 @@ void ReadCaseRuns(const std::string& study_dir, const std::vector<StoredRun>& ru
   }
   for (int q = 0; q < kCaseMeasures; ++q) c->measures[q] = MeanAndStandardError(values[q]);
   c->total_force.x = c->drag.x;
-  for (const std::vector<double>& f : force) c->total_force.stats.push_back(MeanAndStandardError(f));
+  for (const std::vector<double>& f : force)
+    c->total_force.stats.push_back(MeanAndStandardError(f));
   if (without_fields > 0) {
     data->notes.push_back(c->label + ": " + std::to_string(without_fields) +
                           " run(s) without the inertial number at x = 6 d in run.h5 (the "

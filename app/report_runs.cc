@@ -104,8 +104,7 @@ ReportRun ReadReportRun(const std::string& dir, double travel, int bins, double 
   const json summary = ReadSummary(dir + "/summary.json");
   ReadSummaryMeasures(summary, &run.measures);
   run.total_force = TotalForceBins(dir, travel, bins);
-  const double window =
-      NumberAt(summary, "/extra/analysis/figure8/velocity_window_s"_json_pointer);
+  const double window = NumberAt(summary, "/extra/analysis/figure8/velocity_window_s"_json_pointer);
   run.figure8 = ReadFigure8(dir + "/run.h5", figure8_x, std::isfinite(window) ? window : 0.0);
   if (run.figure8) {
     const InertialNumberCensus& c = run.figure8->census;

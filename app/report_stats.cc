@@ -29,8 +29,7 @@ Verdict CombineVerdicts(const std::vector<Verdict>& verdicts) {
   return all_hold ? Verdict::kHolds : Verdict::kNotResolved;
 }
 
-PolyFit WeightedPolyFit(const std::vector<double>& x, const std::vector<Estimate>& y,
-                        int degree) {
+PolyFit WeightedPolyFit(const std::vector<double>& x, const std::vector<Estimate>& y, int degree) {
   PolyFit fit;
   const int n = static_cast<int>(x.size());
   if (degree < 1 || degree > 2 || n != static_cast<int>(y.size())) return fit;

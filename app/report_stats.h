@@ -41,8 +41,8 @@ struct TestMargins {
 // when that exceeds 1 (the scatter between cases is larger than their errors say).
 struct PolyFit {
   bool ok = false;
-  std::vector<double> coefficients;  // c0 + c1 (x - x_mid) [+ c2 (x - x_mid)^2]
-  std::vector<double> se;            // their standard errors
+  std::vector<double> coefficients;   // c0 + c1 (x - x_mid) [+ c2 (x - x_mid)^2]
+  std::vector<double> se;             // their standard errors
   double x_mid = 0.0, x_range = 0.0;  // middle and span of the x values
   double chi2 = 0.0;
   int dof = 0;

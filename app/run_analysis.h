@@ -70,16 +70,16 @@ struct Measured {
 // The inertial number at x = 6 d (the paper's Fig. 8): how much of the bed is
 // quasi-static (I < 1e-3), near the plate and away from it.
 struct InertialNumberCensus {
-  double x = NAN;           // m of travel of the analysed snapshot
-  double window = 0.0;      // s the velocities were taken over
-  int cells = 0;            // cells with material (a finite I)
-  double median = NAN;      // median I over them
-  double below = NAN;       // share of them with I < 1e-3
-  int near_cells = 0;       // cells within 2 d of the plate's face, in front of it
-  double near_above = NAN;  // share of those with I > 1e-3 (dense flow)
-  double near_median = NAN; // median I over those
-  int far_cells = 0;        // cells more than 10 d from the plate
-  double far_below = NAN;   // share of those with I < 1e-3
+  double x = NAN;            // m of travel of the analysed snapshot
+  double window = 0.0;       // s the velocities were taken over
+  int cells = 0;             // cells with material (a finite I)
+  double median = NAN;       // median I over them
+  double below = NAN;        // share of them with I < 1e-3
+  int near_cells = 0;        // cells within 2 d of the plate's face, in front of it
+  double near_above = NAN;   // share of those with I > 1e-3 (dense flow)
+  double near_median = NAN;  // median I over those
+  int far_cells = 0;         // cells more than 10 d from the plate
+  double far_below = NAN;    // share of those with I < 1e-3
 };
 
 // Plate displacement of the paper's Fig. 8: six mean grain diameters.

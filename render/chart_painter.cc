@@ -138,7 +138,8 @@ void DrawChart(Painter& p, const Chart& c, const PixelRect& P, const Layout& L) 
   if (!ytitle.empty()) {
     p.Text(ytitle, P.x + pad + asc, A.y + 0.5 * (A.h + font.Measure(ytitle, sp)), sp, kInk, true);
   }
-  if (!c.title.empty()) p.Text(c.title, P.x + pad, std::round(P.y + pad + font.Ascent(tp)), tp, kInk);
+  if (!c.title.empty())
+    p.Text(c.title, P.x + pad, std::round(P.y + pad + font.Ascent(tp)), tp, kInk);
   p.FlushTri();
   p.FlushText();
 

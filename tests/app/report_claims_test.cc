@@ -86,14 +86,14 @@ TEST(ReportClaims, ForcesGrowWithSpeed) {
 }
 
 TEST(ReportClaims, DragIndependentOfAngle) {
-  const ReportData same = NineCases({{kMeasureDrag, Relative([](double, double) { return 30.0; },
-                                                             kSmall)}});
-  const ReportData rises = NineCases(
-      {{kMeasureDrag, Relative([](double a, double) { return 10 + 0.5 * a; }, kSmall)}});
+  const ReportData same =
+      NineCases({{kMeasureDrag, Relative([](double, double) { return 30.0; }, kSmall)}});
+  const ReportData rises =
+      NineCases({{kMeasureDrag, Relative([](double a, double) { return 10 + 0.5 * a; }, kSmall)}});
   EXPECT_EQ(VerdictOf(same, ClaimId::kDragIndependentOfAngle), Verdict::kHolds);
   EXPECT_EQ(VerdictOf(rises, ClaimId::kDragIndependentOfAngle), Verdict::kDoesNotHold);
-  const ReportData noisy = NineCases({{kMeasureDrag, Relative([](double, double) { return 30.0; },
-                                                              kLarge)}});
+  const ReportData noisy =
+      NineCases({{kMeasureDrag, Relative([](double, double) { return 30.0; }, kLarge)}});
   EXPECT_EQ(VerdictOf(noisy, ClaimId::kDragIndependentOfAngle), Verdict::kNotResolved);
 }
 
@@ -132,16 +132,16 @@ TEST(ReportClaims, ReposeConstant) {
       NineCases({{kMeasureRepose, Relative([](double, double) { return 24.0; }, kSmall)}});
   const ReportData with_angle = NineCases(
       {{kMeasureRepose, Relative([](double a, double) { return 10 + 0.4 * a; }, kSmall)}});
-  const ReportData with_speed = NineCases(
-      {{kMeasureRepose, Relative([](double, double v) { return 20 + 40 * v; }, kSmall)}});
+  const ReportData with_speed =
+      NineCases({{kMeasureRepose, Relative([](double, double v) { return 20 + 40 * v; }, kSmall)}});
   EXPECT_EQ(VerdictOf(constant, ClaimId::kReposeConstant), Verdict::kHolds);
   EXPECT_EQ(VerdictOf(with_angle, ClaimId::kReposeConstant), Verdict::kDoesNotHold);
   EXPECT_EQ(VerdictOf(with_speed, ClaimId::kReposeConstant), Verdict::kDoesNotHold);
 }
 
 TEST(ReportClaims, WedgeMassIndependentOfSpeed) {
-  const ReportData same = NineCases(
-      {{kMeasureWedgeMass, Relative([](double a, double) { return 0.02 * a; }, kSmall)}});
+  const ReportData same =
+      NineCases({{kMeasureWedgeMass, Relative([](double a, double) { return 0.02 * a; }, kSmall)}});
   const ReportData grows = NineCases(
       {{kMeasureWedgeMass, Relative([](double a, double v) { return 0.02 * a + 5 * v; }, kSmall)}});
   EXPECT_EQ(VerdictOf(same, ClaimId::kWedgeMassIndependentOfSpeed), Verdict::kHolds);
@@ -150,8 +150,13 @@ TEST(ReportClaims, WedgeMassIndependentOfSpeed) {
 
 TEST(ReportClaims, InertialNumberNearThePlateAndInTheBed) {
   auto shares = [](double near_above, double bed_below, double se) {
-    return NineCases({{kMeasureNearAbove, [=](double, double) { return Estimate{near_above, se}; }},
-                      {kMeasureBedBelow, [=](double, double) { return Estimate{bed_below, se}; }}});
+    return NineCases({{kMeasureNearAbove,
+                       [=](double, double) {
+                         return Estimate{near_above, se};
+                       }},
+                      {kMeasureBedBelow, [=](double, double) {
+                         return Estimate{bed_below, se};
+                       }}});
   };
   const ReportData paper = shares(0.9, 0.8, 0.02);
   EXPECT_EQ(VerdictOf(paper, ClaimId::kInertialAboveNearPlate), Verdict::kHolds);

@@ -48,8 +48,7 @@ class ReportCommand : public testing_support::TestFolder {
 };
 
 TEST_F(ReportCommand, WritesTheFiguresTablesAndVerdictsOfARealStudy) {
-  const fs::path study =
-      Study(std::string(FURROW_TEST_DATA) + "/studies/report.toml", "study");
+  const fs::path study = Study(std::string(FURROW_TEST_DATA) + "/studies/report.toml", "study");
   ASSERT_TRUE(fs::exists(study / "study.h5"));
   const fs::path out = dir_ / "report";
   const auto r = Furrow("report " + study.string() + " -o " + out.string(), Env());
@@ -125,8 +124,8 @@ TEST_F(ReportCommand, RefusesWhatIsNotAFinishedStudy) {
   EXPECT_FALSE(fs::exists(dir_ / "empty" / "report"));
 
   // A study without its ensemble (unfinished, or shards not merged).
-  const fs::path study = Study(std::string(FURROW_SOURCE_DIR) + "/scenes/studies/small.toml",
-                               "small");
+  const fs::path study =
+      Study(std::string(FURROW_SOURCE_DIR) + "/scenes/studies/small.toml", "small");
   fs::remove(study / "study.h5");
   const auto unfinished = report(study.string());
   EXPECT_EQ(unfinished.code, 2) << unfinished.output;

@@ -88,7 +88,7 @@ TEST(ReportFigures, ForceFiguresCarryBandsOfOneStandardError) {
   ASSERT_EQ(fig5->canvas.charts.size(), 2u);
   const ChartSeries& s = fig5->canvas.charts[0].series.at(0);
   ASSERT_EQ(s.band_lo.size(), s.x.size());
-  EXPECT_DOUBLE_EQ(s.band_hi[2] - s.band_lo[2], 1.0);  // mean ± 0.5
+  EXPECT_DOUBLE_EQ(s.band_hi[2] - s.band_lo[2], 1.0);   // mean ± 0.5
   EXPECT_EQ(fig5->canvas.charts[0].series.size(), 2u);  // V = 0.1 and 0.2
   // No case at A = 30: Fig. 5 at 30 degrees says so instead of drawing nothing.
   EXPECT_FALSE(BuildForceFigure(d, true, 30.0, &why));
@@ -108,7 +108,7 @@ TEST(ReportFigures, TableOneListsThePapersNineCasesThenTheOthers) {
   const auto rows = PhiDTableRows(d);
   ASSERT_EQ(rows.size(), 9u + 1u);
   EXPECT_EQ(rows.back()[0], "50");
-  EXPECT_EQ(rows.back()[4], "—");  // not one of the paper's
+  EXPECT_EQ(rows.back()[4], "—");                  // not one of the paper's
   EXPECT_EQ(rows.front()[3], "not in the study");  // A = 30, V = 0.02
   // A = 60, V = 0.2: ours 20.0 ± 1.0 against the paper's 20.
   bool found = false;

@@ -172,6 +172,23 @@ TEST_F(ExitCodes, StudyAndMerge) {
   EXPECT_EQ(Study(failing + " -q -o " + Out("F")).code, 3);
 }
 
+TEST_F(ExitCodes, Report) {
+  ASSERT_EQ(Study(WriteStudy("ok", "") + " -q -o " + Out("S")).code, 0);
+  const ShellResult ok = Furrow("report " + Out("S") + " -q -o " + Out("R"));
+  EXPECT_EQ(ok.code, 0) << ok.output;
+  EXPECT_TRUE(fs::exists(Out("R") + "/report.html"));
+  // A folder that is no study, and a report folder inside a file: exit 2, nothing written.
+  EXPECT_EQ(Furrow("report " + Out("nothing") + " -q -o " + Out("R2")).code, 2);
+  EXPECT_FALSE(fs::exists(Out("R2")));
+  std::ofstream(Out("file")) << "x";
+  EXPECT_EQ(Furrow("report " + Out("S") + " -q -o " + Out("file") + "/R").code, 2);
+  // A complete run whose summary cannot be read: the report stops with 3.
+  std::ofstream(Out("S") + "/runs/case-000/seed-0001/summary.json") << "{ cut short";
+  const ShellResult broken = Furrow("report " + Out("S") + " -q -o " + Out("R3"));
+  EXPECT_EQ(broken.code, 3) << broken.output;
+  EXPECT_THAT(broken.output, HasSubstr("summary.json"));
+}
+
 TEST_F(ExitCodes, Bed) {
   const ShellResult ok = Furrow("bed " + kTiny + " -q" + Cache());
   EXPECT_EQ(ok.code, 0) << ok.output;

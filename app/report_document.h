@@ -34,7 +34,9 @@ std::string RenderMarkdown(const ReportDocument& doc);
 // Figures are read from `figure_dir` and embedded; a missing one is said in its place.
 std::string RenderHtml(const ReportDocument& doc, const std::string& figure_dir);
 
-// Base64 of bytes (RFC 4648, with padding), without line breaks.
+// Base64 of bytes (RFC 4648, with padding), without line breaks: the figures of the
+// self-contained page. Fifteen lines here rather than a new dependency (Debian's libb64)
+// for one call; tested against the RFC's vectors (report_document_test.cc).
 std::string Base64(const std::string& bytes);
 
 }  // namespace furrow

@@ -257,8 +257,9 @@ void SceneValidator::CheckBedWeight(const Scene& s) {
     WarnAt(keys, s, below(s.watchdog.max_overlap / 3.0),
            what +
                ", more than a third of watchdog.max_overlap = " + Number(s.watchdog.max_overlap) +
-               ": force chains carry a few times the mean force, and the run is likely to stop "
-               "on the overlap bound; " +
+               ": force chains carry a few times the mean force, and overlaps are likely to pass "
+               "the bound the linear spring is trusted to (a warning at the end of the run, or a "
+               "stop with watchdog.on_overlap = \"stop\"); " +
                fix);
   }
 }
@@ -287,7 +288,9 @@ void SceneValidator::CheckPlateImpact(const Scene& s) {
   } else if (overlap > s.watchdog.max_overlap / 2.0) {
     WarnAt(keys, s, below(s.watchdog.max_overlap / 2.0),
            what + ", more than half of watchdog.max_overlap = " + Number(s.watchdog.max_overlap) +
-               ": the run is likely to stop on the overlap bound; " + fix);
+               ": overlaps are likely to pass the bound the linear spring is trusted to (a "
+               "warning at the end of the run, or a stop with watchdog.on_overlap = \"stop\"); " +
+               fix);
   }
 }
 

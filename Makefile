@@ -4,7 +4,7 @@ BUILD ?= build
 JOBS ?= 2
 DEMO_OUT ?= out/demo
 
-.PHONY: deps build test test-slurm fuzz demo lesson bench update-golden validate-lammps clean
+.PHONY: deps build test test-slurm fuzz extremes demo lesson bench update-golden validate-lammps clean
 
 deps:
 	@./scripts/install-deps
@@ -28,6 +28,13 @@ test-slurm: deps
 FUZZ_SECONDS ?= 180
 fuzz:
 	FUZZ_SECONDS=$(FUZZ_SECONDS) JOBS=$(JOBS) ./scripts/fuzz
+
+# The extremes suite (tests/app/extremes_test.cc, also in `make test`), its table printed as
+# docs/EXTREMES.md has it.
+extremes: build
+	@rm -f $(BUILD)/extremes.md
+	FURROW_EXTREMES_TABLE=$(CURDIR)/$(BUILD)/extremes.md ./$(BUILD)/tests/app_tests --gtest_filter='Extremes/*'
+	@echo "| case | set | outcome | measured |"; echo "|---|---|---|---|"; cat $(BUILD)/extremes.md
 
 demo: build
 	./$(BUILD)/furrow run scenes/demo.toml -o $(DEMO_OUT) --force

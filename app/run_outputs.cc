@@ -20,7 +20,7 @@ nlohmann::json LargestOverlap(const Simulation& sim) {
   const Watchdog& w = sim.watchdog();
   const OverlapPeak& peak = w.peak();
   const bool beyond = peak.ratio > w.max_overlap();
-  if (beyond) {
+  if (beyond && !w.overlap_stops()) {  // else the run stopped on it, and said so
     std::cerr << "furrow: warning: an overlap reached " << peak.ratio
               << " of a grain radius at step " << peak.step << " (x = " << peak.plate_x
               << " m), beyond watchdog.max_overlap = " << w.max_overlap()

@@ -50,6 +50,7 @@ class Watchdog {
   // The largest overlap of every Check so far (not reset by Arm: one run's).
   const OverlapPeak& peak() const { return peak_; }
   double max_overlap() const { return max_overlap_; }
+  bool overlap_stops() const { return overlap_stops_; }
 
  private:
   std::string TimeStepAdvice() const;

@@ -46,6 +46,7 @@ struct Extreme {
   std::vector<std::string> sets;  // key=value overrides of the tiny scene
   Outcome outcome;
   const char* said = "";  // a part of the message: the key refused, or the cause
+  int row = 0;            // > 0: a bed of this many grains in a row on the floor (bed.file)
 };
 
 std::ostream& operator<<(std::ostream& out, const Extreme& e) { return out << e.name; }
@@ -72,6 +73,9 @@ const Extreme kExtremes[] = {
     {"stiffness_1e7", {"contact.stiffness=1e7", "time.dt_fraction=0.1"}, Outcome::kRuns},
     {"polydispersity_0", {"grains.polydispersity=0"}, Outcome::kRuns},
     {"polydispersity_0_9", {"grains.polydispersity=0.9", "time.dt_fraction=0.1"}, Outcome::kRuns},
+    // A bed one grain high: the plate one radius under its surface, so that it fits.
+    {"one_grain", {"plate.depth=0.005"}, Outcome::kRuns, "", 1},
+    {"ten_grains", {"plate.depth=0.005"}, Outcome::kRuns, "", 10},
     {"soft_plate_stopped",
      {"plate.stiffness_factor=0.05", "watchdog.on_overlap=\"stop\"", "plate.travel=0.01"},
      Outcome::kStops,
@@ -116,6 +120,15 @@ TEST_P(ExtremesTest, RunsBoundedOrStopsClearly) {
   for (const std::string& s : e.sets) {
     args.push_back("--set");
     args.push_back(s);
+  }
+  if (e.row > 0) {
+    std::ofstream bed(dir_ / "bed.csv");
+    bed << "x,y,radius\n";
+    // Ahead of the plate, which 5 mm of travel do not bring to them: a bed of one or ten
+    // grains through the pipeline (seat, insertion, lists, relax, plow), not a push.
+    for (int k = 0; k < e.row; ++k) bed << 0.09 + 0.0101 * k << ",0.005,0.005\n";
+    args.push_back("--set");
+    args.push_back("bed.file=\"" + (dir_ / "bed.csv").string() + "\"");
   }
   const BinaryResult r = RunFurrow(args, 600);
   ASSERT_FALSE(r.timed_out) << "a hang";

@@ -21,7 +21,7 @@ using ::testing::HasSubstr;
 using testing_support::Furrow;
 using testing_support::ShellResult;
 
-const std::string kTiny = std::string(FURROW_TEST_DATA) + "/scenes/tiny.toml";
+using testing_support::kTiny;
 const std::string kLammps = std::string(FURROW_TEST_DATA) + "/lammps";
 // Beyond watchdog.max_overlap a run goes on unless told to stop (engine/watchdog.h): the
 // soft plate below is then a run that stops.

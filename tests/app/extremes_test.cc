@@ -27,7 +27,7 @@ using binary_test::BinaryResult;
 using binary_test::RunFurrow;
 using ::testing::HasSubstr;
 
-const std::string kTiny = std::string(FURROW_TEST_DATA) + "/scenes/tiny.toml";
+using testing_support::kTiny;
 
 // A run's energy ledger may be off by this share of the plate's work: the budget balances to
 // O(dt^2) a collision, so its error grows where collisions get few steps (V = 5 m/s: 4 %) or

@@ -27,14 +27,9 @@ using binary_test::BinaryResult;
 using binary_test::RunFurrow;
 using ::testing::HasSubstr;
 
-const std::string kTiny = std::string(FURROW_TEST_DATA) + "/scenes/tiny.toml";
+using testing_support::kTiny;
 
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using testing_support::ReadText;
 
 class FullDiskTest : public testing_support::TestFolder {
  protected:
@@ -71,9 +66,9 @@ class FullDiskTest : public testing_support::TestFolder {
     EXPECT_EQ(r.code, 3) << r.output;
     EXPECT_THAT(r.output, HasSubstr(out + "/"));
     EXPECT_THAT(r.output, HasSubstr("No space left on device"));
-    const nlohmann::json summary = nlohmann::json::parse(ReadFile(out + "/summary.json"));
+    const nlohmann::json summary = nlohmann::json::parse(ReadText(out + "/summary.json"));
     EXPECT_EQ(summary["status"]["state"], "failed");
-    const std::string csv = ReadFile(out + "/forces.csv");
+    const std::string csv = ReadText(out + "/forces.csv");
     ASSERT_FALSE(csv.empty());
     EXPECT_EQ(csv.back(), '\n') << "forces.csv ends mid-row";
     EXPECT_NO_THROW(ForceCsv::Read(out + "/forces.csv"));

@@ -30,14 +30,9 @@ using binary_test::RunFurrow;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-const std::string kTiny = std::string(FURROW_TEST_DATA) + "/scenes/tiny.toml";
+using testing_support::kTiny;
 
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using testing_support::ReadText;
 
 class HostileCliTest : public testing_support::TestFolder {
  protected:
@@ -103,7 +98,7 @@ TEST_F(HostileCliTest, AnInstabilityIsTimedAsTheForceLogIs) {
 // Issue 11: furrow render and fit on a file that is not a run's: bad input.
 TEST_F(HostileCliTest, RenderAndFitOnAFileThatIsNotARunAreBadInput) {
   ASSERT_EQ(Run({}).code, 0);
-  const std::string h5 = ReadFile(Out() + "/run.h5");
+  const std::string h5 = ReadText(Out() + "/run.h5");
   const auto folder_with = [&](const std::string& name, const std::string& bytes) {
     fs::create_directories(dir_ / name);
     std::ofstream(dir_ / name / "run.h5", std::ios::binary) << bytes;
@@ -172,7 +167,7 @@ TEST_F(HostileCliTest, TheSceneNameCannotEscapeOutNorBreakTheCsv) {
                                          300, {}, dir_.string());
   ASSERT_EQ(newline.code, 0) << newline.output;
   ASSERT_TRUE(fs::exists(dir_ / "out" / "a_b" / "forces.csv"));
-  const std::string csv = ReadFile(dir_ / "out" / "a_b" / "forces.csv");
+  const std::string csv = ReadText(dir_ / "out" / "a_b" / "forces.csv");
   EXPECT_THAT(csv, HasSubstr("# scene: a b\n"));
   EXPECT_NO_THROW(ForceCsv::Read((dir_ / "out" / "a_b" / "forces.csv").string()));
   // No -o: out/<name> stays inside out/, whatever the name says.
@@ -198,18 +193,18 @@ TEST_F(HostileCliTest, AnExistingRunFolderIsReplacedOnlyWithForce) {
   std::ofstream(Out() + "/frames/00099.png") << "stale";
   std::ofstream(Out() + "/fig8_inertial_number.png") << "stale";
   std::ofstream(Out() + "/notes.txt") << "mine";
-  const std::string summary = ReadFile(Out() + "/summary.json");
+  const std::string summary = ReadText(Out() + "/summary.json");
   const BinaryResult refused = Run({"seed=5"});
   EXPECT_EQ(refused.code, 2) << refused.output;
   EXPECT_THAT(refused.output, HasSubstr("holds a run already"));
   EXPECT_THAT(refused.output, HasSubstr("--force"));
-  EXPECT_EQ(ReadFile(Out() + "/summary.json"), summary) << "the earlier run is untouched";
+  EXPECT_EQ(ReadText(Out() + "/summary.json"), summary) << "the earlier run is untouched";
   const BinaryResult forced = Run({"seed=5"}, "run", {"--force"});
   ASSERT_EQ(forced.code, 0) << forced.output;
   EXPECT_FALSE(fs::exists(Out() + "/frames"));
   EXPECT_FALSE(fs::exists(Out() + "/fig8_inertial_number.png"));
   EXPECT_TRUE(fs::exists(Out() + "/notes.txt")) << "not furrow's: kept";
-  EXPECT_NE(ReadFile(Out() + "/summary.json"), summary);
+  EXPECT_NE(ReadText(Out() + "/summary.json"), summary);
 }
 
 // Issue 14: the t = 0 row is logged once, also when the relaxation's last step is logged.
@@ -279,7 +274,7 @@ TEST_F(HostileCliTest, SighupStopsTheRunCleanly) {
   runner.join();
   EXPECT_EQ(r.code, 3) << r.output;
   EXPECT_EQ(r.signal, 0);
-  const nlohmann::json summary = nlohmann::json::parse(ReadFile(Out("long") + "/summary.json"));
+  const nlohmann::json summary = nlohmann::json::parse(ReadText(Out("long") + "/summary.json"));
   EXPECT_EQ(summary["status"]["state"], "interrupted");
   EXPECT_GT(RunFile::ReadSeries(Out("long") + "/run.h5").size(), 10u);
 }
@@ -293,7 +288,7 @@ TEST_F(HostileCliTest, BenchFindsItsSceneAndReportsNoSpeedWhenUnstable) {
   EXPECT_EQ(found.code, 0) << found.output;
   EXPECT_THAT(found.output, HasSubstr("grain-steps/s"));
   // The tiny scene with a plate so soft that plowing blows up within the warm-up.
-  std::string soft = ReadFile(kTiny);
+  std::string soft = ReadText(kTiny);
   soft.replace(soft.find("[plate]\n"), 8, "[plate]\nstiffness_factor = 0.05\n");
   soft += "\n[watchdog]\non_overlap = \"stop\"\n";
   std::ofstream(dir_ / "soft.toml") << soft;

@@ -23,12 +23,7 @@ const std::string kData = std::string(FURROW_TEST_DATA) + "/lammps";
 using testing_support::Furrow;
 using Result = testing_support::ShellResult;
 
-std::string Text(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing_support::ReadText;
 
 class LammpsCommandTest : public testing_support::TestFolder {
  protected:
@@ -42,13 +37,13 @@ TEST_F(LammpsCommandTest, ExportWritesTheDeckAndARunStartsFromItsBed) {
        {"in.furrow", "bed.data", "plate.lmp", "scene.toml", "export.json", "README"}) {
     EXPECT_TRUE(fs::exists(Out("lammps") + "/" + f)) << f;
   }
-  EXPECT_THAT(Text(Out("lammps") + "/in.furrow"), HasSubstr("pair_style      granular"));
-  EXPECT_THAT(Text(Out("lammps") + "/README"), HasSubstr("contact.stiffness"));
+  EXPECT_THAT(ReadText(Out("lammps") + "/in.furrow"), HasSubstr("pair_style      granular"));
+  EXPECT_THAT(ReadText(Out("lammps") + "/README"), HasSubstr("contact.stiffness"));
   // furrow starts from the same bed.
   const Result r = Furrow("run " + kData + "/tiny_scene.toml -q -o " + Out("run") +
                           " --set bed.file=" + Out("lammps") + "/bed.data");
   ASSERT_EQ(r.code, 0) << r.output;
-  const std::string summary = Text(Out("run") + "/summary.json");
+  const std::string summary = ReadText(Out("run") + "/summary.json");
   EXPECT_THAT(summary, HasSubstr("bed read from " + Out("lammps") + "/bed.data"));
 }
 

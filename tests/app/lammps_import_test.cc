@@ -14,6 +14,7 @@
 #include "app/force_csv.h"
 #include "app/lammps_commands.h"
 #include "app/run_file.h"
+#include "tests/app/test_folder.h"
 
 namespace furrow {
 namespace {
@@ -22,12 +23,7 @@ using ::testing::HasSubstr;
 
 const std::string kTiny = std::string(FURROW_TEST_DATA) + "/lammps/tiny";
 
-std::string Text(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing_support::ReadText;
 
 template <class F>
 std::string ErrorOf(F f) {
@@ -118,7 +114,7 @@ TEST(LammpsImport, BadFilesAreRefusedWithTheirLine) {
   EXPECT_THAT(ErrorOf([] { ParseLammpsRows("0 0 nan 2 3 9\n", "rows.txt"); }),
               HasSubstr("rows.txt:1: drag is not finite"));
   EXPECT_THAT(ErrorOf([] { ParseLammpsRows("# nothing\n", "rows.txt"); }), HasSubstr("no rows"));
-  const std::string dump = Text(kTiny + "/snap_00000.dump");
+  const std::string dump = ReadText(kTiny + "/snap_00000.dump");
   std::string no_mass = dump;
   no_mass.replace(no_mass.find(" mass"), 5, " mask");
   EXPECT_THAT(ErrorOf([&] { ParseLammpsDump(no_mass, "snap.dump", nullptr); }),
@@ -161,7 +157,7 @@ TEST(LammpsImport, WritesAFurrowRunFolder) {
   EXPECT_EQ(std::get<std::string>(*RunFile::ReadMetaAttribute(out + "/run.h5", "status")),
             "complete");
   EXPECT_EQ(ForceCsv::Read(out + "/forces.csv").size(), run.rows.size());
-  const std::string summary = Text(out + "/summary.json");
+  const std::string summary = ReadText(out + "/summary.json");
   EXPECT_THAT(summary, HasSubstr("\"name\": \"LAMMPS\""));
   EXPECT_THAT(summary, HasSubstr("\"particle_steps_per_second\""));
   std::filesystem::remove_all(out);

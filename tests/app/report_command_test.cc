@@ -20,12 +20,7 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using testing_support::Furrow;
 
-std::string Read(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using testing_support::ReadText;
 
 int Count(const std::string& text, const std::string& what) {
   int n = 0;
@@ -61,11 +56,11 @@ TEST_F(ReportCommand, WritesTheFiguresTablesAndVerdictsOfARealStudy) {
                                             "fig10a_pile_height.png", "fig10b_total_force.png"};
   for (const std::string& f : figures) {
     ASSERT_TRUE(fs::exists(out / f)) << f << "\n" << r.output;
-    EXPECT_EQ(Read(out / f).substr(0, 8), "\x89PNG\r\n\x1a\n") << f;
+    EXPECT_EQ(ReadText(out / f).substr(0, 8), "\x89PNG\r\n\x1a\n") << f;
   }
 
   // The page stands alone: every figure embedded, nothing fetched.
-  const std::string html = Read(out / "report.html");
+  const std::string html = ReadText(out / "report.html");
   std::string lower = html;
   std::transform(lower.begin(), lower.end(), lower.begin(), ::tolower);
   EXPECT_EQ(lower.find("http:"), std::string::npos);
@@ -76,7 +71,7 @@ TEST_F(ReportCommand, WritesTheFiguresTablesAndVerdictsOfARealStudy) {
   EXPECT_EQ(Count(html, "src=\""), static_cast<int>(figures.size()));
 
   // The Markdown links the same figures as files next to it.
-  const std::string md = Read(out / "report.md");
+  const std::string md = ReadText(out / "report.md");
   for (const std::string& f : figures) EXPECT_THAT(md, HasSubstr("](" + f + ")"));
 
   // The cases' table and Table 1 hold the study's four cases, with standard errors, and

@@ -30,13 +30,14 @@
 #include "app/scene_schema.h"
 #include "engine/model.h"
 #include "tests/app/furrow_binary.h"
+#include "tests/app/test_folder.h"
 
 namespace furrow {
 namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kTiny = std::string(FURROW_TEST_DATA) + "/scenes/tiny.toml";
+using testing_support::kTiny;
 
 struct Hostile {
   std::string toml;      // the value as TOML text, for --set key=value
@@ -179,12 +180,7 @@ std::string Dotted(const TableSpec& table, const KeySpec& key) {
                             : std::string(table.name) + "." + std::string(key.name);
 }
 
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using testing_support::ReadText;
 
 // A number a file should never hold: "nan", "inf", "NaN", "Infinity" as a token.
 bool HoldsNonFinite(const std::string& text) {
@@ -362,9 +358,9 @@ TEST_F(SchemaFuzzTest, OneExtremeOfEveryKeyRunsThroughTheBinary) {
       EXPECT_FALSE(fs::exists(out)) << what << ": exit 2 wrote " << out;
     }
     if (r.code == 0) {
-      const std::string summary = ReadFile(out / "summary.json");
+      const std::string summary = ReadText(out / "summary.json");
       EXPECT_FALSE(summary.empty()) << what;
-      EXPECT_FALSE(HoldsNonFinite(CsvNumbers(ReadFile(out / "forces.csv")))) << what;
+      EXPECT_FALSE(HoldsNonFinite(CsvNumbers(ReadText(out / "forces.csv")))) << what;
       EXPECT_FALSE(HoldsNonFinite(summary)) << what;
     }
   }

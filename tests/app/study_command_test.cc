@@ -28,17 +28,12 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-const std::string kTiny = std::string(FURROW_TEST_DATA) + "/scenes/tiny.toml";
+using testing_support::kTiny;
 
 using testing_support::Furrow;
 using Result = testing_support::ShellResult;
 
-std::string Read(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using testing_support::ReadText;
 
 // Every run folder under folder/runs that holds a run.hash, as "case-000/seed-0001".
 std::vector<std::string> FinishedRuns(const fs::path& folder) {
@@ -56,7 +51,7 @@ std::vector<std::string> FinishedRuns(const fs::path& folder) {
 // The study.csv rows (without '#' lines and the header), split into fields.
 std::vector<std::vector<std::string>> CsvRows(const fs::path& path) {
   std::vector<std::vector<std::string>> rows;
-  std::istringstream lines(Read(path));
+  std::istringstream lines(ReadText(path));
   std::string line;
   bool header = true;
   while (std::getline(lines, line)) {
@@ -102,7 +97,7 @@ TEST_F(StudyCommandTest, TheSmallStudyRunsEveryRunAndWritesTheEnsemble) {
               HasSubstr("study small: 4 of 4 runs complete (0 kept from before), 0 failed"));
   EXPECT_THAT(r.output, HasSubstr("runs 4/4"));
   const fs::path a = Out("A");
-  EXPECT_EQ(Read(a / "study.toml"), Read(small));
+  EXPECT_EQ(ReadText(a / "study.toml"), ReadText(small));
   EXPECT_EQ(FinishedRuns(a),
             (std::vector<std::string>{"case-000/seed-0001", "case-000/seed-0002",
                                       "case-001/seed-0001", "case-001/seed-0002"}));
@@ -113,8 +108,8 @@ TEST_F(StudyCommandTest, TheSmallStudyRunsEveryRunAndWritesTheEnsemble) {
       EXPECT_TRUE(fs::exists(folder / file)) << run << "/" << file;
     }
     // The run ran the scene in its folder.
-    EXPECT_THAT(Read(folder / "scene.toml"), HasSubstr("seed = " + run.substr(run.size() - 1)));
-    const nlohmann::json summary = nlohmann::json::parse(Read(folder / "summary.json"));
+    EXPECT_THAT(ReadText(folder / "scene.toml"), HasSubstr("seed = " + run.substr(run.size() - 1)));
+    const nlohmann::json summary = nlohmann::json::parse(ReadText(folder / "summary.json"));
     EXPECT_EQ(summary["status"]["state"], "complete");
     whole_drag[run] = summary["whole_travel"]["mean_drag_N_per_m"].get<double>();
   }
@@ -133,8 +128,8 @@ TEST_F(StudyCommandTest, TheSmallStudyRunsEveryRunAndWritesTheEnsemble) {
               std::abs(whole_drag["case-000/seed-0001"] - whole_drag["case-000/seed-0002"]) / 2,
               1e-12 * std::abs(whole_drag["case-000/seed-0001"]));
   // study.h5 names the runs it averaged.
-  EXPECT_THAT(Read(a / "study.h5"), HasSubstr("runs/case-001/seed-0002"));
-  EXPECT_THAT(Read(a / "study.h5"), HasSubstr("furrow study ensemble 1"));
+  EXPECT_THAT(ReadText(a / "study.h5"), HasSubstr("runs/case-001/seed-0002"));
+  EXPECT_THAT(ReadText(a / "study.h5"), HasSubstr("furrow study ensemble 1"));
 }
 
 TEST_F(StudyCommandTest, ShardsMergeIntoTheUnshardedStudyBitForBit) {
@@ -156,16 +151,16 @@ TEST_F(StudyCommandTest, ShardsMergeIntoTheUnshardedStudyBitForBit) {
       Furrow("merge " + Out("B0") + " " + Out("B1") + " " + Out("B2") + " -o " + Out("M"));
   ASSERT_EQ(merged.code, 0) << merged.output;
   EXPECT_EQ(FinishedRuns(Out("M")), FinishedRuns(Out("A")));
-  EXPECT_EQ(Read(Out("M") + "/study.csv"), Read(Out("A") + "/study.csv"));
+  EXPECT_EQ(ReadText(Out("M") + "/study.csv"), ReadText(Out("A") + "/study.csv"));
   // Every dataset and attribute of study.h5 the same, but the runs' wall times.
   const std::string h5diff = "h5diff -r --exclude-path /runs/wall_time_s " + Out("A") +
                              "/study.h5 " + Out("M") + "/study.h5 > " + Out("h5diff.txt");
-  EXPECT_EQ(std::system(h5diff.c_str()), 0) << Read(Out("h5diff.txt"));
+  EXPECT_EQ(std::system(h5diff.c_str()), 0) << ReadText(Out("h5diff.txt"));
   // The order of the folders does not matter.
   ASSERT_EQ(
       Furrow("merge " + Out("B2") + " " + Out("B0") + " " + Out("B1") + " -q -o " + Out("M2")).code,
       0);
-  EXPECT_EQ(Read(Out("M2") + "/study.csv"), Read(Out("A") + "/study.csv"));
+  EXPECT_EQ(ReadText(Out("M2") + "/study.csv"), ReadText(Out("A") + "/study.csv"));
 }
 
 TEST_F(StudyCommandTest, MergeRefusesOtherStudiesAndSaysWhatIsMissing) {
@@ -208,8 +203,8 @@ TEST_F(StudyCommandTest, AKilledStudyResumesWithoutRedoingFinishedRuns) {
   int status = 0;
   ::waitpid(study_pid, &status, 0);
   ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 3) << Read(Out("first.txt"));
-  EXPECT_THAT(Read(Out("first.txt")), HasSubstr("the same command resumes it"));
+  EXPECT_EQ(WEXITSTATUS(status), 3) << ReadText(Out("first.txt"));
+  EXPECT_THAT(ReadText(Out("first.txt")), HasSubstr("the same command resumes it"));
   const std::vector<std::string> finished = FinishedRuns(out);
   ASSERT_GE(finished.size(), 1u);
   ASSERT_LT(finished.size(), 6u) << "the study ended before it was killed";
@@ -258,7 +253,7 @@ TEST_F(StudyCommandTest, AFailedRunIsRecordedAndTheStudyGoesOn) {
   EXPECT_EQ(rows[0][8], "1");   // case 0: one run complete
   EXPECT_EQ(rows[10][8], "0");  // case 1: none
   EXPECT_EQ(rows[10][9], "");   // no mean
-  EXPECT_THAT(Read(Out("F") + "/study.h5"), HasSubstr("unstable"));
+  EXPECT_THAT(ReadText(Out("F") + "/study.h5"), HasSubstr("unstable"));
 }
 
 TEST_F(StudyCommandTest, ABadStudyFileRunsAndWritesNothing) {

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "app/scene_file.h"
+#include "tests/app/test_folder.h"
 
 namespace furrow {
 namespace {
@@ -25,7 +26,7 @@ std::string Joined(const std::vector<SceneIssue>& issues) {
   return out;
 }
 
-const std::string kTiny = std::string(FURROW_TEST_DATA) + "/scenes/tiny.toml";
+using testing_support::kTiny;
 
 // A study of the tiny scene, from the text after its first three lines.
 StudySpec Study(const std::string& rest, const std::string& seeds = "[1, 2, 3]") {

@@ -8,9 +8,22 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 namespace furrow::testing_support {
+
+// The small, quick scene of the command-line tests (~130 grains in a 0.2 m x 0.15 m box).
+inline const std::string kTiny = std::string(FURROW_TEST_DATA) + "/scenes/tiny.toml";
+
+// A whole file's bytes; "" when it cannot be read.
+inline std::string ReadText(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
 
 // A fresh, empty folder per test, removed after it: named after the suite, the test and
 // the process, so tests run in parallel (ctest -j) never share one.

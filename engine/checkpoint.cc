@@ -164,17 +164,24 @@ void Validate(const Reader& r, const State& s) {
       r.Fail("pair " + std::to_string(q) + " has grains out of range");
     }
   }
-  same(p.gather_start.size(), n + 1, "pairs.gather_start");
-  same(p.gather_pair.size(), 2 * m, "pairs.gather_pair");
-  same(p.gather_sign.size(), 2 * m, "pairs.gather_sign");
-  if (p.gather_start[0] != 0 || size_t(p.gather_start[n]) != 2 * m) {
-    r.Fail("pairs.gather_start does not span the gather list");
+  same(p.i_start.size(), n + 1, "pairs.i_start");
+  same(p.j_start.size(), n + 1, "pairs.j_start");
+  same(p.j_pair.size(), m, "pairs.j_pair");
+  for (const auto* start : {&p.i_start, &p.j_start}) {
+    if ((*start)[0] != 0 || size_t((*start)[n]) != m) {
+      r.Fail("a gather list's start does not span the pair list");
+    }
+    for (size_t k = 0; k < n; ++k) {
+      if ((*start)[k + 1] < (*start)[k]) r.Fail("a gather list's start decreases");
+    }
   }
   for (size_t k = 0; k < n; ++k) {
-    if (p.gather_start[k + 1] < p.gather_start[k]) r.Fail("pairs.gather_start decreases");
+    for (int32_t q = p.i_start[k]; q < p.i_start[k + 1]; ++q) {
+      if (p.i[q] != int32_t(k)) r.Fail("pairs.i_start does not match pairs.i");
+    }
   }
-  for (int32_t q : p.gather_pair) {
-    if (q < 0 || size_t(q) >= m) r.Fail("pairs.gather_pair has a pair out of range");
+  for (int32_t q : p.j_pair) {
+    if (q < 0 || size_t(q) >= m) r.Fail("pairs.j_pair has a pair out of range");
   }
   auto check_list = [&](const BoundaryList& list, bool plate, const char* what) {
     const size_t c = list.grain.size();
@@ -226,9 +233,9 @@ void SaveCheckpoint(const std::string& path, const Simulation& sim) {
   w.PutVector(p.i);
   w.PutVector(p.j);
   for (const auto* v : {&p.radius_sum, &p.damping, &p.xi, &p.fx, &p.fy, &p.fs}) w.PutVector(*v);
-  w.PutVector(p.gather_start);
-  w.PutVector(p.gather_pair);
-  w.PutVector(p.gather_sign);
+  w.PutVector(p.i_start);
+  w.PutVector(p.j_start);
+  w.PutVector(p.j_pair);
   PutBoundary(w, s.walls);
   PutBoundary(w, s.plate_contacts);
   w.PutVector(s.plate_contacts.at_edge);
@@ -338,9 +345,9 @@ Simulation LoadCheckpoint(const std::string& path, const Model& model) {
   for (auto* v : {&p.radius_sum, &p.damping, &p.xi, &p.fx, &p.fy, &p.fs}) {
     *v = r.GetVector<double>("a pair array");
   }
-  p.gather_start = r.GetVector<int32_t>("pairs.gather_start");
-  p.gather_pair = r.GetVector<int32_t>("pairs.gather_pair");
-  p.gather_sign = r.GetVector<double>("pairs.gather_sign");
+  p.i_start = r.GetVector<int32_t>("pairs.i_start");
+  p.j_start = r.GetVector<int32_t>("pairs.j_start");
+  p.j_pair = r.GetVector<int32_t>("pairs.j_pair");
   s.walls = GetBoundary(r);
   s.plate_contacts = GetBoundary(r);
   s.plate_contacts.at_edge = r.GetVector<uint8_t>("plate contacts at_edge");

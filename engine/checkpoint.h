@@ -18,7 +18,7 @@
 
 namespace furrow {
 
-inline constexpr uint32_t kCheckpointVersion = 3;
+inline constexpr uint32_t kCheckpointVersion = 4;
 
 // Writes atomically (to path + ".tmp", then renamed). Throws IoError naming the path
 // when the file cannot be written.

@@ -40,7 +40,9 @@ inline ContactLawParams MakeContactLaw(double kn, double ks, double mu, double t
   return {kn, ks, 1.0 / ks, mu, tangential_damping};
 }
 
-// One contact, evaluated branch-free so that the pair loop vectorises.
+// One contact, evaluated branch-free so that the pair loop vectorises. Each a*b + c that
+// is fused is written std::fma, and no other is (engine/pair_kernel.cc is built without
+// contraction): every instruction-set path then gives the same numbers.
 //   damping:       c_n, N s/m; the tangential dashpot is law.tangential_damping * c_n
 //   overlap:       delta_n, m (> 0 when touching; otherwise everything is zeroed)
 //   overlap_rate:  d(delta_n)/dt, m/s (> 0 while approaching)
@@ -58,11 +60,11 @@ inline double LinearContactForce(const ContactLawParams& law, double damping, do
                                  double overlap_rate, double slip_velocity, double dt, double& xi,
                                  double& fs) {
   const double touching = overlap > 0.0 ? 1.0 : 0.0;
-  const double fn = touching * (law.kn * overlap + damping * overlap_rate);
+  const double fn = touching * std::fma(law.kn, overlap, damping * overlap_rate);
   const double cap = law.mu * std::max(fn, 0.0);
-  const double trial = touching * (xi + slip_velocity * dt);
+  const double trial = touching * std::fma(slip_velocity, dt, xi);
   const double dashpot = touching * law.tangential_damping * damping * slip_velocity;
-  fs = std::min(std::max(law.ks * trial + dashpot, -cap), cap);
+  fs = std::min(std::max(std::fma(law.ks, trial, dashpot), -cap), cap);
   const double xi_cap = cap * law.inv_ks;
   xi = std::min(std::max((fs - dashpot) * law.inv_ks, -xi_cap), xi_cap);
   return fn;
@@ -88,7 +90,7 @@ inline StepDissipation ContactDissipation(const ContactLawParams& law, double da
   const double spring = law.ks * xi;
   return {touching * damping * overlap_rate * overlap_rate * dt,
           touching * (fs - spring) * slip_velocity * dt,
-          touching * spring * (slip_velocity * dt - (xi - xi_before)) +
+          touching * spring * std::fma(slip_velocity, dt, -(xi - xi_before)) +
               (1.0 - touching) * 0.5 * law.ks * xi_before * xi_before};
 }
 

@@ -5,71 +5,9 @@
 
 #include "engine/contact_law.h"
 #include "engine/neighbor_list.h"
+#include "engine/pair_kernel.h"
 
 namespace furrow {
-
-namespace {
-
-// Pairs are processed in blocks (kPairBlock, forces.h): a scalar pass gathers each pair's
-// relative position and velocity from the two grains into contiguous arrays, then a pass
-// the compiler vectorises does the square roots, divisions and the contact law. sqrt and
-// division share one unit, so running them two or four wide is where the time goes. The
-// block's dissipation goes to its own three slots: sums in a fixed order whatever the
-// thread count.
-void PairBlock(const ContactLawParams& law, double dt, int64_t begin, int64_t end,
-               const int32_t* __restrict pi, const int32_t* __restrict pj,
-               const GrainKinematics* __restrict kin, const double* __restrict rsum,
-               const double* __restrict damping, double* __restrict xi, double* __restrict fx,
-               double* __restrict fy, double* __restrict fs, double* __restrict dissipated) {
-  alignas(64) double bdx[kPairBlock], bdy[kPairBlock], bdvx[kPairBlock], bdvy[kPairBlock],
-      bspin[kPairBlock];
-  const int count = int(end - begin);
-  for (int q = 0; q < count; ++q) {
-    const GrainKinematics& a = kin[pi[begin + q]];
-    const GrainKinematics& b = kin[pj[begin + q]];
-    bdx[q] = b.x - a.x;
-    bdy[q] = b.y - a.y;
-    bdvx[q] = b.vx - a.vx;
-    bdvy[q] = b.vy - a.vy;
-    bspin[q] = a.omega * a.radius + b.omega * b.radius;
-  }
-  const double* __restrict rs = rsum + begin;
-  const double* __restrict cn = damping + begin;
-  double* __restrict hist = xi + begin;
-  double* __restrict ox = fx + begin;
-  double* __restrict oy = fy + begin;
-  double* __restrict os = fs + begin;
-  double normal = 0.0, tangential = 0.0, sliding = 0.0;
-#pragma omp simd reduction(+ : normal, tangential, sliding)
-  for (int q = 0; q < count; ++q) {
-    const double dist = std::sqrt(bdx[q] * bdx[q] + bdy[q] * bdy[q]);
-    // Normal n from a to b, tangent t = n rotated by +90 degrees.
-    const double inv = 1.0 / dist;
-    const double nx = bdx[q] * inv, ny = bdy[q] * inv;
-    const double overlap = rs[q] - dist;
-    const double approach = -(bdvx[q] * nx + bdvy[q] * ny);
-    // Surface velocity of b relative to a at the contact point, along t.
-    const double slip = (-bdvx[q] * ny + bdvy[q] * nx) - bspin[q];
-    const double before = hist[q];
-    double s, history = before;
-    const double fn = LinearContactForce(law, cn[q], overlap, approach, slip, dt, history, s);
-    hist[q] = history;
-    // Force on a: pushed away from b (-n), dragged along by the tangential spring (+t).
-    ox[q] = -fn * nx - s * ny;
-    oy[q] = -fn * ny + s * nx;
-    os[q] = s;
-    const StepDissipation d =
-        ContactDissipation(law, cn[q], overlap, approach, slip, dt, before, history, s);
-    normal += d.normal;
-    tangential += d.tangential;
-    sliding += d.sliding;
-  }
-  dissipated[0] = normal;
-  dissipated[1] = tangential;
-  dissipated[2] = sliding;
-}
-
-}  // namespace
 
 void PrepareForceBuffers(State& state) {
   const size_t blocks = (state.pairs.size() + kPairBlock - 1) / kPairBlock;
@@ -83,12 +21,17 @@ void ComputePairForces(const Model& model, State& state, int buffer) {
                                               model.contact.tangential_damping);
   const int64_t m = int64_t(pairs.size());
   const int64_t blocks = (m + kPairBlock - 1) / kPairBlock;
+  const Isa isa = KernelIsa();
+  const PairBlockArgs args{
+      pairs.i.data(),       pairs.j.data(),  state.kinematics.data(), pairs.radius_sum.data(),
+      pairs.damping.data(), pairs.xi.data(), pairs.fx.data(),         pairs.fy.data(),
+      pairs.fs.data(),      nullptr};
 #pragma omp for schedule(static)
   for (int64_t block = 0; block < blocks; ++block) {
     const int64_t begin = block * kPairBlock, end = std::min(m, begin + kPairBlock);
-    PairBlock(law, model.dt, begin, end, pairs.i.data(), pairs.j.data(), state.kinematics.data(),
-              pairs.radius_sum.data(), pairs.damping.data(), pairs.xi.data(), pairs.fx.data(),
-              pairs.fy.data(), pairs.fs.data(), dissipated + 3 * block);
+    PairBlockArgs block_args = args;
+    block_args.dissipated = dissipated + 3 * block;
+    PairBlock(isa, law, model.dt, begin, end, block_args);
   }
 }
 
@@ -111,9 +54,9 @@ void GatherForces(const Model& model, State& state, Range slice) {
   double* __restrict drag_dissipated = state.drag_dissipated.data();
   const double dt = model.dt;
   const PairList& pairs = state.pairs;
-  const int32_t* start = pairs.gather_start.data();
-  const int32_t* pair = pairs.gather_pair.data();
-  const double* sign = pairs.gather_sign.data();
+  const int32_t* i_start = pairs.i_start.data();
+  const int32_t* j_start = pairs.j_start.data();
+  const int32_t* j_pair = pairs.j_pair.data();
   const double* pfx = pairs.fx.data();
   const double* pfy = pairs.fy.data();
   const double* pfs = pairs.fs.data();
@@ -121,11 +64,17 @@ void GatherForces(const Model& model, State& state, Range slice) {
   const double gamma = state.background_damping;
 
   for (int64_t k = slice.begin; k < slice.end; ++k) {
+    // In pair order: the pairs k is j of have the smaller i, so they come first.
     double fx = 0.0, fy = 0.0, fs = 0.0;
-    for (int32_t e = start[k]; e < start[k + 1]; ++e) {
-      const int32_t p = pair[e];
-      fx += sign[e] * pfx[p];
-      fy += sign[e] * pfy[p];
+    for (int32_t e = j_start[k]; e < j_start[k + 1]; ++e) {
+      const int32_t p = j_pair[e];
+      fx -= pfx[p];
+      fy -= pfy[p];
+      fs += pfs[p];
+    }
+    for (int32_t p = i_start[k]; p < i_start[k + 1]; ++p) {
+      fx += pfx[p];
+      fy += pfy[p];
       fs += pfs[p];
     }
     const double mass = 1.0 / g.inv_mass[k];

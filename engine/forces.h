@@ -7,13 +7,11 @@
 #pragma once
 
 #include "engine/model.h"
+#include "engine/pair_kernel.h"
 #include "engine/parallel.h"
 #include "engine/state.h"
 
 namespace furrow {
-
-// Pairs per block of the pair loop: a block is a unit of work and of the dissipation sums.
-inline constexpr int kPairBlock = 256;
 
 // Copies positions and velocities into State::kinematics for the pair loop.
 void SyncKinematics(State& state);

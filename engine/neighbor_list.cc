@@ -126,24 +126,21 @@ void BuildPairs(const Model& model, State& state) {
   pairs.fs.assign(m, 0.0);
   PrepareForceBuffers(state);
 
-  // Gather lists: for each grain the pairs it belongs to, in pair order.
-  pairs.gather_start.assign(n + 1, 0);
+  // Gather lists: for each grain the pairs it is j of, in pair order (those it is i of
+  // are a range of the list).
+  pairs.i_start.assign(n + 1, 0);
+  pairs.j_start.assign(n + 1, 0);
   for (size_t p = 0; p < m; ++p) {
-    ++pairs.gather_start[pairs.i[p] + 1];
-    ++pairs.gather_start[pairs.j[p] + 1];
+    ++pairs.i_start[pairs.i[p] + 1];
+    ++pairs.j_start[pairs.j[p] + 1];
   }
-  for (size_t k = 1; k <= n; ++k) pairs.gather_start[k] += pairs.gather_start[k - 1];
-  pairs.gather_pair.resize(2 * m);
-  pairs.gather_sign.resize(2 * m);
-  std::vector<int32_t> fill(pairs.gather_start.begin(), pairs.gather_start.end() - 1);
-  for (size_t p = 0; p < m; ++p) {
-    const int32_t a = fill[pairs.i[p]]++;
-    pairs.gather_pair[a] = int32_t(p);
-    pairs.gather_sign[a] = 1.0;
-    const int32_t b = fill[pairs.j[p]]++;
-    pairs.gather_pair[b] = int32_t(p);
-    pairs.gather_sign[b] = -1.0;
+  for (size_t k = 1; k <= n; ++k) {
+    pairs.i_start[k] += pairs.i_start[k - 1];
+    pairs.j_start[k] += pairs.j_start[k - 1];
   }
+  pairs.j_pair.resize(m);
+  std::vector<int32_t> fill(pairs.j_start.begin(), pairs.j_start.end() - 1);
+  for (size_t p = 0; p < m; ++p) pairs.j_pair[fill[pairs.j[p]]++] = int32_t(p);
 }
 
 void ResizeForces(BoundaryList& list) {

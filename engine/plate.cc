@@ -153,9 +153,9 @@ void ReorderGrains(State& state, const std::vector<int32_t>& order) {
   ForEachGrainArray(state, [&](std::vector<double>& v) { Permute(v, order); });
   if (!state.kinematics.empty()) Permute(state.kinematics, order);
   // The gather lists index pairs by position: only a rebuild makes them anew.
-  pairs.gather_start.clear();
-  pairs.gather_pair.clear();
-  pairs.gather_sign.clear();
+  pairs.i_start.clear();
+  pairs.j_start.clear();
+  pairs.j_pair.clear();
 }
 
 }  // namespace furrow

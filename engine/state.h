@@ -48,11 +48,11 @@ struct PairList {
   std::vector<double> xi;          // m, tangential spring elongation along the tangent
   std::vector<double> fx, fy;      // N, force on i from j (this step)
   std::vector<double> fs;          // N, tangential force magnitude (signed) for torques
-  // Per-grain gather lists (CSR): grain g's pairs are gather_pair[gather_start[g] ..
-  // gather_start[g+1]), with sign +1 where g is i and -1 where g is j.
-  std::vector<int32_t> gather_start;
-  std::vector<int32_t> gather_pair;
-  std::vector<double> gather_sign;
+  // Per-grain gather lists: grain g is i of pairs [i_start[g], i_start[g+1]) (the list
+  // is sorted by i) and j of pairs j_pair[j_start[g] .. j_start[g+1]), in pair order.
+  std::vector<int32_t> i_start;
+  std::vector<int32_t> j_start;
+  std::vector<int32_t> j_pair;
   // J, per block of the pair loop (engine/forces.h): normal, tangential, sliding; two
   // buffers, by the parity of the step that wrote them.
   std::vector<double> block_dissipation[2];

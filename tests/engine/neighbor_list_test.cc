@@ -57,14 +57,20 @@ TEST(NeighborList, FindsEveryPairAndWallContactWithinReach) {
   EXPECT_EQ(found, expected);
   ASSERT_GT(expected.size(), 500u);
 
-  // Every pair is gathered once by each of its grains, +1 for i and -1 for j.
+  // Every pair is gathered once by each of its grains: as i from a range of the list,
+  // as j from the j list, in pair order.
   std::vector<int> seen(s.pairs.size(), 0);
   for (size_t k = 0; k < g.size(); ++k) {
-    for (int32_t e = s.pairs.gather_start[k]; e < s.pairs.gather_start[k + 1]; ++e) {
-      const int32_t p = s.pairs.gather_pair[e];
-      const bool is_i = s.pairs.i[p] == int32_t(k);
-      ASSERT_TRUE(is_i || s.pairs.j[p] == int32_t(k));
-      EXPECT_EQ(s.pairs.gather_sign[e], is_i ? 1.0 : -1.0);
+    for (int32_t p = s.pairs.i_start[k]; p < s.pairs.i_start[k + 1]; ++p) {
+      ASSERT_EQ(s.pairs.i[p], int32_t(k));
+      ++seen[p];
+    }
+    for (int32_t e = s.pairs.j_start[k]; e < s.pairs.j_start[k + 1]; ++e) {
+      const int32_t p = s.pairs.j_pair[e];
+      ASSERT_EQ(s.pairs.j[p], int32_t(k));
+      if (e > s.pairs.j_start[k]) {
+        EXPECT_LT(s.pairs.j_pair[e - 1], p);
+      }
       ++seen[p];
     }
   }

@@ -16,6 +16,7 @@
 #include "app/h5_io.h"
 #include "app/scene_schema.h"
 #include "app/snapshot_h5.h"
+#include "app/space_reserve.h"
 
 namespace furrow {
 
@@ -297,6 +298,9 @@ void RunFile::WriteBuffer() {
   Impl& m = *impl_;
   if (m.buffer.empty()) return;
   const hsize_t n = m.buffer.size();
+  // Every column's last chunk is written again, compressed, with the new rows.
+  RequireFreeSpace(m.path, int64_t(ForceLogColumns().size() * (kSeriesChunk + n) * 8),
+                   "the force series");
   Guarded(m.path, "cannot write the force series", [&] {
     std::vector<double> doubles(n);
     std::vector<int64_t> integers(n);
@@ -342,6 +346,10 @@ int RunFile::WriteSnapshot(const Snapshot& snapshot) {
   const int index = impl_->snapshots;
   const std::string name = "/snapshots/" + SnapshotGroupName(index);
   ValidateSnapshot(snapshot);
+  // Uncompressed: ids, nine arrays of doubles per grain, and the contacts.
+  RequireFreeSpace(impl_->path,
+                   int64_t(snapshot.x.size() * (4 + 9 * 8) + snapshot.contacts.size() * 40),
+                   "snapshot " + name);
   Guarded(impl_->path, "cannot write snapshot " + name, [&] {
     H5::Group group = impl_->File().createGroup(name);
     WriteSnapshotGroup(group, snapshot);
@@ -366,6 +374,7 @@ void RunFile::WriteField(int snapshot_index, const std::string& name, const Fiel
     throw InputError("field name '" + name + "' must be non-empty without '/'");
   }
   const std::string group_name = "/fields/" + SnapshotGroupName(snapshot_index);
+  RequireFreeSpace(impl_->path, int64_t(values.size() * 8), "field " + group_name + "/" + name);
   Guarded(impl_->path, "cannot write field " + group_name + "/" + name, [&] {
     H5::H5File file = impl_->File();
     H5::Group group = LinkExists(file.getId(), group_name) ? file.openGroup(group_name)

@@ -9,6 +9,13 @@
 
 namespace furrow {
 
+// Throws IoError ("path: cannot write WHAT: No space left on device ...") unless the
+// file system holding `path` has `bytes` free and a margin for HDF5's metadata. HDF5
+// does not recover from a write that fails half done (its metadata, written later, then
+// points at data that never reached the disk, and the file no longer reads): run.h5
+// asks before every write instead, and the run stops with the file whole.
+void RequireFreeSpace(const std::string& path, int64_t bytes, const std::string& what);
+
 class SpaceReserve {
  public:
   static constexpr int64_t kBytes = 512 * 1024;

@@ -87,8 +87,17 @@ class FullDiskTest : public testing_support::TestFolder {
 TEST_F(FullDiskTest, ARunOnAFullDiskStopsCleanly) {
   if (!Mount("2m")) GTEST_SKIP() << "cannot mount a tmpfs here";
   ASSERT_EQ(Run((dir_ / "warm").string(), {"plate.travel=0.002"}).code, 0);  // the bed
-  const BinaryResult r = Run(Disk("run"), {"plate.travel=0.02", "output.snapshot_interval=1e-4"});
-  ExpectCleanStop(r, Disk("run"), true);
+  // The disk fills at a different write each time (a snapshot, the force series, their
+  // flush): run.h5 must read back whatever the write was.
+  for (const char* snapshots : {"1e-4", "1.3e-4", "1.7e-4"}) {
+    SCOPED_TRACE(std::string("snapshot interval ") + snapshots);
+    const std::string out = Disk(std::string("run") + snapshots);
+    const BinaryResult r =
+        Run(out, {"plate.travel=0.03", std::string("output.snapshot_interval=") + snapshots});
+    ExpectCleanStop(r, out, true);
+    std::error_code ignored;
+    fs::remove_all(out, ignored);
+  }
 }
 
 // Item 1: the force log alone (no run.h5) on a disk too small for it.

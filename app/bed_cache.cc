@@ -28,7 +28,9 @@ namespace {
 // Bumped whenever the saved layout or the meaning of a cached bed changes.
 // v3: the bed keeps every contact's spring (PreparedBed::history), seated under the run's
 // friction; v2 beds (positions only) are prepared again.
-constexpr const char* kBedCacheFormat = "furrow bed v3";
+// v4: the pair kernel's fused multiply-adds are explicit and the pour's grains are stored
+// column by column (engine/bed.cc): beds of v3 are the same physics, other round-off.
+constexpr const char* kBedCacheFormat = "furrow bed v4";
 
 void Line(std::string& out, const char* name, double value) {
   char text[64];

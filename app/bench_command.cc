@@ -1,6 +1,7 @@
 #include "app/bench_command.h"
 
 #include <omp.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
@@ -12,12 +13,14 @@
 #include <vector>
 
 #include "app/bed_cache.h"
+#include "app/bench_bed.h"
 #include "app/exit_codes.h"
 #include "app/interrupt.h"
 #include "app/machine.h"
 #include "app/run_command.h"
 #include "engine/errors.h"
 #include "engine/model.h"
+#include "engine/pair_kernel.h"
 #include "engine/pipeline.h"
 #include "engine/units.h"
 
@@ -28,6 +31,7 @@ namespace {
 struct BenchResult {
   int threads = 1;
   int64_t grains = 0;
+  size_t state_bytes = 0;
   double wall = 0.0, cpu = 0.0;  // s
   double grain_steps_per_second = 0.0;
   StageTimes stages;
@@ -41,15 +45,16 @@ struct BenchResult {
 // Plow-phase throughput: the run's own pipeline through the relaxation, then the plate
 // started and run for a warm-up before the timed steps, so the lists and caches are in
 // their steady state.
-BenchResult Measure(const Scene& scene, const Model& model, int threads, int steps) {
+BenchResult Measure(const Model& model, const BedSource& beds, int threads, int steps,
+                    int warmup = 1000) {
   omp_set_num_threads(threads);
-  Pipeline pipeline(model, CachedBedSource(scene), InterruptRequested);
+  Pipeline pipeline(model, beds, InterruptRequested);
   if (pipeline.Run(Phase::kRelax).status != RunStatus::kComplete) {
     throw IoError("bench: the run stopped before plowing: " + pipeline.outcome().message);
   }
   Simulation& sim = pipeline.simulation();
   sim.StartPlate();
-  sim.Advance(1000);
+  sim.Advance(warmup);
   if (sim.instability()) Unstable(sim.instability()->Message());
   sim.ResetStageTimes();
   const std::clock_t cpu0 = std::clock();
@@ -58,6 +63,7 @@ BenchResult Measure(const Scene& scene, const Model& model, int threads, int ste
   BenchResult r;
   r.threads = threads;
   r.grains = int64_t(sim.state().grains.size());
+  r.state_bytes = StateBytes(sim.state());
   r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.cpu = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
   r.grain_steps_per_second = double(steps) * double(r.grains) / r.wall;
@@ -65,6 +71,62 @@ BenchResult Measure(const Scene& scene, const Model& model, int threads, int ste
   if (sim.instability()) Unstable(sim.instability()->Message());
   if (!std::isfinite(r.grain_steps_per_second)) Unstable("no time was measured");
   return r;
+}
+
+// Peak resident memory of this process so far, bytes.
+double PeakResidentBytes() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return double(usage.ru_maxrss) * 1024.0;
+}
+
+// `--grains N,...`: one row per bed size, on one thread and on all, with the time of
+// each stage per grain-step. Timed steps follow the size (about 1e8 grain-steps a row,
+// at least 100 steps, within the scene's plate.travel), unless --steps says. The plate relaxes 200
+// steps, not the run's plate.relax_steps: the bench measures speed, and a big bed at rest costs
+// minutes.
+int ScalingTable(const Scene& scene, const BenchOptions& options, int max_threads) {
+  std::printf(
+      "furrow bench: %s, plow phase, beds of copies of its settled bed side by side "
+      "(pair kernel: %s)\n\n",
+      scene.name.c_str(), IsaName(KernelIsa()));
+  std::printf("%9s %6s %9s %9s %7s %8s %8s | ns per grain-step, 1 thread:%s\n", "grains", "copies",
+              "1 thread", "threads", "speedup", "B/grain", "peak MB", "");
+  std::printf("%9s %6s %9s %9s %7s %8s %8s |", "", "", "M/s", "M/s", "", "", "");
+  for (int st = 0; st < kStageCount; ++st) std::printf(" %8.8s", StageName(Stage(st)));
+  std::printf("\n");
+  for (int64_t target : options.grains) {
+    BenchBed bench = MakeBenchBed(scene, target);
+    bench.scene.plate.relax_steps = std::min(bench.scene.plate.relax_steps, 200);
+    const Model model = CompileModel(bench.scene);
+    const PreparedBed bed = bench.bed;
+    const BedSource beds = [&bed](const Model&, const SettleProgress&) { return bed; };
+    const double n = double(bed.grains.x.size());
+    // No further than the scene's travel: past it a small box's plate meets the wall.
+    const double travel_steps = model.plate.travel / (model.plate.speed * model.dt);
+    const int warmup = int(std::clamp(2e7 / n, 50.0, 1000.0));
+    const int steps = options.steps_given
+                          ? options.steps
+                          : int(std::clamp(std::min(1e8 / n, travel_steps - warmup), 100.0, 1e5));
+    const BenchResult one = Measure(model, beds, 1, steps, warmup);
+    const BenchResult all =
+        max_threads > 1 ? Measure(model, beds, max_threads, steps, warmup) : one;
+    std::printf("%9lld %6d %9.1f %9.1f %7.2f %8.0f %8.0f |", (long long)one.grains, bench.copies,
+                one.grain_steps_per_second / 1e6, all.grain_steps_per_second / 1e6,
+                all.grain_steps_per_second / one.grain_steps_per_second,
+                double(one.state_bytes) / double(one.grains), PeakResidentBytes() / 1e6);
+    const double grain_steps = double(one.grains) * steps;
+    for (int st = 0; st < kStageCount; ++st) {
+      std::printf(" %8.2f", 1e9 * one.stages.seconds[st] / grain_steps);
+    }
+    std::printf("\n");
+    std::fflush(stdout);
+  }
+  std::printf(
+      "\n(%d threads; speedup = all threads / one thread; B/grain = the simulation's "
+      "arrays per grain)\n",
+      max_threads);
+  return kExitOk;
 }
 
 }  // namespace
@@ -102,9 +164,10 @@ int BenchCommand(const BenchOptions& options) {
     std::fprintf(stderr, "furrow: note: %d threads asked for, %d cores here: up to %d\n",
                  options.max_threads, cores, cores);
   }
+  if (!options.grains.empty()) return ScalingTable(scene, options, max_threads);
   std::vector<BenchResult> results;
   for (int threads = 1; threads <= max_threads; threads *= 2) {
-    results.push_back(Measure(scene, model, threads, options.steps));
+    results.push_back(Measure(model, CachedBedSource(scene), threads, options.steps));
     if (results.size() == 1) {
       std::printf(
           "furrow bench: %s, %lld grains, plow phase (A = %.0f deg, V = %.2f m/s), "
@@ -114,7 +177,7 @@ int BenchCommand(const BenchOptions& options) {
     }
   }
   if (results.back().threads != max_threads) {
-    results.push_back(Measure(scene, model, max_threads, options.steps));
+    results.push_back(Measure(model, CachedBedSource(scene), max_threads, options.steps));
   }
   for (const BenchResult& r : results) {
     std::printf("\n%d thread%s: %.3g grain-steps/s (wall %.3f s, cpu/wall %.2f)\n", r.threads,

@@ -90,8 +90,16 @@ int Dispatch(int argc, char** argv) {
   CLI::App* bench_cmd =
       app.add_subcommand("bench", "grain-steps per second of the plow phase, per stage");
   bench_cmd->add_option("scene", bench.scene_path, "scene file (default: the paper's A60 V0.10)");
-  bench_cmd->add_option("--steps", bench.steps, "timed steps per thread count")
-      ->check(CLI::PositiveNumber);
+  CLI::Option* bench_steps =
+      bench_cmd->add_option("--steps", bench.steps, "timed steps per thread count")
+          ->check(CLI::PositiveNumber);
+  std::vector<double> bench_grains;  // doubles, so that 1e5 reads as a number
+  bench_cmd
+      ->add_option("--grains", bench_grains,
+                   "the scaling table: bed sizes, e.g. 1e3,1e4,1e5,1e6 (copies of the scene's "
+                   "bed side by side)")
+      ->delimiter(',')
+      ->check(CLI::Range(100.0, 4e6));
   bench_cmd->add_option("--threads", bench.max_threads, "largest thread count (default: all)")
       ->check(CLI::Range(1, kMaxThreads));
 
@@ -241,7 +249,11 @@ int Dispatch(int argc, char** argv) {
       std::printf("%s: ok\n", check_path.c_str());
       return kExitOk;
     }
-    if (*bench_cmd) return BenchCommand(bench);
+    if (*bench_cmd) {
+      bench.steps_given = bench_steps->count() > 0;
+      for (double n : bench_grains) bench.grains.push_back(int64_t(std::llround(n)));
+      return BenchCommand(bench);
+    }
     if (*study_cmd) return StudyCommand(study);
     if (*merge_cmd) return MergeCommand(merge);
     if (*report_cmd) return ReportCommand(report);

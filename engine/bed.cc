@@ -36,21 +36,37 @@ Snapshot LooseGrains(const Model& model) {
   s.container_width = width;
   s.container_height = model.height;
   s.grain_density = model.grains.density;
+  s.x.resize(n);
+  s.y.resize(n);
+  s.radius.resize(n);
+  s.vx.resize(n);
+  s.vy.resize(n);
+  // Drawn row by row, stored column by column: a grain's neighbours are then a few tens
+  // of places away in the arrays however wide the bed (row order puts the row above a
+  // whole row away: 36,000 places in a bed of a million grains, and the pair loop then
+  // waits on memory). Grains fall nearly straight down, so the order stays good.
+  const int rows = (n + columns - 1) / columns;
+  std::vector<int> place(n);
+  for (int col = 0, next = 0; col < columns; ++col) {
+    for (int row = 0; row < rows; ++row) {
+      if (row * columns + col < n) place[row * columns + col] = next++;
+    }
+  }
   for (int k = 0; k < n; ++k) {
-    const int row = k / columns, col = k % columns;
+    const int row = k / columns, col = k % columns, at = place[k];
     const double radius = r * random.Uniform(1.0 - p, 1.0 + p);
     const double room_x = 0.5 * sx - radius, room_y = 0.5 * pitch - radius;
-    const double x = (col + 0.5) * sx + random.Uniform(-room_x, room_x);
-    const double y = (row + 0.5) * pitch + random.Uniform(-room_y, room_y);
-    s.id.push_back(uint32_t(k));
-    s.x.push_back(x);
-    s.y.push_back(y);
-    s.radius.push_back(radius);
-    s.mass.push_back(model.grains.density * M_PI * radius * radius);
-    s.vx.push_back(random.Uniform(-0.05, 0.05));
-    s.vy.push_back(random.Uniform(-0.05, 0.05));
-    s.omega.push_back(0.0);
+    s.x[at] = (col + 0.5) * sx + random.Uniform(-room_x, room_x);
+    s.y[at] = (row + 0.5) * pitch + random.Uniform(-room_y, room_y);
+    s.radius[at] = radius;
+    s.vx[at] = random.Uniform(-0.05, 0.05);
+    s.vy[at] = random.Uniform(-0.05, 0.05);
   }
+  for (int k = 0; k < n; ++k) {
+    s.id.push_back(uint32_t(k));
+    s.mass.push_back(model.grains.density * M_PI * s.radius[k] * s.radius[k]);
+  }
+  s.omega.assign(n, 0.0);
   s.dx.assign(n, 0.0);
   s.dy.assign(n, 0.0);
   return s;

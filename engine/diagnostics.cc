@@ -7,10 +7,22 @@
 
 namespace furrow {
 
-Diagnostics Diagnose(const Model& model, const State& state) {
-  Diagnostics d;
-  const Grains& g = state.grains;
-  for (size_t k = 0; k < g.size(); ++k) {
+namespace {
+
+// Grains and pairs go in fixed blocks, summed block by block in order: the same numbers
+// whatever the thread count.
+constexpr int64_t kDiagnoseBlock = 2048;
+
+void AddSpring(Diagnostics& d, double kn, double ks, double overlap, double xi, double rmin) {
+  if (overlap <= 0.0) return;
+  ++d.contacts;
+  d.elastic_normal += 0.5 * kn * overlap * overlap;
+  d.elastic_tangential += 0.5 * ks * xi * xi;
+  d.max_overlap_ratio = std::max(d.max_overlap_ratio, overlap / rmin);
+}
+
+void AddGrains(const Model& model, const Grains& g, int64_t begin, int64_t end, Diagnostics& d) {
+  for (int64_t k = begin; k < end; ++k) {
     const double m = g.Mass(k);
     const double v2 = g.vx[k] * g.vx[k] + g.vy[k] * g.vy[k];
     const double inertia = 1.0 / g.inv_inertia[k];
@@ -22,21 +34,22 @@ Diagnostics Diagnose(const Model& model, const State& state) {
       d.first_bad_grain = int32_t(k);
     }
   }
-  auto spring = [&](double kn, double ks, double overlap, double xi, double rmin) {
-    if (overlap <= 0.0) return;
-    ++d.contacts;
-    d.elastic_normal += 0.5 * kn * overlap * overlap;
-    d.elastic_tangential += 0.5 * ks * xi * xi;
-    d.max_overlap_ratio = std::max(d.max_overlap_ratio, overlap / rmin);
-  };
+}
+
+void AddPairs(const Model& model, const State& state, int64_t begin, int64_t end, Diagnostics& d) {
+  const Grains& g = state.grains;
   const PairList& pairs = state.pairs;
-  for (size_t p = 0; p < pairs.size(); ++p) {
+  for (int64_t p = begin; p < end; ++p) {
     const int32_t a = pairs.i[p], b = pairs.j[p];
     const double dx = g.x[b] - g.x[a], dy = g.y[b] - g.y[a];
     const double dist = std::sqrt(dx * dx + dy * dy);  // not hypot: 10x slower, no gain here
-    spring(model.contact.kn, model.contact.ks, pairs.radius_sum[p] - dist, pairs.xi[p],
-           std::min(g.radius[a], g.radius[b]));
+    AddSpring(d, model.contact.kn, model.contact.ks, pairs.radius_sum[p] - dist, pairs.xi[p],
+              std::min(g.radius[a], g.radius[b]));
   }
+}
+
+void AddBoundaries(const Model& model, const State& state, Diagnostics& d) {
+  const Grains& g = state.grains;
   const BoundaryList& walls = state.walls;
   for (size_t c = 0; c < walls.grain.size(); ++c) {
     const int32_t k = walls.grain[c];
@@ -52,7 +65,7 @@ Diagnostics Diagnose(const Model& model, const State& state) {
         gap = g.y[k];
         break;
     }
-    spring(model.contact.kn, model.contact.ks, g.radius[k] - gap, walls.xi[c], g.radius[k]);
+    AddSpring(d, model.contact.kn, model.contact.ks, g.radius[k] - gap, walls.xi[c], g.radius[k]);
   }
   const BoundaryList& plate = state.plate_contacts;
   for (size_t c = 0; c < plate.grain.size(); ++c) {
@@ -60,11 +73,54 @@ Diagnostics Diagnose(const Model& model, const State& state) {
     double cx, cy;
     const PlatePose& pose = state.plate.pose;
     const double dist = pose.DistanceToCentreLine(g.x[k], g.y[k], cx, cy);
-    spring(model.plate.kn, model.plate.ks, g.radius[k] + pose.half_thickness - dist, plate.xi[c],
-           g.radius[k]);
+    AddSpring(d, model.plate.kn, model.plate.ks, g.radius[k] + pose.half_thickness - dist,
+              plate.xi[c], g.radius[k]);
   }
-  d.elastic_energy = d.elastic_normal + d.elastic_tangential;
-  return d;
+}
+
+void Combine(Diagnostics& total, const Diagnostics& part) {
+  total.kinetic_energy += part.kinetic_energy;
+  total.potential_energy += part.potential_energy;
+  total.elastic_normal += part.elastic_normal;
+  total.elastic_tangential += part.elastic_tangential;
+  total.max_overlap_ratio = std::max(total.max_overlap_ratio, part.max_overlap_ratio);
+  total.contacts += part.contacts;
+  if (total.finite && !part.finite) {
+    total.finite = false;
+    total.first_bad_grain = part.first_bad_grain;
+  }
+}
+
+}  // namespace
+
+Diagnostics Diagnose(const Model& model, const State& state) {
+  const int64_t n = int64_t(state.grains.size()), m = int64_t(state.pairs.size());
+  const int64_t grain_blocks = (n + kDiagnoseBlock - 1) / kDiagnoseBlock;
+  const int64_t blocks = grain_blocks + (m + kDiagnoseBlock - 1) / kDiagnoseBlock;
+  // One thread's vector, shared by all (copyprivate hands out its address); the
+  // barrier at the end keeps it alive until every thread has read it.
+  std::vector<Diagnostics> storage;
+  std::vector<Diagnostics>* parts = &storage;
+#pragma omp single copyprivate(parts)
+  parts->assign(size_t(blocks), Diagnostics{});
+#pragma omp for schedule(static)
+  for (int64_t b = 0; b < blocks; ++b) {
+    Diagnostics& d = (*parts)[size_t(b)];
+    if (b < grain_blocks) {
+      AddGrains(model, state.grains, b * kDiagnoseBlock, std::min(n, (b + 1) * kDiagnoseBlock), d);
+    } else {
+      const int64_t first = (b - grain_blocks) * kDiagnoseBlock;
+      AddPairs(model, state, first, std::min(m, first + kDiagnoseBlock), d);
+    }
+  }
+  Diagnostics total;
+  for (const Diagnostics& part : *parts) Combine(total, part);
+  Diagnostics boundaries;
+  AddBoundaries(model, state, boundaries);
+  Combine(total, boundaries);
+  total.elastic_energy = total.elastic_normal + total.elastic_tangential;
+#pragma omp barrier
+  return total;
 }
 
 EnergyMark MarkEnergy(const Diagnostics& d, const State& state) {

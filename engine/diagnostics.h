@@ -23,6 +23,8 @@ struct Diagnostics {
   int32_t first_bad_grain = -1;     // a grain with non-finite state
 };
 
+// Work-shared: inside a parallel region every thread calls it and gets the whole
+// answer; outside one, the calling thread does it all. The same numbers either way.
 Diagnostics Diagnose(const Model& model, const State& state);
 
 // The grains' energy and the ledger at one instant, to measure the budget from.

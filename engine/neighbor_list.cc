@@ -6,6 +6,7 @@
 
 #include "engine/contact_law.h"
 #include "engine/forces.h"
+#include "engine/parallel.h"
 
 namespace furrow {
 
@@ -31,20 +32,7 @@ double Lookup(const std::unordered_map<uint64_t, double>& history, uint64_t key)
   return it == history.end() ? 0.0 : it->second;
 }
 
-// Grains binned in a uniform grid over x in [0, width], y in [y_min, y_max]; cells at
-// least one cut-off wide so that every pair within the cut-off is in adjacent cells.
-struct CellGrid {
-  double y_min = 0.0, cell_w = 1.0, cell_h = 1.0;
-  int nx = 1, ny = 1;
-  std::vector<int32_t> start;   // nx*ny + 1
-  std::vector<int32_t> grains;  // grain indices sorted by cell, by index within a cell
-
-  int CellX(double x) const { return std::clamp(int(x / cell_w), 0, nx - 1); }
-  int CellY(double y) const { return std::clamp(int((y - y_min) / cell_h), 0, ny - 1); }
-};
-
-CellGrid BinGrains(const Model& model, const Grains& g, double cutoff) {
-  CellGrid grid;
+void BinGrains(const Model& model, const Grains& g, double cutoff, CellGrid& grid) {
   const size_t n = g.size();
   double y_lo = 0.0, y_hi = model.height;
   for (size_t k = 0; k < n; ++k) {
@@ -69,24 +57,20 @@ CellGrid BinGrains(const Model& model, const Grains& g, double cutoff) {
   grid.grains.resize(n);
   std::vector<int32_t> fill(grid.start.begin(), grid.start.end() - 1);
   for (size_t k = 0; k < n; ++k) grid.grains[fill[cell_of[k]]++] = int32_t(k);
-  return grid;
 }
 
-void BuildPairs(const Model& model, State& state) {
-  Grains& g = state.grains;
-  const size_t n = g.size();
-  const double cutoff = 2.0 * model.grains.max_radius + model.skin;
-  const CellGrid grid = BinGrains(model, g, cutoff);
-
-  // The old list is sorted by (i, j), and RemoveGrains and ReorderGrains keep its
-  // indices those of the grains now, so history carries over by a merge walk.
-  PairList old = std::move(state.pairs);
-  PairList& pairs = state.pairs;
-  pairs = PairList{};
-  pairs.i.reserve(old.size() + 64);
-  size_t cursor = 0;
+// The pairs whose i is a grain of `slice`, in (i, j) order, with the springs of the old
+// list (sorted by (i, j); RemoveGrains and ReorderGrains keep its indices those of the
+// grains now), carried over by a merge walk.
+void FindPairs(const Model& model, const Grains& g, const CellGrid& grid, const PairList& old,
+               Range slice, PairList& piece) {
+  for (auto* v : {&piece.i, &piece.j}) v->clear();
+  for (auto* v : {&piece.radius_sum, &piece.damping, &piece.xi}) v->clear();
+  size_t cursor =
+      size_t(std::lower_bound(old.i.begin(), old.i.end(), int32_t(slice.begin)) - old.i.begin());
   std::vector<int32_t> candidates;
-  for (size_t a = 0; a < n; ++a) {
+  for (int64_t k = slice.begin; k < slice.end; ++k) {
+    const int32_t a = int32_t(k);
     const int cx = grid.CellX(g.x[a]), cy = grid.CellY(g.y[a]);
     candidates.clear();
     for (int ny = std::max(cy - 1, 0); ny <= std::min(cy + 1, grid.ny - 1); ++ny) {
@@ -94,7 +78,7 @@ void BuildPairs(const Model& model, State& state) {
         const int c = ny * grid.nx + nx;
         for (int32_t s = grid.start[c]; s < grid.start[c + 1]; ++s) {
           const int32_t b = grid.grains[s];
-          if (b <= int32_t(a)) continue;
+          if (b <= a) continue;
           const double reach = g.radius[a] + g.radius[b] + model.skin;
           const double dx = g.x[b] - g.x[a], dy = g.y[b] - g.y[a];
           if (dx * dx + dy * dy < reach * reach) candidates.push_back(b);
@@ -106,41 +90,84 @@ void BuildPairs(const Model& model, State& state) {
     const double ma = g.Mass(a);
     for (int32_t b : candidates) {
       while (cursor < old.size() &&
-             (old.i[cursor] < int32_t(a) || (old.i[cursor] == int32_t(a) && old.j[cursor] < b))) {
+             (old.i[cursor] < a || (old.i[cursor] == a && old.j[cursor] < b))) {
         ++cursor;
       }
-      const bool kept = cursor < old.size() && old.i[cursor] == int32_t(a) && old.j[cursor] == b;
-      const double mb = g.Mass(b);
-      pairs.i.push_back(int32_t(a));
-      pairs.j.push_back(b);
-      pairs.radius_sum.push_back(g.radius[a] + g.radius[b]);
-      pairs.damping.push_back(NormalDamping(model.contact.beta,
-                                            PairDampingMass(ma, mb, model.contact.average_mass),
-                                            model.contact.kn));
-      pairs.xi.push_back(kept ? old.xi[cursor] : 0.0);
+      const bool kept = cursor < old.size() && old.i[cursor] == a && old.j[cursor] == b;
+      piece.i.push_back(a);
+      piece.j.push_back(b);
+      piece.radius_sum.push_back(g.radius[a] + g.radius[b]);
+      piece.damping.push_back(NormalDamping(
+          model.contact.beta, PairDampingMass(ma, g.Mass(b), model.contact.average_mass),
+          model.contact.kn));
+      piece.xi.push_back(kept ? old.xi[cursor] : 0.0);
     }
   }
-  const size_t m = pairs.i.size();
-  pairs.fx.assign(m, 0.0);
-  pairs.fy.assign(m, 0.0);
-  pairs.fs.assign(m, 0.0);
-  PrepareForceBuffers(state);
+}
 
-  // Gather lists: for each grain the pairs it is j of, in pair order (those it is i of
-  // are a range of the list).
-  pairs.i_start.assign(n + 1, 0);
-  pairs.j_start.assign(n + 1, 0);
-  for (size_t p = 0; p < m; ++p) {
-    ++pairs.i_start[pairs.i[p] + 1];
-    ++pairs.j_start[pairs.j[p] + 1];
+// Work-shared (see BuildNeighborLists): the threads search their own slices of the grains,
+// then each copies its piece into place; the list is the same whatever the thread count.
+void BuildPairs(const Model& model, State& state) {
+  Grains& g = state.grains;
+  ListBuild& build = state.list_build;
+  const int64_t n = int64_t(g.size());
+  const int thread = omp_get_thread_num();
+#pragma omp single
+  {
+    BinGrains(model, g, 2.0 * model.grains.max_radius + model.skin, build.grid);
+    // The old list's springs are read while the new list is written (into the arrays of
+    // the list before it: their capacity is kept).
+    std::swap(state.pairs, build.old);
+    build.pieces.resize(size_t(omp_get_num_threads()));
   }
-  for (size_t k = 1; k <= n; ++k) {
-    pairs.i_start[k] += pairs.i_start[k - 1];
-    pairs.j_start[k] += pairs.j_start[k - 1];
+  FindPairs(model, g, build.grid, build.old, ThreadSlice(n), build.pieces[thread]);
+#pragma omp barrier
+#pragma omp single
+  {
+    build.offsets.assign(build.pieces.size() + 1, 0);
+    for (size_t t = 0; t < build.pieces.size(); ++t) {
+      build.offsets[t + 1] = build.offsets[t] + build.pieces[t].size();
+    }
+    const size_t m = build.offsets.back();
+    PairList& pairs = state.pairs;
+    for (auto* v : {&pairs.i, &pairs.j}) v->resize(m);
+    for (auto* v : {&pairs.radius_sum, &pairs.damping, &pairs.xi}) v->resize(m);
   }
-  pairs.j_pair.resize(m);
-  std::vector<int32_t> fill(pairs.j_start.begin(), pairs.j_start.end() - 1);
-  for (size_t p = 0; p < m; ++p) pairs.j_pair[fill[pairs.j[p]]++] = int32_t(p);
+  {
+    const PairList& piece = build.pieces[thread];
+    PairList& pairs = state.pairs;
+    const size_t at = build.offsets[thread];
+    std::copy(piece.i.begin(), piece.i.end(), pairs.i.begin() + at);
+    std::copy(piece.j.begin(), piece.j.end(), pairs.j.begin() + at);
+    std::copy(piece.radius_sum.begin(), piece.radius_sum.end(), pairs.radius_sum.begin() + at);
+    std::copy(piece.damping.begin(), piece.damping.end(), pairs.damping.begin() + at);
+    std::copy(piece.xi.begin(), piece.xi.end(), pairs.xi.begin() + at);
+  }
+#pragma omp barrier
+#pragma omp single
+  {
+    PairList& pairs = state.pairs;
+    const size_t m = pairs.i.size();
+    pairs.fx.assign(m, 0.0);
+    pairs.fy.assign(m, 0.0);
+    pairs.fs.assign(m, 0.0);
+    PrepareForceBuffers(state);
+    // Gather lists: for each grain the pairs it is j of, in pair order (those it is i of
+    // are a range of the list).
+    pairs.i_start.assign(n + 1, 0);
+    pairs.j_start.assign(n + 1, 0);
+    for (size_t p = 0; p < m; ++p) {
+      ++pairs.i_start[pairs.i[p] + 1];
+      ++pairs.j_start[pairs.j[p] + 1];
+    }
+    for (int64_t k = 1; k <= n; ++k) {
+      pairs.i_start[k] += pairs.i_start[k - 1];
+      pairs.j_start[k] += pairs.j_start[k - 1];
+    }
+    pairs.j_pair.resize(m);
+    std::vector<int32_t> fill(pairs.j_start.begin(), pairs.j_start.end() - 1);
+    for (size_t p = 0; p < m; ++p) pairs.j_pair[fill[pairs.j[p]]++] = int32_t(p);
+  }
 }
 
 void ResizeForces(BoundaryList& list) {
@@ -195,12 +222,15 @@ void BuildPlateList(const Model& model, State& state) {
 
 void BuildNeighborLists(const Model& model, State& state) {
   BuildPairs(model, state);
-  BuildWallList(model, state);
-  BuildPlateList(model, state);
-  state.x_build = state.grains.x;
-  state.y_build = state.grains.y;
-  state.plate.x_at_build = state.plate.pose.lower_x;
-  ++state.rebuilds;
+#pragma omp single
+  {
+    BuildWallList(model, state);
+    BuildPlateList(model, state);
+    state.x_build = state.grains.x;
+    state.y_build = state.grains.y;
+    state.plate.x_at_build = state.plate.pose.lower_x;
+    ++state.rebuilds;
+  }
 }
 
 }  // namespace furrow

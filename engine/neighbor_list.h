@@ -19,12 +19,15 @@ inline uint64_t PairKey(uint32_t a, uint32_t b) {
   return a < b ? (uint64_t(a) << 32 | b) : (uint64_t(b) << 32 | a);
 }
 inline uint32_t BoundaryKeyId(int32_t boundary) { return 0xFFFFFFF0u + uint32_t(-boundary); }
+inline bool IsBoundaryKeyId(uint32_t id) { return id >= 0xFFFFFFF0u; }
 
 // True when the lists may have missed a contact: a grain moved more than half the skin,
 // or a grain and the plate together closed more than the skin, since the last build.
 // max_displacement is the largest grain displacement since the build (from KickDrift).
 bool NeedsRebuild(const Model& model, const Plate& plate, double max_displacement);
 
+// Work-shared: inside a parallel region every thread calls it (it ends with the lists
+// built and every thread past them); outside one, the calling thread does it all.
 void BuildNeighborLists(const Model& model, State& state);
 
 }  // namespace furrow

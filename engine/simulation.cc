@@ -16,6 +16,21 @@
 
 namespace furrow {
 
+namespace {
+// Eight running sums, then the eight in a fixed order: the same number on every machine,
+// and a step's serial end does not wait on one long chain of additions.
+double LaneSum(const std::vector<double>& v) {
+  double lanes[8] = {};
+  const size_t whole = v.size() / 8 * 8;
+  for (size_t k = 0; k < whole; k += 8) {
+    for (int l = 0; l < 8; ++l) lanes[l] += v[k + l];
+  }
+  for (size_t k = whole; k < v.size(); ++k) lanes[k - whole] += v[k];
+  return ((lanes[0] + lanes[1]) + (lanes[2] + lanes[3])) +
+         ((lanes[4] + lanes[5]) + (lanes[6] + lanes[7]));
+}
+}  // namespace
+
 const char* StageName(Stage stage) {
   switch (stage) {
     case Stage::kIntegrate:
@@ -171,11 +186,12 @@ void Simulation::Advance(int64_t steps) {
         state_.plate.pose = plate.pose;
         state_.plate.displacement = plate.displacement;
         lap(Stage::kIntegrate);
-        if (rebuild) BuildNeighborLists(model_, state_);
       }
       if (rebuild) {
-        plate.x_at_build = plate.pose.lower_x;
+        // After the serial end of the step before: it reads the lists' force buffers.
 #pragma omp barrier
+        BuildNeighborLists(model_, state_);
+        plate.x_at_build = plate.pose.lower_x;
       }
       if (master) lap(Stage::kNeighbors);
       // Shared by pairs; ends with a barrier. The dissipation goes to the buffer of this
@@ -189,12 +205,13 @@ void Simulation::Advance(int64_t steps) {
       Kick(model_, state_, slice);
       if (master) unfinished = true;
       if (!check) continue;
-        // The watchdog reads the whole state: every thread waits for it, then for its
-        // verdict, and all stop or all go on.
-#pragma omp barrier
+      // The watchdog reads the whole state: every thread takes part in the look
+      // (Diagnose starts by waiting for them all), then waits for its verdict, and all
+      // stop or all go on.
+      if (master) lap(Stage::kIntegrate);
+      const Diagnostics diagnosis = Diagnose();
       if (master) {
-        lap(Stage::kIntegrate);
-        FinishStep();
+        FinishStep(&diagnosis);
         unfinished = false;
         lap(Stage::kCheck);
       }
@@ -215,7 +232,7 @@ void Simulation::Advance(int64_t steps) {
 // The serial end of a step: the plate's reaction, the energy ledger, the clock, the
 // watchdog. Sums run in a fixed order (blocks, then list entries, then grains), so the
 // ledger is the same whatever the thread count.
-void Simulation::FinishStep() {
+void Simulation::FinishStep(const Diagnostics* diagnosis) {
   SumPlateReaction(state_);
   EnergyLedger& e = state_.energy;
   // Work done on the grains by the plate this step: their force from it times its speed.
@@ -233,14 +250,12 @@ void Simulation::FinishStep() {
       e.sliding += d.sliding;
     }
   }
-  if (state_.background_damping > 0.0) {
-    for (double d : state_.drag_dissipated) e.drag += d;
-  }
+  if (state_.background_damping > 0.0) e.drag += LaneSum(state_.drag_dissipated);
   state_.time += model_.dt;
   ++state_.step;
   ++times_.steps;
   if (state_.step % kCheckInterval == 0 && !instability_) {
-    instability_ = watchdog_.Check(state_, Diagnose());
+    instability_ = watchdog_.Check(state_, diagnosis ? *diagnosis : Diagnose());
   }
 }
 

@@ -81,7 +81,9 @@ class Simulation {
  private:
   void Rebuild();
   void RestoreHistory(const std::vector<ContactHistory>& history);
-  void FinishStep();
+  // `diagnosis`: the state's, when the step is one the watchdog looks at and the threads
+  // have measured it together (null: measured here).
+  void FinishStep(const Diagnostics* diagnosis = nullptr);
 
   Model model_;
   State state_;

@@ -2,6 +2,7 @@
 // structure of arrays; contacts live in lists rebuilt by the neighbour search.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -93,6 +94,28 @@ struct EnergyLedger {
   double dissipated() const { return normal_damping + tangential_damping + sliding + drag; }
 };
 
+// Grains binned in a uniform grid over x in [0, width], y in [y_min, y_max]; cells at
+// least one cut-off wide so that every pair within the cut-off is in adjacent cells.
+struct CellGrid {
+  double y_min = 0.0, cell_w = 1.0, cell_h = 1.0;
+  int nx = 1, ny = 1;
+  std::vector<int32_t> start;   // nx*ny + 1
+  std::vector<int32_t> grains;  // grain indices sorted by cell, by index within a cell
+
+  int CellX(double x) const { return std::clamp(int(x / cell_w), 0, nx - 1); }
+  int CellY(double y) const { return std::clamp(int((y - y_min) / cell_h), 0, ny - 1); }
+};
+
+// The neighbour search's working data while the threads rebuild the lists together
+// (engine/neighbor_list.cc): the grid, the old pair list (for its springs), and each
+// thread's piece of the new one.
+struct ListBuild {
+  CellGrid grid;
+  PairList old;
+  std::vector<PairList> pieces;
+  std::vector<size_t> offsets;
+};
+
 struct State {
   Grains grains;
   std::vector<GrainKinematics> kinematics;  // mirror of grains for the pair loop
@@ -110,6 +133,10 @@ struct State {
   std::vector<double> x_build, y_build;  // positions when the lists were built
   std::vector<double> drag_dissipated;   // J, per grain this step (when there is a drag)
   int64_t rebuilds = 0;
+  ListBuild list_build;
 };
+
+// Bytes the state holds (its arrays' capacities): the memory of a run, nearly all of it.
+size_t StateBytes(const State& state);
 
 }  // namespace furrow

@@ -95,6 +95,14 @@ TEST_F(ExitCodes, Bench) {
   EXPECT_EQ(ok.code, 0) << ok.output;
   EXPECT_THAT(ok.output, HasSubstr("grain-steps/s"));
   EXPECT_EQ(Furrow("bench " + kTiny + " --steps 0", cache).code, 2);
+  // The scaling table: three copies of the tiny bed side by side (about 390 grains).
+  const ShellResult table = Furrow("bench " + kTiny + " --grains 400 --threads 1", cache);
+  EXPECT_EQ(table.code, 0) << table.output;
+  EXPECT_THAT(table.output, HasSubstr("B/grain"));
+  EXPECT_THAT(table.output, ::testing::ContainsRegex("\n +[0-9]+ +3 +[0-9.]+ "));
+  const ShellResult too_few = Furrow("bench " + kTiny + " --grains 10", cache);
+  EXPECT_EQ(too_few.code, 2) << too_few.output;
+  EXPECT_THAT(too_few.output, HasSubstr("--grains"));
   // The tiny scene with a plate so soft that plowing blows up within the warm-up.
   std::ifstream in(kTiny);
   std::string soft((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

@@ -33,7 +33,7 @@ fuzz:
 # docs/EXTREMES.md has it.
 extremes: build
 	@rm -f $(BUILD)/extremes.md
-	FURROW_EXTREMES_TABLE=$(CURDIR)/$(BUILD)/extremes.md ./$(BUILD)/tests/app_tests --gtest_filter='Extremes/*'
+	FURROW_EXTREMES_LONG=1 FURROW_EXTREMES_TABLE=$(CURDIR)/$(BUILD)/extremes.md ./$(BUILD)/tests/app_tests --gtest_filter='Extremes/*'
 	@echo "| case | set | outcome | measured |"; echo "|---|---|---|---|"; cat $(BUILD)/extremes.md
 
 demo: build

@@ -59,13 +59,14 @@ void BinGrains(const Model& model, const Grains& g, double cutoff, CellGrid& gri
   for (size_t k = 0; k < n; ++k) grid.grains[fill[cell_of[k]]++] = int32_t(k);
 }
 
-// The pairs whose i is a grain of `slice`, in (i, j) order, with the springs of the old
-// list (sorted by (i, j); RemoveGrains and ReorderGrains keep its indices those of the
-// grains now), carried over by a merge walk.
+// The pairs (i, j and the spring) whose i is a grain of `slice`, in (i, j) order, with
+// the springs of the old list (sorted by (i, j); RemoveGrains and ReorderGrains keep its indices
+// those of the grains now), carried over by a merge walk.
 void FindPairs(const Model& model, const Grains& g, const CellGrid& grid, const PairList& old,
                Range slice, PairList& piece) {
-  for (auto* v : {&piece.i, &piece.j}) v->clear();
-  for (auto* v : {&piece.radius_sum, &piece.damping, &piece.xi}) v->clear();
+  piece.i.clear();
+  piece.j.clear();
+  piece.xi.clear();
   size_t cursor =
       size_t(std::lower_bound(old.i.begin(), old.i.end(), int32_t(slice.begin)) - old.i.begin());
   std::vector<int32_t> candidates;
@@ -87,7 +88,6 @@ void FindPairs(const Model& model, const Grains& g, const CellGrid& grid, const 
     }
     // Pair order depends only on the grains' indices, not on how the grid was cut.
     std::sort(candidates.begin(), candidates.end());
-    const double ma = g.Mass(a);
     for (int32_t b : candidates) {
       while (cursor < old.size() &&
              (old.i[cursor] < a || (old.i[cursor] == a && old.j[cursor] < b))) {
@@ -96,10 +96,6 @@ void FindPairs(const Model& model, const Grains& g, const CellGrid& grid, const 
       const bool kept = cursor < old.size() && old.i[cursor] == a && old.j[cursor] == b;
       piece.i.push_back(a);
       piece.j.push_back(b);
-      piece.radius_sum.push_back(g.radius[a] + g.radius[b]);
-      piece.damping.push_back(NormalDamping(
-          model.contact.beta, PairDampingMass(ma, g.Mass(b), model.contact.average_mass),
-          model.contact.kn));
       piece.xi.push_back(kept ? old.xi[cursor] : 0.0);
     }
   }
@@ -115,9 +111,10 @@ void BuildPairs(const Model& model, State& state) {
 #pragma omp single
   {
     BinGrains(model, g, 2.0 * model.grains.max_radius + model.skin, build.grid);
-    // The old list's springs are read while the new list is written (into the arrays of
-    // the list before it: their capacity is kept).
-    std::swap(state.pairs, build.old);
+    // The old list's pairs and springs, read while the new list is written in place.
+    build.old.i = state.pairs.i;
+    build.old.j = state.pairs.j;
+    build.old.xi = state.pairs.xi;
     build.pieces.resize(size_t(omp_get_num_threads()));
   }
   FindPairs(model, g, build.grid, build.old, ThreadSlice(n), build.pieces[thread]);
@@ -139,9 +136,15 @@ void BuildPairs(const Model& model, State& state) {
     const size_t at = build.offsets[thread];
     std::copy(piece.i.begin(), piece.i.end(), pairs.i.begin() + at);
     std::copy(piece.j.begin(), piece.j.end(), pairs.j.begin() + at);
-    std::copy(piece.radius_sum.begin(), piece.radius_sum.end(), pairs.radius_sum.begin() + at);
-    std::copy(piece.damping.begin(), piece.damping.end(), pairs.damping.begin() + at);
     std::copy(piece.xi.begin(), piece.xi.end(), pairs.xi.begin() + at);
+    // The per-pair constants.
+    for (size_t q = at; q < at + piece.size(); ++q) {
+      const int32_t a = pairs.i[q], b = pairs.j[q];
+      pairs.radius_sum[q] = g.radius[a] + g.radius[b];
+      pairs.damping[q] = NormalDamping(
+          model.contact.beta, PairDampingMass(g.Mass(a), g.Mass(b), model.contact.average_mass),
+          model.contact.kn);
+    }
   }
 #pragma omp barrier
 #pragma omp single

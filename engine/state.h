@@ -107,8 +107,8 @@ struct CellGrid {
 };
 
 // The neighbour search's working data while the threads rebuild the lists together
-// (engine/neighbor_list.cc): the grid, the old pair list (for its springs), and each
-// thread's piece of the new one.
+// (engine/neighbor_list.cc): the grid, the old list's pairs and springs (i, j, xi), and
+// each thread's piece of the new one (i, j, xi).
 struct ListBuild {
   CellGrid grid;
   PairList old;

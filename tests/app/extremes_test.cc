@@ -45,8 +45,9 @@ struct Extreme {
   const char* name;
   std::vector<std::string> sets;  // key=value overrides of the tiny scene
   Outcome outcome;
-  const char* said = "";  // a part of the message: the key refused, or the cause
-  int row = 0;            // > 0: a bed of this many grains in a row on the floor (bed.file)
+  const char* said = "";   // a part of the message: the key refused, or the cause
+  int row = 0;             // > 0: a bed of this many grains in a row on the floor (bed.file)
+  bool long_case = false;  // minutes, not seconds: only with FURROW_EXTREMES_LONG=1 (make extremes)
 };
 
 std::ostream& operator<<(std::ostream& out, const Extreme& e) { return out << e.name; }
@@ -76,6 +77,14 @@ const Extreme kExtremes[] = {
     // A bed one grain high: the plate one radius under its surface, so that it fits.
     {"one_grain", {"plate.depth=0.005"}, Outcome::kRuns, "", 1},
     {"ten_grains", {"plate.depth=0.005"}, Outcome::kRuns, "", 10},
+    // About 100,000 grains: the paper's bed depth in a box 48 m wide, prepared and plowed on
+    // both cores.
+    {"grains_1e5",
+     {"container.width=48", "container.height=0.3", "bed.depth=0.2"},
+     Outcome::kRuns,
+     "",
+     0,
+     true},
     {"soft_plate_stopped",
      {"plate.stiffness_factor=0.05", "watchdog.on_overlap=\"stop\"", "plate.travel=0.01"},
      Outcome::kStops,
@@ -106,11 +115,15 @@ std::string LineWith(const std::string& output, const std::string& part) {
 
 TEST_P(ExtremesTest, RunsBoundedOrStopsClearly) {
   const Extreme& e = GetParam();
+  const char* long_cases = std::getenv("FURROW_EXTREMES_LONG");
+  if (e.long_case && !(long_cases && std::string(long_cases) == "1")) {
+    GTEST_SKIP() << "a long case: make extremes runs it";
+  }
   std::vector<std::string> args = {"run",
                                    kTiny,
                                    "-q",
                                    "--threads",
-                                   "1",
+                                   e.long_case ? "2" : "1",
                                    "-o",
                                    (dir_ / "run").string(),
                                    "--set",

@@ -12,9 +12,11 @@ endif()
 # -fno-math-errno (no errno store after sqrt) and -fno-trapping-math (comparisons may be
 # if-converted: we never enable FP traps) let the pair loop vectorise; neither changes a result.
 add_compile_options(-Wall -Wextra -fno-math-errno -fno-trapping-math)
-# x86-64-v3 (AVX2 + FMA) runs the pair loop four wide: ~1.5x the grain-steps per second.
-# Every machine of this project's kind has it; elsewhere it is turned off. Results are
-# the same for the same build on any machine, not across the two builds (FMA rounds once).
+# x86-64-v3 (AVX2 + FMA) for the rest of the program (integrator, gather, walls, analysis):
+# every machine of this project's kind has it; elsewhere it is turned off. The pair loop
+# carries its own AVX-512, AVX2 and SSE2 paths, chosen at run time and equal to the last bit
+# (engine/pair_kernel.h). Results are the same for the same build on any machine, not
+# across the two builds (where the compiler fuses a*b + c, FMA rounds once).
 option(FURROW_X86_64_V3 "build for x86-64-v3 (AVX2, FMA) when the machine has it" ON)
 if(FURROW_X86_64_V3 AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   execute_process(COMMAND grep -qw avx2 /proc/cpuinfo RESULT_VARIABLE no_avx2)

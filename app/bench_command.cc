@@ -53,6 +53,7 @@ BenchResult Measure(const Model& model, const BedSource& beds, int threads, int 
     throw IoError("bench: the run stopped before plowing: " + pipeline.outcome().message);
   }
   Simulation& sim = pipeline.simulation();
+  omp_set_num_threads(threads);  // the count measured, whatever the pipeline's governor chose
   sim.StartPlate();
   sim.Advance(warmup);
   if (sim.instability()) Unstable(sim.instability()->Message());

@@ -1,11 +1,15 @@
 #include "engine/bed.h"
 
+#include <omp.h>
+
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 
 #include "engine/diagnostics.h"
 #include "engine/simulation.h"
+#include "engine/thread_governor.h"
 
 namespace furrow {
 
@@ -89,9 +93,14 @@ PreparedBed PrepareBed(const Model& model, const SettleProgress& progress) {
   const int64_t min_steps = model.plan.settle_steps_min;
   const int64_t report_every = 500;
   const double n = double(sim.state().grains.size());
+  ThreadGovernor governor;
   for (int64_t step = 0; step < max_steps;) {
     const int64_t chunk = std::min(report_every, max_steps - step);
+    governor.Next();
+    const auto start = std::chrono::steady_clock::now();
     sim.Advance(chunk);
+    governor.Done(chunk, int64_t(n),
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     step += chunk;
     if (sim.instability()) {
       bed.unstable = sim.instability()->Message();
@@ -108,6 +117,7 @@ PreparedBed PrepareBed(const Model& model, const SettleProgress& progress) {
       break;
     }
   }
+  omp_set_num_threads(governor.threads());
   if (bed.settled) {
     // Seated under the run's friction: the stuck contacts carry their load as the run
     // will see it, so the run needs no re-seat (settling used another friction).

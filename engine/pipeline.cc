@@ -1,5 +1,7 @@
 #include "engine/pipeline.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -189,13 +191,18 @@ void Pipeline::Steps(Phase phase, int64_t steps) {
     // Chunks end on the log interval counted from the phase's start, so that rows,
     // snapshots and frames fall on the same steps whatever the observers.
     const int64_t chunk = std::min(log_every - k % log_every, steps - k);
+    governor_.Next();
+    const auto start = std::chrono::steady_clock::now();
     sim_->Advance(chunk);
+    governor_.Done(chunk, int64_t(sim_->state().grains.size()),
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     k += chunk;
     tick.step = sim_->state().step - first;
     outcome_.phases[int(phase)].steps = tick.step;
     if (Stopped()) break;
     Notify([&](RunObserver& o) { o.Advanced(tick, *sim_); });
   }
+  omp_set_num_threads(governor_.threads());  // the run's count again, for what follows
   Notify([&](RunObserver& o) { o.PhaseEnded(tick, *sim_); });
 }
 

@@ -22,6 +22,7 @@
 #include "engine/bed.h"
 #include "engine/model.h"
 #include "engine/simulation.h"
+#include "engine/thread_governor.h"
 
 namespace furrow {
 
@@ -87,6 +88,7 @@ class Pipeline {
   const PreparedBed& bed() const { return bed_; }
   int grains_removed() const { return removed_; }
   double seat_time() const { return seat_time_; }  // s of simulated time
+  const ThreadGovernor& governor() const { return governor_; }
   // Valid after the bed phase.
   Simulation& simulation() { return *sim_; }
   const Simulation& simulation() const { return *sim_; }
@@ -113,6 +115,8 @@ class Pipeline {
   std::unique_ptr<Simulation> sim_;
   int removed_ = 0;
   double seat_time_ = 0.0;
+  // Created with the pipeline, from OpenMP's count then (the run's, app/run_command.cc).
+  ThreadGovernor governor_;
   int next_phase_ = 0;            // the first phase not run yet
   Phase phase_ = Phase::kBed;     // the phase running (or the last run)
   int64_t phase_first_step_ = 0;  // the simulation's step when it began

@@ -1,0 +1,40 @@
+#include "engine/thread_governor.h"
+
+#include <omp.h>
+
+#include <algorithm>
+
+namespace furrow {
+
+ThreadGovernor::ThreadGovernor(int threads)
+    : threads_(threads > 0 ? threads : omp_get_max_threads()), chosen_(threads_) {}
+
+int ThreadGovernor::Next() {
+  if (threads_ > 1 && looked_ == 0 && chunks_ >= next_look_ && usual_ > 0.0) looked_ = 1;
+  const int running = looked_ > 0 ? (chosen_ == 1 ? threads_ : 1) : chosen_;
+  omp_set_num_threads(running);
+  return running;
+}
+
+void ThreadGovernor::Done(int64_t steps, int64_t grains, double seconds) {
+  ++chunks_;
+  if (threads_ == 1 || steps <= 0 || grains <= 0) return;
+  const double rate = seconds / (double(steps) * double(grains));
+  if (looked_ == 0) {
+    usual_ = usual_ > 0.0 ? 0.75 * usual_ + 0.25 * rate : rate;
+    return;
+  }
+  other_ += rate;
+  if (looked_++ < kLookChunks) return;
+  const bool switch_count = other_ / kLookChunks < kClearlyFaster * usual_;
+  if (switch_count) {
+    chosen_ = chosen_ == 1 ? threads_ : 1;
+    usual_ = other_ / kLookChunks;
+  }
+  wait_ = switch_count ? kFirstLook : std::min(2 * wait_, kLongestWait);
+  next_look_ = chunks_ + wait_;
+  looked_ = 0;
+  other_ = 0.0;
+}
+
+}  // namespace furrow

@@ -1,0 +1,65 @@
+// The thread governor (engine/thread_governor.h) on made-up chunk times: it keeps the run's
+// count while that is faster, moves to one thread when a busy core makes one thread faster,
+// and comes back when the core is free again.
+#include "engine/thread_governor.h"
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+namespace furrow {
+namespace {
+
+// Runs `chunks` chunks of 100 steps of 1000 grains; a grain-step takes `one` s on one
+// thread and `all` s on two. Returns how many chunks ran on one thread.
+int Drive(ThreadGovernor& g, int chunks, double one, double all) {
+  int on_one = 0;
+  for (int c = 0; c < chunks; ++c) {
+    const int threads = g.Next();
+    EXPECT_EQ(omp_get_max_threads(), threads);
+    on_one += threads == 1;
+    g.Done(100, 1000, 1e5 * (threads == 1 ? one : all));
+  }
+  return on_one;
+}
+
+TEST(ThreadGovernor, KeepsTheThreadsWhileTheyAreFaster) {
+  ThreadGovernor g(2);
+  const int on_one = Drive(g, 400, 30e-9, 18e-9);
+  EXPECT_EQ(g.chosen(), 2);
+  // Its looks at one thread: 4 chunks after 16, 32, 64, 128 and 128 chunks.
+  EXPECT_LE(on_one, 4 * 6);
+  EXPECT_GT(on_one, 0);
+  omp_set_num_threads(1);
+}
+
+TEST(ThreadGovernor, MovesToOneThreadWhenTheOtherCoreIsBusyAndBack) {
+  ThreadGovernor g(2);
+  Drive(g, 40, 30e-9, 18e-9);  // a quiet machine
+  EXPECT_EQ(g.chosen(), 2);
+  // Another process takes a core: two threads at a third of one thread's speed.
+  const int busy = 300;
+  const int on_one = Drive(g, busy, 30e-9, 90e-9);
+  EXPECT_EQ(g.chosen(), 1);
+  EXPECT_GT(on_one, busy * 8 / 10) << "the governor should find one thread faster soon";
+  // The core is free again: back to two threads at the next look.
+  Drive(g, 200, 30e-9, 18e-9);
+  EXPECT_EQ(g.chosen(), 2);
+  omp_set_num_threads(1);
+}
+
+TEST(ThreadGovernor, OneThreadRunsStayOnOneThread) {
+  ThreadGovernor g(1);
+  EXPECT_EQ(Drive(g, 100, 30e-9, 18e-9), 100);
+  omp_set_num_threads(1);
+}
+
+// Timing noise of 5 % does not make it switch: it asks for 10 %.
+TEST(ThreadGovernor, SmallDifferencesDoNotSwitch) {
+  ThreadGovernor g(2);
+  Drive(g, 300, 30e-9, 28.5e-9);
+  EXPECT_EQ(g.chosen(), 2);
+  omp_set_num_threads(1);
+}
+
+}  // namespace
+}  // namespace furrow

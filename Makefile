@@ -3,8 +3,10 @@
 BUILD ?= build
 JOBS ?= 2
 DEMO_OUT ?= out/demo
+TRADEOFF ?= dt stiffness grain_size
+TRADEOFF_OUT ?= out
 
-.PHONY: deps build test test-slurm fuzz extremes demo lesson bench update-golden validate-lammps clean
+.PHONY: deps build test test-slurm fuzz extremes tradeoff demo lesson bench update-golden validate-lammps clean
 
 deps:
 	@./scripts/install-deps
@@ -28,6 +30,14 @@ test-slurm: deps
 FUZZ_SECONDS ?= 180
 fuzz:
 	FUZZ_SECONDS=$(FUZZ_SECONDS) JOBS=$(JOBS) ./scripts/fuzz
+
+# The speed/accuracy trade (docs/TRADEOFF.md): each knob's study, then its table against
+# the study's first case. `make tradeoff TRADEOFF=dt` runs one; all three take ~6 minutes.
+tradeoff: build
+	@for knob in $(TRADEOFF); do \
+	  ./$(BUILD)/furrow study scenes/studies/tradeoff_$$knob.toml -o $(TRADEOFF_OUT)/tradeoff_$$knob --jobs $(JOBS) || exit $$?; \
+	  echo; echo "tradeoff_$$knob:"; ./scripts/tradeoff-table $(TRADEOFF_OUT)/tradeoff_$$knob || exit $$?; echo; \
+	done
 
 # The extremes suite (tests/app/extremes_test.cc, also in `make test`), its table printed as
 # docs/EXTREMES.md has it.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "app/bed_cache.h"
 #include "engine/errors.h"
@@ -15,7 +16,8 @@ PreparedBed TileBed(const PreparedBed& tile, double width, int copies) {
   const size_t n = t.x.size();
   uint32_t ids = 0;
   for (uint32_t id : t.id) ids = std::max(ids, id + 1);
-  if (IsBoundaryKeyId(uint32_t(std::min<uint64_t>(uint64_t(ids) * copies, 0xFFFFFFFFu)))) {
+  const uint64_t largest_id = uint64_t(ids) * uint64_t(copies) - 1;
+  if (largest_id > UINT32_MAX || IsBoundaryKeyId(uint32_t(largest_id))) {
     throw InputError("bench: " + std::to_string(copies) + " copies of a bed of " +
                      std::to_string(n) + " grains need more grain ids than there are");
   }

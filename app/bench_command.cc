@@ -100,7 +100,7 @@ int ScalingTable(const Scene& scene, const BenchOptions& options, int max_thread
     BenchBed bench = MakeBenchBed(scene, target);
     bench.scene.plate.relax_steps = std::min(bench.scene.plate.relax_steps, 200);
     const Model model = CompileModel(bench.scene);
-    const PreparedBed bed = bench.bed;
+    const PreparedBed& bed = bench.bed;
     const BedSource beds = [&bed](const Model&, const SettleProgress&) { return bed; };
     const double n = double(bed.grains.x.size());
     // No further than the scene's travel: past it a small box's plate meets the wall.

@@ -3,7 +3,6 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 
@@ -96,11 +95,7 @@ PreparedBed PrepareBed(const Model& model, const SettleProgress& progress) {
   ThreadGovernor governor;
   for (int64_t step = 0; step < max_steps;) {
     const int64_t chunk = std::min(report_every, max_steps - step);
-    governor.Next();
-    const auto start = std::chrono::steady_clock::now();
-    sim.Advance(chunk);
-    governor.Done(chunk, int64_t(n),
-                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    governor.Advance(sim, chunk);
     step += chunk;
     if (sim.instability()) {
       bed.unstable = sim.instability()->Message();

@@ -4,6 +4,8 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "engine/lane_sum.h"
+
 namespace furrow {
 
 namespace {
@@ -23,7 +25,7 @@ namespace {
   const ContactLawParams law = shared_law;
   alignas(64) double bdx[kPairBlock], bdy[kPairBlock], bdvx[kPairBlock], bdvy[kPairBlock],
       bspin[kPairBlock];
-  // Per-pair dissipation, padded with zeros to a multiple of eight lanes.
+  // Per-pair dissipation, summed after the loop.
   alignas(64) double dn[kPairBlock], dtan[kPairBlock], dsl[kPairBlock];
   const int count = int(end - begin);
   const int32_t* __restrict pi = args.pi + begin;
@@ -68,22 +70,10 @@ namespace {
     dtan[q] = d.tangential;
     dsl[q] = d.sliding;
   }
-  // Eight lanes whatever the vector width (the same sums on every path), then the lanes
-  // in a fixed order.
-  const int padded = (count + 7) & ~7;
-  for (int q = count; q < padded; ++q) dn[q] = dtan[q] = dsl[q] = 0.0;
-  double lanes[3][8] = {};
-  for (int q = 0; q < padded; q += 8) {
-    for (int l = 0; l < 8; ++l) {
-      lanes[0][l] += dn[q + l];
-      lanes[1][l] += dtan[q + l];
-      lanes[2][l] += dsl[q + l];
-    }
-  }
-  for (int c = 0; c < 3; ++c) {
-    const double* v = lanes[c];
-    args.dissipated[c] = ((v[0] + v[1]) + (v[2] + v[3])) + ((v[4] + v[5]) + (v[6] + v[7]));
-  }
+  // The same sums on every path, whatever its vector width.
+  args.dissipated[0] = LaneSum(dn, size_t(count));
+  args.dissipated[1] = LaneSum(dtan, size_t(count));
+  args.dissipated[2] = LaneSum(dsl, size_t(count));
 }
 
 void PairBlockSse2(const ContactLawParams& law, double dt, int64_t begin, int64_t end,

@@ -191,11 +191,7 @@ void Pipeline::Steps(Phase phase, int64_t steps) {
     // Chunks end on the log interval counted from the phase's start, so that rows,
     // snapshots and frames fall on the same steps whatever the observers.
     const int64_t chunk = std::min(log_every - k % log_every, steps - k);
-    governor_.Next();
-    const auto start = std::chrono::steady_clock::now();
-    sim_->Advance(chunk);
-    governor_.Done(chunk, int64_t(sim_->state().grains.size()),
-                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    governor_.Advance(*sim_, chunk);
     k += chunk;
     tick.step = sim_->state().step - first;
     outcome_.phases[int(phase)].steps = tick.step;

@@ -10,26 +10,12 @@
 
 #include "engine/forces.h"
 #include "engine/integrator.h"
+#include "engine/lane_sum.h"
 #include "engine/neighbor_list.h"
 #include "engine/parallel.h"
 #include "engine/plate.h"
 
 namespace furrow {
-
-namespace {
-// Eight running sums, then the eight in a fixed order: the same number on every machine,
-// and a step's serial end does not wait on one long chain of additions.
-double LaneSum(const std::vector<double>& v) {
-  double lanes[8] = {};
-  const size_t whole = v.size() / 8 * 8;
-  for (size_t k = 0; k < whole; k += 8) {
-    for (int l = 0; l < 8; ++l) lanes[l] += v[k + l];
-  }
-  for (size_t k = whole; k < v.size(); ++k) lanes[k - whole] += v[k];
-  return ((lanes[0] + lanes[1]) + (lanes[2] + lanes[3])) +
-         ((lanes[4] + lanes[5]) + (lanes[6] + lanes[7]));
-}
-}  // namespace
 
 const char* StageName(Stage stage) {
   switch (stage) {
@@ -250,7 +236,8 @@ void Simulation::FinishStep(const Diagnostics* diagnosis) {
       e.sliding += d.sliding;
     }
   }
-  if (state_.background_damping > 0.0) e.drag += LaneSum(state_.drag_dissipated);
+  if (state_.background_damping > 0.0)
+    e.drag += LaneSum(state_.drag_dissipated.data(), state_.drag_dissipated.size());
   state_.time += model_.dt;
   ++state_.step;
   ++times_.steps;

@@ -3,11 +3,22 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <chrono>
+
+#include "engine/simulation.h"
 
 namespace furrow {
 
 ThreadGovernor::ThreadGovernor(int threads)
     : threads_(threads > 0 ? threads : omp_get_max_threads()), chosen_(threads_) {}
+
+void ThreadGovernor::Advance(Simulation& sim, int64_t steps) {
+  Next();
+  const auto start = std::chrono::steady_clock::now();
+  sim.Advance(steps);
+  Done(steps, int64_t(sim.state().grains.size()),
+       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+}
 
 int ThreadGovernor::Next() {
   if (threads_ > 1 && looked_ == 0 && chunks_ >= next_look_ && usual_ > 0.0) looked_ = 1;

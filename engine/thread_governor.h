@@ -12,6 +12,8 @@
 
 namespace furrow {
 
+class Simulation;
+
 class ThreadGovernor {
  public:
   static constexpr int64_t kFirstLook = 16, kLongestWait = 128, kLookChunks = 4;
@@ -20,6 +22,9 @@ class ThreadGovernor {
 
   // `threads`: the run's count (omp_get_max_threads() when 0).
   explicit ThreadGovernor(int threads = 0);
+
+  // Advances `sim` by `steps` on the count chosen, timing it (Next, then Done).
+  void Advance(Simulation& sim, int64_t steps);
 
   // Threads for the next chunk (sets OpenMP's count to it).
   int Next();

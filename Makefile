@@ -3,8 +3,8 @@
 BUILD ?= build
 JOBS ?= 2
 DEMO_OUT ?= out/demo
-TRADEOFF ?= dt stiffness grain_size
-TRADEOFF_OUT ?= out
+TRADEOFF ?= presets dt stiffness grain_size skin log_interval field_grid kernel_width render_size
+TRADEOFF_OUT ?= out/tradeoff
 
 .PHONY: deps build test test-slurm fuzz extremes tradeoff demo lesson bench update-golden validate-lammps clean
 
@@ -31,13 +31,11 @@ FUZZ_SECONDS ?= 180
 fuzz:
 	FUZZ_SECONDS=$(FUZZ_SECONDS) JOBS=$(JOBS) ./scripts/fuzz
 
-# The speed/accuracy trade (docs/TRADEOFF.md): each knob's study, then its table against
-# the study's first case. `make tradeoff TRADEOFF=dt` runs one; all three take ~6 minutes.
+# The speed/accuracy trade (docs/TRADEOFF.md): every knob's study and its table, chart and
+# CSV against the study's first case, in $(TRADEOFF_OUT)/. `make tradeoff TRADEOFF="dt skin"`
+# runs some (scenes/studies/tradeoff_<knob>.toml); all of them take ~25 minutes here.
 tradeoff: build
-	@for knob in $(TRADEOFF); do \
-	  ./$(BUILD)/furrow study scenes/studies/tradeoff_$$knob.toml -o $(TRADEOFF_OUT)/tradeoff_$$knob --jobs $(JOBS) || exit $$?; \
-	  echo; echo "tradeoff_$$knob:"; ./scripts/tradeoff-table $(TRADEOFF_OUT)/tradeoff_$$knob || exit $$?; echo; \
-	done
+	./$(BUILD)/furrow tradeoff $(foreach knob,$(TRADEOFF),scenes/studies/tradeoff_$(knob).toml) -o $(TRADEOFF_OUT) --jobs $(JOBS)
 
 # The extremes suite (tests/app/extremes_test.cc, also in `make test`), its table printed as
 # docs/EXTREMES.md has it.

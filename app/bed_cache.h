@@ -10,7 +10,7 @@
 //
 // Key: FNV-1a 64 over a canonical text of the values (doubles printed %.17g), stable across runs
 // and machines. It covers grains, contact, container, bed settings (not bed.cache and
-// bed.cache_dir), seed, time step and furrow's version; not the plate, output, render, analysis
+// bed.cache_dir), seed, time step, neighbour skin and furrow's version; not the plate, output, render, analysis
 // or thread count (results do not depend on the thread count).
 #pragma once
 

@@ -138,7 +138,7 @@ LammpsExport MakeLammpsExport(const Scene& scene, const PreparedBed& bed,
   param("container height", scene.container.height, "m", "container.height (box top)");
   const std::string gravity = param("gravity", kGravity, "m/s^2", "furrow's g, along -y");
   const std::string skin =
-      param("neighbour skin", model.skin, "m", "0.35 grains.radius (furrow's)");
+      param("neighbour skin", model.skin, "m", "neighbors.skin x grains.radius");
   const std::string drag = param("pour drag gamma", model.bed.drag, "1/s",
                                  "bed.drag: -gamma m v while re-seating and relaxing");
   param("re-seat chunk", double(sched.reseat_chunk), "steps", "ReseatBed (engine/bed.cc)");

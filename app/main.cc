@@ -20,6 +20,7 @@
 #include "app/run_command.h"
 #include "app/scene_schema.h"
 #include "app/study_command.h"
+#include "app/tradeoff_command.h"
 #include "engine/errors.h"
 
 namespace furrow {
@@ -192,6 +193,17 @@ int Dispatch(int argc, char** argv) {
   report_cmd->add_option("-o,--out", report.out_dir, "report folder (default STUDY/report)");
   report_cmd->add_flag("-q,--quiet", report.quiet, "no progress lines");
 
+  TradeoffOptions tradeoff;
+  CLI::App* tradeoff_cmd = app.add_subcommand(
+      "tradeoff", "run one-knob studies and measure each value's cost and error against the first");
+  tradeoff_cmd
+      ->add_option("studies", tradeoff.studies, "study files (scenes/studies/tradeoff_*.toml)")
+      ->required();
+  tradeoff_cmd->add_option("-o,--out", tradeoff.out_dir, "output folder (default out/tradeoff)");
+  tradeoff_cmd->add_option("--jobs", tradeoff.jobs, "processes at once (default: the cores)")
+      ->check(CLI::PositiveNumber);
+  tradeoff_cmd->add_flag("-q,--quiet", tradeoff.quiet, "no progress lines");
+
   MergeOptions merge;
   CLI::App* merge_cmd =
       app.add_subcommand("merge", "join a study's shard folders into one, with its ensemble");
@@ -257,6 +269,7 @@ int Dispatch(int argc, char** argv) {
     if (*study_cmd) return StudyCommand(study);
     if (*merge_cmd) return MergeCommand(merge);
     if (*report_cmd) return ReportCommand(report);
+    if (*tradeoff_cmd) return TradeoffCommand(tradeoff);
     if (*bed_cmd) {
       bed.seed = ParseSeed(bed_seed);
       return BedCommand(bed);

@@ -291,6 +291,9 @@ void SceneValidator::CheckTimeStep(const Scene& s) {
   const double dt = SceneTimeStep(s);
   const double ratio = dt / t_c;
   if (ratio <= kWarnTimeStepFraction) return;
+  // A preset's step was measured against a far smaller one (docs/TRADEOFF.md): the warning's
+  // "expect large overlaps" is what that measurement already weighed.
+  if (ratio <= kMaxStableTimeStepFraction && from_preset_.count("time.dt_fraction")) return;
 
   const double kn = s.contact.normal_stiffness;
   const double stiffest = StiffestContact(s);

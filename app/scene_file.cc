@@ -19,11 +19,12 @@
 #include <utility>
 
 #include "app/did_you_mean.h"
+#include "app/quality_presets.h"
 #include "app/scene_schema.h"
 #include "app/scene_validator.h"
 #include "app/text_file.h"
-#include "app/travel_spans.h"
 #include "app/toml_guard.h"
+#include "app/travel_spans.h"
 
 namespace furrow {
 
@@ -178,6 +179,24 @@ void SceneValidator::ValidateRoot(const toml::table& root, Scene* scene) {
     }
   }
   CheckTimeStepChoice(scene);
+  ApplyQuality(scene);
+}
+
+void SceneValidator::ApplyQuality(Scene* scene) {
+  const auto quality = given_.find("quality");
+  if (quality == given_.end() || bad_.count("quality")) return;
+  const QualityPreset* preset = FindQualityPreset(scene->quality);
+  if (!preset) return;  // the schema's choices and the presets are the same list (a test)
+  // Whatever the file gives wins; a time step given either way replaces the preset's.
+  const bool step_given = given_.count("time.dt") || given_.count("time.dt_fraction");
+  for (const PresetValue& value : preset->values) {
+    const std::string key(value.key);
+    if (given_.count(key) || (key.starts_with("time.dt") && step_given)) continue;
+    value.set(*scene);
+    given_[key] = quality->second;  // a check that blames the key points at `quality`
+    from_preset_.insert(key);
+    quality_ = preset->name;
+  }
 }
 
 Position SceneValidator::At(const toml::source_region& region) const {
@@ -191,6 +210,16 @@ Position SceneValidator::At(const toml::source_region& region) const {
 void SceneValidator::Report(const Position& at, const std::string& key, const std::string& message,
                             bool warning) {
   SceneIssue issue{at.file, at.line, at.column, key, message, warning};
+  // A value the preset set is the preset's problem: said at `quality`, with the way out.
+  if (from_preset_.count(key)) {
+    std::string_view text;
+    for (const PresetValue& v : FindQualityPreset(quality_)->values) {
+      if (v.key == key) text = v.text;
+    }
+    issue.key = "quality";
+    issue.message = "\"" + quality_ + "\" sets " + key + " = " + std::string(text) + ": " +
+                    message + " (give " + key + " in the scene to override the preset)";
+  }
   (warning ? out_->warnings : out_->errors).push_back(std::move(issue));
 }
 

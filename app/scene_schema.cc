@@ -50,6 +50,12 @@ std::vector<TableSpec> BuildSchema() {
                   "machine's cores",
        .range_reason = "the threads meet at two barriers a step: beyond a few hundred they only "
                        "wait for each other, and tens of thousands exhaust the threads' stacks"},
+      {.name = "quality", .field = FURROW_FIELD(std::string, quality),
+       .choices = {"paper", "fast", "preview"}, .default_text = "none",
+       .meaning = "a preset of the speed knobs, measured in docs/TRADEOFF.md: paper (the "
+                  "paper's step, 0.272 t_c), fast (0.45 t_c), preview (0.45 t_c, grains "
+                  "radius 0.01 m, analysis.grid [100, 50], render.size [640, 360]); a key the "
+                  "scene gives overrides the preset's value"},
   }});
 
   schema.push_back(TableSpec{"grains", "the grains: disks standing for cylinders 1 m long", {
@@ -210,6 +216,15 @@ std::vector<TableSpec> BuildSchema() {
                   "grain and the stiffest contact (the plate); used when dt is unset",
        .range_reason = "above 0.5 t_c the explicit integrator cannot follow the stiffest "
                        "contact and the run blows up"},
+  }});
+
+  schema.push_back(TableSpec{"neighbors", "the Verlet list of candidate contacts", {
+      {.name = "skin", .field = FURROW_FIELD(double, neighbors.skin), .unit = "of the mean radius",
+       .range = Between(0.02, 4), .origin = ours,
+       .meaning = "pairs closer than r_i + r_j + skin are listed, and the list is rebuilt once a "
+                  "grain has moved half a skin: a cost, not an accuracy (docs/TRADEOFF.md)",
+       .range_reason = "below 0.02 r the list is rebuilt every step or two; beyond 4 r it holds "
+                       "tens of times the real contacts"},
   }});
 
   schema.push_back(TableSpec{"output", "what a run writes", {

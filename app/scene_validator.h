@@ -68,6 +68,8 @@ class SceneValidator {
   bool ValidateIntPair(const KeySpec& spec, const std::string& dotted, const toml::node& node,
                        int* first, int* second);
   void CheckTimeStepChoice(Scene* scene);
+  // The `quality` preset's values for the keys the file does not give (app/quality_presets.h).
+  void ApplyQuality(Scene* scene);
 
   // Where a check points (app/scene_checks.cc).
   bool Usable(std::initializer_list<const char*> keys) const;
@@ -109,6 +111,8 @@ class SceneValidator {
   std::map<std::string, Position> given_;   // dotted key -> position of its value
   std::map<std::string, Position> tables_;  // table name -> position of its header
   std::set<std::string> bad_;               // dotted keys that had an error
+  std::set<std::string> from_preset_;       // dotted keys the quality preset set
+  std::string quality_;                     // the preset applied, for messages
 };
 
 }  // namespace furrow

@@ -12,10 +12,6 @@ namespace furrow {
 
 namespace {
 
-// A skin of ~0.35 r (1.75 mm for the paper's grains) keeps the half list short while
-// rebuilds stay rare (every ~100 steps in the plow phase).
-constexpr double kSkinPerRadius = 0.35;
-
 // At least this long a pour settles: the grains must have landed first.
 constexpr double kSettleTimeMin = 0.2;  // s
 
@@ -61,7 +57,7 @@ Model CompileModel(const Scene& scene) {
   m.critical_dt = SceneCriticalTimeStep(scene);
   m.width = scene.container.width;
   m.height = scene.container.height;
-  m.skin = kSkinPerRadius * scene.grains.mean_radius;
+  m.skin = scene.neighbors.skin * scene.grains.mean_radius;
 
   const GrainSpec& g = scene.grains;
   m.grains = {g.mean_radius, g.polydispersity, g.mean_radius * (1.0 - g.polydispersity),

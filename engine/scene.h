@@ -71,6 +71,13 @@ struct TimeSpec {
   double dt_fraction = 0.07;  // dt = fraction * t_c, t_c = 2 sqrt(m_min / k_max) / pi
 };
 
+// The Verlet list: pairs closer than r_i + r_j + skin are kept until a grain has moved
+// half a skin. The skin changes the cost only (the list is rebuilt before a contact can
+// be missed), and the order of the sums at round-off.
+struct NeighborSpec {
+  double skin = 0.35;  // of the mean radius: 1.75 mm for the paper's grains (docs/TRADEOFF.md)
+};
+
 struct OutputSpec {
   double log_interval = 1e-3;       // s of simulated time between force-log rows
   double snapshot_interval = 0.01;  // m of plate travel between snapshots; 0 = none
@@ -141,12 +148,14 @@ struct Scene {
   std::string source_text;  // the file's full text, saved in run.h5
   uint64_t seed = 1;
   int threads = 1;  // OpenMP threads; results are deterministic per count
+  std::string quality;  // a preset of app/quality_presets.h, "" = none; applied by the parser
   GrainSpec grains;
   ContactSpec contact;
   ContainerSpec container;
   BedSpec bed;
   PlateSpec plate;
   TimeSpec time;
+  NeighborSpec neighbors;
   OutputSpec output;
   WatchdogSpec watchdog;
   AnalysisSpec analysis;

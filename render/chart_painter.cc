@@ -30,6 +30,8 @@ void DrawChart(Painter& p, const Chart& c, const PixelRect& P, const Layout& L) 
   const double lw = std::max(1.0, std::round(L.scale_factor));
   const double pad = std::round(sp * 0.6), tick = std::round(sp * 0.35);
 
+  // x as the axis spaces it: log10 x on a log axis (where x <= 0 has no place: NaN).
+  auto XV = [&](double v) { return !c.x_log ? v : v > 0.0 ? std::log10(v) : NAN; };
   // Data range: every finite point of every series; y always includes 0 (forces).
   double xlo = INFINITY, xhi = -INFINITY, ylo = 0.0, yhi = 0.0;
   bool any = false;
@@ -43,17 +45,20 @@ void DrawChart(Painter& p, const Chart& c, const PixelRect& P, const Layout& L) 
   };
   for (const ChartSeries& s : c.series) {
     for (size_t i = 0; i < s.x.size(); ++i) {
-      if (!Finite(s.x[i]) || !Finite(s.y[i])) continue;
-      extend(s.x[i], s.y[i]);
+      const double x = XV(s.x[i]);
+      if (!Finite(x) || !Finite(s.y[i])) continue;
+      extend(x, s.y[i]);
       // Bands and error bars are part of what the chart shows: they stay inside the axes.
       if (!s.band_lo.empty()) {
-        extend(s.x[i], s.band_lo[i]);
-        extend(s.x[i], s.band_hi[i]);
+        extend(x, s.band_lo[i]);
+        extend(x, s.band_hi[i]);
       }
       const double ex = s.x_err.empty() || !Finite(s.x_err[i]) ? 0.0 : std::fabs(s.x_err[i]);
       const double ey = s.y_err.empty() || !Finite(s.y_err[i]) ? 0.0 : std::fabs(s.y_err[i]);
-      extend(s.x[i] - ex, s.y[i] - ey);
-      extend(s.x[i] + ex, s.y[i] + ey);
+      extend(x, s.y[i] - ey);
+      extend(x, s.y[i] + ey);
+      extend(XV(s.x[i] - ex), s.y[i]);
+      extend(XV(s.x[i] + ex), s.y[i]);
     }
   }
   if (!any) {
@@ -63,8 +68,8 @@ void DrawChart(Painter& p, const Chart& c, const PixelRect& P, const Layout& L) 
     yhi = 1.0;
   }
   // Fixed ranges win over the data's (y still includes 0).
-  if (Finite(c.x_min)) xlo = c.x_min;
-  if (Finite(c.x_max)) xhi = c.x_max;
+  if (Finite(XV(c.x_min))) xlo = XV(c.x_min);
+  if (Finite(XV(c.x_max))) xhi = XV(c.x_max);
   if (Finite(c.y_min)) ylo = std::min(c.y_min, 0.0);
   if (Finite(c.y_max)) yhi = std::max(c.y_max, 0.0);
   bool legend = false;
@@ -88,7 +93,9 @@ void DrawChart(Painter& p, const Chart& c, const PixelRect& P, const Layout& L) 
   PixelRect A = {P.x, P.y, P.w, P.h};
   std::vector<Tick> xticks, yticks;
   for (int round = 0; round < 2; ++round) {
-    xticks = LinearTicksAtMost(xlo, xhi, static_cast<int>(A.w / (sp * 4.0)) + 1);
+    const int xcount = static_cast<int>(A.w / (sp * 4.0)) + 1;
+    xticks = c.x_log ? LogTicks(std::pow(10.0, xlo), std::pow(10.0, xhi), xcount)
+                     : LinearTicksAtMost(xlo, xhi, xcount);
     yticks = LinearTicksAtMost(ylo, yhi, static_cast<int>(A.h / (sp * 2.2)) + 1);
     double ylab_w = 0.0;
     for (const Tick& t : yticks) ylab_w = std::max(ylab_w, double(font.Measure(t.label, sp)));
@@ -112,7 +119,7 @@ void DrawChart(Painter& p, const Chart& c, const PixelRect& P, const Layout& L) 
   p.Rect(P.x, P.Bottom() - lw, P.w, lw, {0.6f, 0.6f, 0.6f, 1.0f});
   p.Rect(P.x, P.y, lw, P.h, {0.6f, 0.6f, 0.6f, 1.0f});
   p.Rect(P.Right() - lw, P.y, lw, P.h, {0.6f, 0.6f, 0.6f, 1.0f});
-  auto X = [&](double v) { return A.x + (v - xlo) / (xhi - xlo) * A.w; };
+  auto X = [&](double v) { return A.x + (XV(v) - xlo) / (xhi - xlo) * A.w; };
   auto Y = [&](double v) { return A.Bottom() - (v - ylo) / (yhi - ylo) * A.h; };
   for (const Tick& t : xticks) p.Rect(std::round(X(t.value)), A.y, lw, A.h, kGridLine);
   for (const Tick& t : yticks) p.Rect(A.x, std::round(Y(t.value)), A.w, lw, kGridLine);
@@ -157,7 +164,7 @@ void DrawChart(Painter& p, const Chart& c, const PixelRect& P, const Layout& L) 
     Rgba fill = colors[k];
     fill.a *= 0.22f;
     auto ok = [&](size_t i) {
-      return Finite(s.x[i]) && Finite(s.band_lo[i]) && Finite(s.band_hi[i]);
+      return Finite(XV(s.x[i])) && Finite(s.band_lo[i]) && Finite(s.band_hi[i]);
     };
     for (size_t i = 0; i + 1 < s.x.size(); ++i) {
       if (!ok(i) || !ok(i + 1)) continue;
@@ -174,7 +181,7 @@ void DrawChart(Painter& p, const Chart& c, const PixelRect& P, const Layout& L) 
     if (s.markers) {
       // A scatter: error bars, then a dot on each point.
       for (size_t i = 0; i < s.x.size(); ++i) {
-        if (!Finite(s.x[i]) || !Finite(s.y[i])) continue;
+        if (!Finite(XV(s.x[i])) || !Finite(s.y[i])) continue;
         const double px = X(s.x[i]), py = Y(s.y[i]);
         if (!s.x_err.empty() && Finite(s.x_err[i])) {
           p.Line(X(s.x[i] - s.x_err[i]), py, X(s.x[i] + s.x_err[i]), py, 0.6 * sw, col, 0);
@@ -188,7 +195,7 @@ void DrawChart(Painter& p, const Chart& c, const PixelRect& P, const Layout& L) 
     }
     std::vector<std::array<double, 2>> pts;
     for (size_t i = 0; i < s.x.size(); ++i) {
-      if (!Finite(s.x[i]) || !Finite(s.y[i])) {
+      if (!Finite(XV(s.x[i])) || !Finite(s.y[i])) {
         p.Path(pts, sw, col, s.dashed);
         pts.clear();
         continue;

@@ -142,6 +142,7 @@ struct Chart {
   // series grow. y still always includes 0.
   double x_min = kNoValue, x_max = kNoValue;
   double y_min = kNoValue, y_max = kNoValue;
+  bool x_log = false;  // a log10 x axis (decade ticks); points with x <= 0 are left out
 };
 
 struct Frame {

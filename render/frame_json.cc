@@ -14,7 +14,7 @@
 //   "label"}], "notes": ["..."], "note_lines",
 //   "chart": {"series": [{"label", "x", "y", "color", "dashed"}], "x_label",
 //   "x_unit", "y_label", "y_unit", "placement": "auto"|"top-right"|"top-left"|"below",
-//   "inset_width", "inset_height", "x_min", "x_max", "y_min", "y_max"}, "scale_bar",
+//   "inset_width", "inset_height", "x_min", "x_max", "y_min", "y_max", "x_log"}, "scale_bar",
 //   "background", "plot_background" }
 #include "render/frame_json.h"
 
@@ -245,6 +245,7 @@ void Parse(const json& j, Frame* f) {
     c.x_max = Get<double>(*it, "x_max", kNoValue, cw);
     c.y_min = Get<double>(*it, "y_min", kNoValue, cw);
     c.y_max = Get<double>(*it, "y_max", kNoValue, cw);
+    c.x_log = Get<bool>(*it, "x_log", false, cw);
     f->chart = c;
   }
   f->scale_bar = Get<bool>(j, "scale_bar", true, w);
@@ -409,6 +410,7 @@ std::string FrameToJson(const Frame& f) {
                           std::pair{"y_min", c.y_min}, std::pair{"y_max", c.y_max}}) {
       if (std::isfinite(v)) cj[key] = N(v);
     }
+    if (c.x_log) cj["x_log"] = true;
     j["chart"] = cj;
   }
   j["scale_bar"] = f.scale_bar;

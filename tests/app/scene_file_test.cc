@@ -455,8 +455,8 @@ TEST(BadSceneTest, KeyAboveItsTableHeader) {
       "speed = 0.1\n",
       "k.toml");
   EXPECT_THAT(Joined(load.errors),
-              HasSubstr("k.toml:2:1: angle: unknown key; allowed keys: name, seed, threads and "
-                        "the tables grains,"));
+              HasSubstr("k.toml:2:1: angle: unknown key; allowed keys: name, seed, threads, quality "
+                        "and the tables grains,"));
   EXPECT_THAT(Joined(load.errors),
               HasSubstr("(angle is a key of [plate]; is it under the wrong table?)"));
 }

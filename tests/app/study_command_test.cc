@@ -89,6 +89,36 @@ class StudyCommandTest : public testing_support::TestFolder {
   std::string Out(const std::string& name) const { return (dir_ / name).string(); }
 };
 
+TEST_F(StudyCommandTest, TradeoffRunsTheStudyAndWritesTheTableTheCsvAndTheChart) {
+  const std::string small = std::string(FURROW_SOURCE_DIR) + "/scenes/studies/small.toml";
+  const Result r = Furrow("tradeoff " + small + " -o " + Out("T") + " --jobs 2");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const fs::path t = Out("T");
+  EXPECT_TRUE(fs::exists(t / "small" / "study.h5"));  // the study ran into its own folder
+  const std::string md = ReadText(t / "tradeoff.md");
+  EXPECT_THAT(md, HasSubstr("### small: plate.angle"));
+  EXPECT_THAT(md, HasSubstr("| 45 (ref) | 2 |"));
+  EXPECT_THAT(md, HasSubstr("![error against cost](tradeoff.png)"));
+  // Two cases x (drag, lift), after the header; the reference's error is zero.
+  const auto rows = CsvRows(t / "tradeoff.csv");
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(rows[0][2], "45");
+  EXPECT_EQ(rows[0][13], "drag");
+  EXPECT_EQ(rows[0][15], "0");
+  EXPECT_EQ(rows[2][2], "60");
+  EXPECT_NE(rows[2][15], "0");
+  EXPECT_GT(fs::file_size(t / "tradeoff.png"), 1000u);
+  // A rerun keeps the runs.
+  const Result again = Furrow("tradeoff " + small + " -o " + Out("T") + " --jobs 2");
+  ASSERT_EQ(again.code, 0) << again.output;
+  EXPECT_THAT(again.output, HasSubstr("(4 kept from before)"));
+  // A study file with an error runs nothing.
+  const Result bad = Furrow("tradeoff " + WriteStudy("bad", "[1]", "[axes]\nplate.angel = [1]\n") +
+                            " -o " + Out("U"));
+  EXPECT_EQ(bad.code, 2) << bad.output;
+  EXPECT_FALSE(fs::exists(Out("U")));
+}
+
 TEST_F(StudyCommandTest, TheSmallStudyRunsEveryRunAndWritesTheEnsemble) {
   const std::string small = std::string(FURROW_SOURCE_DIR) + "/scenes/studies/small.toml";
   const Result r = Furrow("study " + small + " -o " + Out("A") + " --jobs 2");

@@ -1,5 +1,6 @@
 // Study files: what a good one gives, and every problem of a bad one at its line and column.
 #include "app/study_file.h"
+#include "app/study_plan.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -187,12 +188,19 @@ TEST_F(StudyFileTest, AMissingStudyFileIsAnErrorNotACrash) {
   EXPECT_THAT(load.errors[0].Format(), HasSubstr("nope.toml:1:1: cannot open the study file"));
 }
 
-TEST(StudyFilesShipped, TheShippedStudiesLoad) {
-  for (const char* name : {"paper.toml", "small.toml"}) {
-    const StudyLoad load =
-        LoadStudyFile(std::string(FURROW_SOURCE_DIR) + "/scenes/studies/" + name);
-    EXPECT_TRUE(load.spec.has_value()) << name << "\n" << Joined(load.errors);
+TEST(StudyFilesShipped, TheShippedStudiesLoadAndPlan) {
+  // Every study file shipped, and every scene each one generates, checks clean.
+  int count = 0;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::string(FURROW_SOURCE_DIR) + "/scenes/studies")) {
+    if (entry.path().extension() != ".toml") continue;
+    ++count;
+    const StudyLoad load = LoadStudyFile(entry.path().string());
+    ASSERT_TRUE(load.spec.has_value()) << entry.path() << "\n" << Joined(load.errors);
+    const StudyPlanResult plan = PlanStudy(*load.spec);
+    EXPECT_TRUE(plan.plan.has_value()) << entry.path() << "\n" << Joined(plan.errors);
   }
+  EXPECT_GE(count, 11);  // paper, small and the nine tradeoff studies
 }
 
 }  // namespace

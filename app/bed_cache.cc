@@ -83,8 +83,7 @@ std::string BedCacheCanonicalText(const Scene& s) {
   for (const auto& [key, value] : SceneSettings(s)) {
     const std::string table = key.substr(0, key.find('.'));
     const bool shapes_bed = key == "seed" || table == "grains" || table == "contact" ||
-                            table == "container" || table == "bed" || table == "time" ||
-                            table == "neighbors";
+                            table == "container" || table == "bed" || table == "time";
     if (!shapes_bed || key == "bed.cache" || key == "bed.cache_dir") continue;
     std::visit([&](const auto& v) { Line(text, key.c_str(), v); }, value);
   }

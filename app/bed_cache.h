@@ -10,8 +10,9 @@
 //
 // Key: FNV-1a 64 over a canonical text of the values (doubles printed %.17g), stable across runs
 // and machines. It covers grains, contact, container, bed settings (not bed.cache and
-// bed.cache_dir), seed, time step, neighbour skin and furrow's version; not the plate, output, render, analysis
-// or thread count (results do not depend on the thread count).
+// bed.cache_dir), seed, time step and furrow's version; not the plate, output, render, analysis
+// or thread count (results do not depend on the thread count), nor the neighbour skin (it
+// changes no grain's motion: tests/engine/simulation_test.cc).
 #pragma once
 
 #include <iostream>

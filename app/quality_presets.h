@@ -19,8 +19,7 @@ struct PresetValue {
 };
 
 struct QualityPreset {
-  std::string_view name;      // "preview"
-  std::string_view measured;  // what docs/TRADEOFF.md measured for it, for the docs and `check`
+  std::string_view name;  // "preview"
   std::vector<PresetValue> values;
 };
 

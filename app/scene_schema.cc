@@ -52,10 +52,11 @@ std::vector<TableSpec> BuildSchema() {
                        "wait for each other, and tens of thousands exhaust the threads' stacks"},
       {.name = "quality", .field = FURROW_FIELD(std::string, quality),
        .choices = {"paper", "fast", "preview"}, .default_text = "none",
-       .meaning = "a preset of the speed knobs, measured in docs/TRADEOFF.md: paper (the "
-                  "paper's step, 0.272 t_c), fast (0.45 t_c), preview (0.45 t_c, grains "
-                  "radius 0.01 m, analysis.grid [100, 50], render.size [640, 360]); a key the "
-                  "scene gives overrides the preset's value"},
+       .meaning = "a preset of the speed knobs (docs/TRADEOFF.md): paper (the paper's step, "
+                  "0.272 t_c); fast (0.45 t_c: 1.2-1.4x faster, forces within what ten seeds "
+                  "resolve, +2 % +- 2 %); preview (0.45 t_c, grains.radius 0.0075 m, "
+                  "analysis.grid [100, 50], render.size [640, 360]: 2.5-2.9x faster, forces "
+                  "8-16 % high). A key the scene gives overrides the preset's value"},
   }});
 
   schema.push_back(TableSpec{"grains", "the grains: disks standing for cylinders 1 m long", {

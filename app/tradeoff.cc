@@ -315,56 +315,83 @@ std::string TradeoffCsv(const std::vector<TradeoffStudy>& studies) {
 }
 
 Canvas TradeoffChart(const std::vector<TradeoffStudy>& studies) {
-  Chart c;
-  c.title = "whole-travel drag error against cost; error bars 1.96 standard errors";
-  c.x_label = "cost: wall time / the reference's";
-  c.y_label = "|drag error|";
-  c.y_unit = "%";
-  c.x_log = true;
-  std::vector<std::pair<double, double>> points;
+  // One panel per case of the other axes (e.g. each plate speed), in order of appearance.
+  std::vector<std::string> contexts;
   for (const TradeoffStudy& s : studies) {
-    size_t drag = s.quantities.size();
-    for (size_t k = 0; k < s.quantities.size(); ++k) {
-      if (s.quantities[k].name == "drag") drag = k;
-    }
-    if (drag == s.quantities.size()) continue;
-    ChartSeries series;
-    series.label = s.knob;
-    series.markers = true;
     for (const TradeoffRow& r : s.rows) {
-      if (r.reference) continue;  // every reference sits at (1, 0)
-      const TradeoffError& e = r.errors[drag];
-      if (!Finite(r.cost_ratio) || !Finite(e.mean)) continue;
-      series.x.push_back(r.cost_ratio);
-      series.y.push_back(100.0 * std::fabs(e.mean));
-      series.y_err.push_back(Finite(e.mean_se) ? 196.0 * e.mean_se : 0.0);
-      points.push_back({r.cost_ratio, 100.0 * std::fabs(e.mean)});
+      if (std::find(contexts.begin(), contexts.end(), r.context) == contexts.end()) {
+        contexts.push_back(r.context);
+      }
     }
-    if (!series.x.empty()) c.series.push_back(std::move(series));
   }
-  points.push_back({1.0, 0.0});  // the references
-  ChartSeries reference{"reference", {1.0}, {0.0}};
-  reference.markers = true;
-  reference.color = {0.1f, 0.1f, 0.1f, 1.0f};
-  c.series.push_back(reference);
-  ChartSeries front{"Pareto front", {}, {}};
-  front.color = {0.1f, 0.1f, 0.1f, 1.0f};
-  front.dashed = true;
-  for (size_t i : ParetoFront(points)) {
-    front.x.push_back(points[i].first);
-    front.y.push_back(points[i].second);
-  }
-  c.series.push_back(front);
-  // Whole decades on the log axis, so that it has ticks at both ends.
-  double lo = 1.0, hi = 1.0;
-  for (const auto& [cost, error] : points) lo = std::min(lo, cost), hi = std::max(hi, cost);
-  const double first = std::floor(std::log10(lo) + 1e-9), last = std::ceil(std::log10(hi) - 1e-9);
-  c.x_min = std::pow(10.0, std::min(first, last - 1.0));
-  c.x_max = std::pow(10.0, last);
-  c.y_min = 0.0;
   Canvas canvas;
-  canvas.title = "Speed against accuracy: every knob against its reference";
-  canvas.charts = {c};
+  canvas.title =
+      "Each knob's whole-travel drag error against its study's reference, and the wall time of a "
+      "run (error bars 1.96 se)";
+  for (const std::string& context : contexts) {
+    Chart c;
+    c.title = context.empty() ? "every case" : context;
+    c.x_label = "wall time of a run";
+    c.x_unit = "s";
+    c.y_label = "|drag error|";
+    c.y_unit = "%";
+    c.x_log = true;
+    std::vector<std::pair<double, double>> points;
+    ChartSeries references{"references", {}, {}};
+    references.markers = true;
+    references.color = {0.1f, 0.1f, 0.1f, 1.0f};
+    for (const TradeoffStudy& s : studies) {
+      const auto drag = std::find_if(s.quantities.begin(), s.quantities.end(),
+                                     [](const TradeoffQuantity& q) { return q.name == "drag"; });
+      // Only knobs that change what is simulated (the steps or the grains): the others (the
+      // skin, the log, the fields, the frames) run the same runs, their drag error is
+      // nothing but the log's sampling, and their table says what they cost.
+      const bool changes_runs = std::any_of(s.rows.begin(), s.rows.end(), [](const TradeoffRow& r) {
+        return Finite(r.grain_steps_ratio) && r.grain_steps_ratio != 1.0;
+      });
+      if (drag == s.quantities.end() || !changes_runs) continue;
+      const size_t k = size_t(drag - s.quantities.begin());
+      ChartSeries series;
+      series.label = s.knob;
+      series.markers = true;
+      for (const TradeoffRow& r : s.rows) {
+        if (r.context != context || !Finite(r.cost.wall_s)) continue;
+        if (r.reference) {
+          references.x.push_back(r.cost.wall_s);
+          references.y.push_back(0.0);
+          points.push_back({r.cost.wall_s, 0.0});
+          continue;
+        }
+        const TradeoffError& e = r.errors[k];
+        if (!Finite(e.mean)) continue;
+        series.x.push_back(r.cost.wall_s);
+        series.y.push_back(100.0 * std::fabs(e.mean));
+        series.y_err.push_back(Finite(e.mean_se) ? 196.0 * e.mean_se : 0.0);
+        points.push_back({r.cost.wall_s, 100.0 * std::fabs(e.mean)});
+      }
+      if (!series.x.empty()) c.series.push_back(std::move(series));
+    }
+    if (points.empty()) continue;
+    c.series.push_back(references);
+    ChartSeries front{"Pareto front", {}, {}};
+    front.color = {0.1f, 0.1f, 0.1f, 1.0f};
+    front.dashed = true;
+    for (size_t i : ParetoFront(points)) {
+      front.x.push_back(points[i].first);
+      front.y.push_back(points[i].second);
+    }
+    c.series.push_back(front);
+    // Whole decades on the log axis, so that it has ticks at both ends.
+    double lo = INFINITY, hi = 0.0;
+    for (const auto& [cost, error] : points) lo = std::min(lo, cost), hi = std::max(hi, cost);
+    const double first = std::floor(std::log10(lo) + 1e-9);
+    const double last = std::ceil(std::log10(hi) - 1e-9);
+    c.x_min = std::pow(10.0, std::min(first, last - 1.0));
+    c.x_max = std::pow(10.0, last);
+    c.y_min = 0.0;
+    canvas.charts.push_back(std::move(c));
+  }
+  canvas.columns = std::max<int>(1, int(canvas.charts.size()));
   return canvas;
 }
 

@@ -85,8 +85,11 @@ std::vector<size_t> ParetoFront(const std::vector<std::pair<double, double>>& po
 std::string TradeoffMarkdown(const std::vector<TradeoffStudy>& studies);
 // One line per row and quantity.
 std::string TradeoffCsv(const std::vector<TradeoffStudy>& studies);
-// The chart: the whole-travel drag error of every row against its cost ratio (log axis),
-// one colour per study, error bars of 1.96 standard errors, and the Pareto front.
+// The chart, one panel per case of the other axes (e.g. each plate speed): the
+// whole-travel drag error of every row against the wall time of its runs (log axis), one
+// colour per study, error bars of 1.96 standard errors, each study's reference at zero
+// error, and the Pareto front over them all. Studies whose cases all run the same
+// grain-steps (the same runs) are left out.
 Canvas TradeoffChart(const std::vector<TradeoffStudy>& studies);
 
 }  // namespace furrow

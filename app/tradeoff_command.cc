@@ -1,5 +1,6 @@
 #include "app/tradeoff_command.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -146,11 +147,13 @@ int TradeoffCommand(const TradeoffOptions& options) {
   WriteFileAtomically(md,
                       std::string(kPreamble) + "![error against cost](tradeoff.png)\n\n" + tables);
   WriteFileAtomically(csv, TradeoffCsv(studies));
+  const Canvas chart = TradeoffChart(studies);
+  const int width = std::min(3000, 200 + 1000 * std::max<int>(1, int(chart.charts.size())));
   std::string why;
-  const std::unique_ptr<Renderer> renderer = Renderer::Create(1600, 1000, DefaultFontPath(), &why);
+  const std::unique_ptr<Renderer> renderer = Renderer::Create(width, 1000, DefaultFontPath(), &why);
   if (!renderer) throw InputError("the renderer cannot start: " + why);
   Image image;
-  if (std::string e = renderer->Render(TradeoffChart(studies), &image); !e.empty()) {
+  if (std::string e = renderer->Render(chart, &image); !e.empty()) {
     throw IoError("the tradeoff chart is not drawn: " + e);
   }
   if (std::string e = WritePng(image, png); !e.empty()) throw IoError(e);

@@ -72,8 +72,9 @@ struct TimeSpec {
 };
 
 // The Verlet list: pairs closer than r_i + r_j + skin are kept until a grain has moved
-// half a skin. The skin changes the cost only (the list is rebuilt before a contact can
-// be missed), and the order of the sums at round-off.
+// half a skin. The skin changes the cost only: the list is rebuilt before a contact can be
+// missed, and a listed pair that does not touch adds an exact zero, so no grain moves
+// differently (only the energy ledger's sums over pairs differ, at round-off).
 struct NeighborSpec {
   double skin = 0.35;  // of the mean radius: 1.75 mm for the paper's grains (docs/TRADEOFF.md)
 };

@@ -131,24 +131,36 @@ TEST(Tradeoff, TheParetoFrontKeepsOnlyPointsNothingBeats) {
   EXPECT_TRUE(ParetoFront({}).empty());
 }
 
-TEST(Tradeoff, TheChartHasALogCostAxisAndTheFront) {
+TEST(Tradeoff, TheChartHasAPanelPerSpeedWithALogCostAxisAndTheFront) {
   const Synthetic s = TwoByTwo();
   const Canvas canvas = TradeoffChart({CompareWithReference(s.data, s.index, s.costs, {})});
-  ASSERT_EQ(canvas.charts.size(), 1u);
+  ASSERT_EQ(canvas.charts.size(), 2u);  // plate.speed = 0.1 and 0.2
+  EXPECT_EQ(canvas.columns, 2);
   const Chart& c = canvas.charts[0];
   EXPECT_TRUE(c.x_log);
-  EXPECT_DOUBLE_EQ(c.x_min, 0.1);  // whole decades around 0.2 and 1
-  EXPECT_DOUBLE_EQ(c.x_max, 1.0);
-  ASSERT_GE(c.series.size(), 3u);
+  EXPECT_THAT(c.title, HasSubstr("plate.speed=0.1"));
+  EXPECT_DOUBLE_EQ(c.x_min, 1.0);  // whole decades around 2 s and 10 s
+  EXPECT_DOUBLE_EQ(c.x_max, 10.0);
+  ASSERT_EQ(c.series.size(), 3u);  // time.dt, the references, the front
   const ChartSeries& points = c.series[0];
-  ASSERT_EQ(points.x.size(), 2u);  // the two non-reference cases
+  EXPECT_EQ(points.x, (std::vector<double>{2.0}));
   EXPECT_DOUBLE_EQ(points.y[0], 10.0);
   EXPECT_DOUBLE_EQ(points.y_err[0], 1.96 * 5.0);
+  EXPECT_EQ(c.series[1].x, (std::vector<double>{10.0}));  // the reference, at zero error
   const ChartSeries& front = c.series.back();
   EXPECT_EQ(front.label, "Pareto front");
-  // (0.2, 0.5 %) beats (0.2, 10 %); then the reference.
-  EXPECT_EQ(front.x, (std::vector<double>{0.2, 1.0}));
-  EXPECT_DOUBLE_EQ(front.y[0], 0.5);
+  EXPECT_EQ(front.x, (std::vector<double>{2.0, 10.0}));
+  // At 0.2 m/s: (1 s, 0.5 %) and the reference (5 s, 0).
+  const ChartSeries& fast = canvas.charts[1].series.back();
+  EXPECT_EQ(fast.x, (std::vector<double>{1.0, 5.0}));
+  EXPECT_DOUBLE_EQ(fast.y[0], 0.5);
+}
+
+TEST(Tradeoff, TheChartLeavesOutKnobsThatRunTheSameRuns) {
+  Synthetic s = TwoByTwo();
+  for (TradeoffCost& c : s.costs) c.grain_steps = 5e6;  // e.g. the log interval
+  const Canvas canvas = TradeoffChart({CompareWithReference(s.data, s.index, s.costs, {})});
+  EXPECT_TRUE(canvas.charts.empty());  // nothing left to draw
 }
 
 // The quality presets, through the scene parser.
@@ -177,7 +189,7 @@ TEST(QualityPresets, APresetSetsWhatTheSceneLeavesOut) {
   const Scene preview = Parsed(std::string("quality = \"preview\"\n") + kScene);
   EXPECT_DOUBLE_EQ(plain.time.dt_fraction, 0.07);
   EXPECT_DOUBLE_EQ(preview.time.dt_fraction, 0.45);
-  EXPECT_DOUBLE_EQ(preview.grains.mean_radius, 0.01);
+  EXPECT_DOUBLE_EQ(preview.grains.mean_radius, 0.0075);
   EXPECT_EQ(preview.analysis.grid_nx, 100);
   EXPECT_EQ(preview.analysis.grid_ny, 50);
   EXPECT_EQ(preview.render.width, 640);
@@ -212,24 +224,28 @@ TEST(QualityPresets, ThePresetsStepIsNotWarnedButTheSameStepGivenIs) {
 }
 
 TEST(QualityPresets, AProblemWithAPresetsValueSaysWhereItCameFrom) {
-  // Preview's 1 cm grains in a box 0.1 m deep: the bed check blames the preset's radius.
-  const SceneLoad load =
-      ParseSceneText(std::string("quality = \"preview\"\n") + kScene +
-                         "[container]\nwidth = 0.3\nheight = 0.15\n[bed]\ndepth = 0.1\n",
-                     "q.toml", {});
+  // Preview's 7.5 mm grains in a bed 3 cm deep: about 84 grains, warned and blamed on the
+  // preset's radius, at the quality line.
+  const SceneLoad load = ParseSceneText(
+      "name = \"q\"\nquality = \"preview\"\n[plate]\nangle = 60\ndepth = 0.015\nspeed = 0.1\n"
+      "[bed]\ndepth = 0.03\n",
+      "q.toml", {});
+  ASSERT_TRUE(load.errors.empty()) << load.errors[0].Format();
   std::string all;
-  for (const SceneIssue& i : load.errors) all += i.Format() + "\n";
   for (const SceneIssue& i : load.warnings) all += i.Format() + "\n";
-  EXPECT_THAT(all, HasSubstr("q.toml:1:11: quality: \"preview\" sets grains.radius = 0.01: "));
+  EXPECT_THAT(all, HasSubstr("q.toml:2:11: quality: \"preview\" sets grains.radius = 0.0075: "
+                             "the bed holds only about 84 grains"));
   EXPECT_THAT(all, HasSubstr("(give grains.radius in the scene to override the preset)"));
 }
 
-TEST(NeighborSkin, TheSkinIsAFractionOfTheMeanRadiusAndPartOfTheBedsKey) {
+TEST(NeighborSkin, TheSkinIsAFractionOfTheMeanRadiusAndNotPartOfTheBedsKey) {
   const Scene plain = Parsed(kScene);
   const Scene wide = Parsed(std::string(kScene) + "[neighbors]\nskin = 1.0\n");
   EXPECT_DOUBLE_EQ(CompileModel(plain).skin, 0.35 * 0.005);
   EXPECT_DOUBLE_EQ(CompileModel(wide).skin, 1.0 * 0.005);
-  EXPECT_NE(BedCacheKey(plain), BedCacheKey(wide));  // the skin changes the pour at round-off
+  // The skin changes no grain's motion (Simulation.TheNeighbourSkinChangesNoGrainsMotion):
+  // beds prepared with any skin are the same bed.
+  EXPECT_EQ(BedCacheKey(plain), BedCacheKey(wide));
   SceneLoad bad;
   bad = ParseSceneText(std::string(kScene) + "[neighbors]\nskin = 0\n", "q.toml", {});
   ASSERT_FALSE(bad.errors.empty());

@@ -58,6 +58,31 @@ TEST(Simulation, ThreadCountDoesNotChangeTheResult) {
 }
 #endif
 
+TEST(Simulation, TheNeighbourSkinChangesNoGrainsMotion) {
+  // A pair in the list that does not touch adds an exact 0 to its grains' forces, and the
+  // pairs are summed in grain order whatever the list holds: a wider skin only lists more
+  // of them and rebuilds less often. Bed and plow come out the same to the last bit (not the
+  // state's hash: that holds the pair list itself).
+  Scene thin = testing::SmallBedScene();
+  thin.neighbors.skin = 0.1;
+  Scene wide = thin;
+  wide.neighbors.skin = 1.5;
+  const Model a = CompileModel(thin), b = CompileModel(wide);
+  ASSERT_NE(a.skin, b.skin);
+  const PreparedBed bed_a = PrepareBed(a), bed_b = PrepareBed(b);
+  EXPECT_EQ(bed_a.grains.x, bed_b.grains.x);
+  EXPECT_EQ(bed_a.grains.y, bed_b.grains.y);
+  EXPECT_EQ(bed_a.grains.vx, bed_b.grains.vx);
+  EXPECT_EQ(bed_a.grains.vy, bed_b.grains.vy);
+  EXPECT_EQ(bed_a.grains.omega, bed_b.grains.omega);
+  const testing::PlowRecord one = testing::RunPlow(a, bed_a, 2000);
+  const testing::PlowRecord two = testing::RunPlow(b, bed_b, 2000);
+  ASSERT_EQ(one.outcome.status, RunStatus::kComplete) << one.outcome.message;
+  EXPECT_EQ(one.drag, two.drag);
+  EXPECT_EQ(one.lift, two.lift);  // 2,000 steps of the plate's forces, to the bit
+  EXPECT_GT(*std::max_element(one.drag.begin(), one.drag.end()), 1.0);
+}
+
 TEST(Simulation, ReorderingTheGrainsChangesOnlyRoundOff) {
   const Scene scene = testing::SmallBedScene();
   const Snapshot bed = PrepareBed(CompileModel(scene)).grains;

@@ -80,6 +80,14 @@ std::string ErrorText(double mean, double se, bool points) {
   return Percent(mean) + unit + " ± " + (Finite(se) ? Printf("%.1f", 100.0 * se) : "?") + unit;
 }
 
+// The reference's own value: "35.6 ± 0.9 N/m", a share "21.2 % ± 1.1 %", or "—".
+std::string ValueText(const BinStats& v, const TradeoffQuantity& q) {
+  if (!Finite(v.mean)) return "—";
+  if (q.points) return Printf("%.1f %% ± %.1f %%", 100.0 * v.mean, 100.0 * v.se);
+  const std::string unit = q.unit.empty() ? "" : " " + q.unit;
+  return Printf("%.3g ± %.2g", v.mean, v.se) + unit;
+}
+
 // "9.6 % (se 5.6 %)": a worst window's |error| and its standard error, or "—".
 std::string WorstText(const TradeoffError& e) {
   if (!Finite(e.worst)) return "—";
@@ -117,12 +125,13 @@ TradeoffStudy CompareWithReference(const ReportData& data, const StudyIndex& ind
     int measure;  // -1 = none: the whole travel from the curve's bins
   };
   const std::vector<Source> sources = {
-      {{"drag", false}, &ReportCase::drag, kMeasureDrag},
-      {{"lift", false}, &ReportCase::lift, kMeasureLift},
-      {{"pile height", false}, &ReportCase::pile_height, -1},
-      {{"phi_d", false}, nullptr, kMeasurePhiD},
-      {{"bed share I < 1e-3", true}, nullptr, kMeasureBedBelow},
-      {{"near-plate median I", false}, nullptr, kMeasureNearI},
+      {{"drag", false, "N/m"}, &ReportCase::drag, kMeasureDrag},
+      {{"lift", false, "N/m"}, &ReportCase::lift, kMeasureLift},
+      {{"pile height", false, "m"}, &ReportCase::pile_height, -1},
+      {{"phi_d", false, "deg"}, nullptr, kMeasurePhiD},
+      {{"bed share I < 1e-3", true, ""}, nullptr, kMeasureBedBelow},
+      {{"far-bed share I < 1e-3", true, ""}, nullptr, kMeasureFarBelow},
+      {{"near-plate median I", false, ""}, nullptr, kMeasureNearI},
   };
   std::vector<const Source*> used;
   for (const Source& s : sources) {
@@ -173,6 +182,19 @@ TradeoffStudy CompareWithReference(const ReportData& data, const StudyIndex& ind
         }
       }
       row.errors.push_back(e);
+      BinStats own;
+      if (c && s->measure >= 0) {
+        own = c->measures[size_t(s->measure)];
+      } else if (c && s->curve) {  // the mean of the bins, with the mean of their se (a bound)
+        const EnsembleCurve& curve = c->*(s->curve);
+        double sum = 0.0, se = 0.0;
+        int n = 0;
+        for (const BinStats& b : curve.stats) {
+          if (Finite(b.mean)) sum += b.mean, se += b.se, ++n;
+        }
+        if (n > 0) own = {sum / n, se / n, n};
+      }
+      row.values.push_back(own);
     }
     out.rows.push_back(std::move(row));
   }
@@ -234,8 +256,8 @@ std::string TradeoffMarkdown(const std::vector<TradeoffStudy>& studies) {
         const std::string& name = s.quantities[k].name;
         const bool curve = name == "drag" || name == "lift" || name == "pile height";
         if (r.reference) {
-          md += " reference |";
-          if (curve) md += " reference |";
+          Cell(&md, "ref: " + ValueText(r.values[k], s.quantities[k]));
+          if (curve) Cell(&md, "ref");
           continue;
         }
         Cell(&md, ErrorText(e.mean, e.mean_se, points) + Verdict(e));

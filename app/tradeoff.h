@@ -13,7 +13,8 @@
 //   tradeoff studies), with that bin's standard error.
 // Forces and the pile height are relative to the reference's mean over the travel (a window
 // near x = 0 holds almost no force); phi_d and the near-plate inertial number relative to the
-// reference's value; the share of the bed below I = 1e-3 in absolute percentage points.
+// reference's value; the shares of the bed below I = 1e-3 (all of it, and beyond 10 d of the
+// plate) in absolute percentage points.
 #pragma once
 
 #include <limits>
@@ -48,6 +49,7 @@ struct TradeoffError {
 struct TradeoffQuantity {
   std::string name;     // "drag"
   bool points = false;  // an absolute difference of a share (percentage points), not relative
+  std::string unit;     // of its own value: "N/m", "m"; "" for a share or a number
 };
 
 struct TradeoffRow {
@@ -61,6 +63,9 @@ struct TradeoffRow {
   double grain_steps_ratio = kTradeoffNone;  // grain-steps / the reference's
   int grains = 0;                            // the first run's, after insertion
   std::vector<TradeoffError> errors;         // one per TradeoffStudy::quantities
+  // The case's own whole-travel value of each quantity (mean and se over its seeds), which
+  // the reference's row shows.
+  std::vector<BinStats> values;
 };
 
 struct TradeoffStudy {

@@ -88,7 +88,8 @@ constexpr const char* kPreamble =
     "that window's standard error.\n"
     "- Forces and the pile height are relative to the reference's mean over the travel; "
     "phi_d and the near-plate median inertial number to the reference's value; the bed's "
-    "share below I = 1e-3 is in percentage points (pt).\n"
+    "shares below I = 1e-3 (all of it, and beyond 10 d of the plate) are in percentage "
+    "points (pt). The reference's row gives its own value, mean ± se over its seeds.\n"
     "- cost: the runs' mean wall time (the run only; beds are prepared once per seed and "
     "cached) ± its standard error, and the grain-steps (steps x grains), which do not depend "
     "on the machine.\n\n";
@@ -144,22 +145,33 @@ int TradeoffCommand(const TradeoffOptions& options) {
   const std::string csv = (fs::path(options.out_dir) / "tradeoff.csv").string();
   const std::string png = (fs::path(options.out_dir) / "tradeoff.png").string();
   const std::string tables = TradeoffMarkdown(studies);
-  WriteFileAtomically(md,
-                      std::string(kPreamble) + "![error against cost](tradeoff.png)\n\n" + tables);
-  WriteFileAtomically(csv, TradeoffCsv(studies));
   const Canvas chart = TradeoffChart(studies);
-  const int width = std::min(3000, 200 + 1000 * std::max<int>(1, int(chart.charts.size())));
-  std::string why;
-  const std::unique_ptr<Renderer> renderer = Renderer::Create(width, 1000, DefaultFontPath(), &why);
-  if (!renderer) throw InputError("the renderer cannot start: " + why);
-  Image image;
-  if (std::string e = renderer->Render(chart, &image); !e.empty()) {
-    throw IoError("the tradeoff chart is not drawn: " + e);
+  // No chart when no knob changes the runs (all of them are costs only): said, not drawn.
+  const std::string picture =
+      chart.charts.empty()
+          ? "No chart: no knob here changes what is simulated (the steps or the grains), so "
+            "every drag error is the log's sampling; the tables give the costs.\n\n"
+          : "![error against cost](tradeoff.png)\n\n";
+  WriteFileAtomically(md, std::string(kPreamble) + picture + tables);
+  WriteFileAtomically(csv, TradeoffCsv(studies));
+  std::error_code stale;
+  fs::remove(png, stale);  // a chart from an earlier run would no longer match the tables
+  if (!chart.charts.empty()) {
+    const int width = std::min(3000, 200 + 1000 * int(chart.charts.size()));
+    std::string why;
+    const std::unique_ptr<Renderer> renderer =
+        Renderer::Create(width, 1000, DefaultFontPath(), &why);
+    if (!renderer) throw InputError("the renderer cannot start: " + why);
+    Image image;
+    if (std::string e = renderer->Render(chart, &image); !e.empty()) {
+      throw IoError("the tradeoff chart is not drawn: " + e);
+    }
+    if (std::string e = WritePng(image, png); !e.empty()) throw IoError(e);
   }
-  if (std::string e = WritePng(image, png); !e.empty()) throw IoError(e);
   if (!options.quiet) {
     std::printf("%s", tables.c_str());
-    std::printf("tradeoff: %s, %s, %s\n", md.c_str(), csv.c_str(), png.c_str());
+    std::printf("tradeoff: %s, %s%s\n", md.c_str(), csv.c_str(),
+                chart.charts.empty() ? " (no chart)" : (", " + png).c_str());
   }
   return kExitOk;
 }

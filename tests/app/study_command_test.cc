@@ -112,6 +112,13 @@ TEST_F(StudyCommandTest, TradeoffRunsTheStudyAndWritesTheTableTheCsvAndTheChart)
   const Result again = Furrow("tradeoff " + small + " -o " + Out("T") + " --jobs 2");
   ASSERT_EQ(again.code, 0) << again.output;
   EXPECT_THAT(again.output, HasSubstr("(4 kept from before)"));
+  // Cases that all run the same runs (here: the log's interval) give tables, and no chart.
+  const Result same = Furrow(
+      "tradeoff " + WriteStudy("same", "[1]", "[axes]\noutput.log_interval = [1e-3, 2e-3]\n") +
+      " -o " + Out("S"));
+  ASSERT_EQ(same.code, 0) << same.output;
+  EXPECT_THAT(ReadText(fs::path(Out("S")) / "tradeoff.md"), HasSubstr("No chart: no knob here"));
+  EXPECT_FALSE(fs::exists(fs::path(Out("S")) / "tradeoff.png"));
   // A study file with an error runs nothing.
   const Result bad = Furrow("tradeoff " + WriteStudy("bad", "[1]", "[axes]\nplate.angel = [1]\n") +
                             " -o " + Out("U"));

@@ -98,6 +98,7 @@ TEST(Tradeoff, TheTableMarksOnlyAResolvedErrorAsSystematic) {
   Synthetic s = TwoByTwo();
   const std::string resolved =
       TradeoffMarkdown({CompareWithReference(s.data, s.index, s.costs, {})});
+  EXPECT_THAT(resolved, HasSubstr("| ref: 100 ± 3 N/m | ref |"));  // the reference's own value
   // +10 % +- 5 % is two standard errors: not more than two, so not marked.
   EXPECT_THAT(resolved, HasSubstr("+10.0 % ± 5.0 % |"));
   s.data.cases[1].measures[kMeasureDrag].mean = 111.0;  // +11 % +- 5 %: resolved

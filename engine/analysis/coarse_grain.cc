@@ -101,7 +101,7 @@ void Accumulate(const Snapshot& s, FieldMask m, const Kernel& kernel, const Fiel
     if (!kernel.Block(x, x, y, y, patch)) continue;
     kernel.Fill(x, y, grad, patch);
     const double mass = s.mass[g], area = kPi * s.radius[g] * s.radius[g];
-    const double vx = vel ? s.vx[g] : 0.0, vy = vel ? s.vy[g] : 0.0;
+    const double vx = vel || kin ? s.vx[g] : 0.0, vy = vel || kin ? s.vy[g] : 0.0;
     const double mvx = mass * vx, mvy = mass * vy;
     const double mxx = mvx * vx, mxy = mvx * vy, myy = mvy * vy;
     const int ni = patch->ni;
@@ -354,8 +354,14 @@ void CoarseGrainer::ComputeAverage(std::span<const Snapshot* const> window,
   Sums& sums = scratch_->sums;
   Patch& patch = scratch_->patch;
   sums.Resize(n, m, options_.kinetic_stress);
+  // Where the velocity comes from the window's displacements (below), the frames' own
+  // momentum sums would be thrown away: they are not made (two thirds of the work).
+  const bool from_displacement =
+      options_.velocity_from_displacement && window.size() >= 2 && (m & kFieldVelocity);
+  const FieldMask frame_mask =
+      from_displacement ? m & ~FieldMask(kFieldVelocity | kFieldVelocityGradient) : m;
   for (const Snapshot* s : window)
-    Accumulate(*s, m, kernel, grid, options_.kinetic_stress, &sums, &patch);
+    Accumulate(*s, frame_mask, kernel, grid, options_.kinetic_stress, &sums, &patch);
   if (window.size() > 1) {
     const double inv = 1.0 / static_cast<double>(window.size());
     for (auto* v : {&sums.phi, &sums.rho, &sums.px, &sums.py, &sums.drx, &sums.dry, &sums.dpxx,
@@ -370,7 +376,7 @@ void CoarseGrainer::ComputeAverage(std::span<const Snapshot* const> window,
   // momentum is spread from the window's first positions and normalised by the density
   // there, so that V and its gradient come from one consistent set of sums.
   const std::vector<double>* velocity_density = &sums.rho;
-  if (options_.velocity_from_displacement && window.size() >= 2 && (m & kFieldVelocity)) {
+  if (from_displacement) {
     Snapshot& d = scratch_->displaced;
     DisplacementVelocities(*window.front(), *window.back(), &d);
     Sums& motion = scratch_->motion;

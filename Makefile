@@ -33,7 +33,7 @@ fuzz:
 
 # The speed/accuracy trade (docs/TRADEOFF.md): every knob's study and its table, chart and
 # CSV against the study's first case, in $(TRADEOFF_OUT)/. `make tradeoff TRADEOFF="dt skin"`
-# runs some (scenes/studies/tradeoff_<knob>.toml); all of them take ~25 minutes here.
+# runs some (scenes/studies/tradeoff_<knob>.toml); all of them take ~17 minutes here.
 tradeoff: build
 	./$(BUILD)/furrow tradeoff $(foreach knob,$(TRADEOFF),scenes/studies/tradeoff_$(knob).toml) -o $(TRADEOFF_OUT) --jobs $(JOBS)
 

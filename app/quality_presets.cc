@@ -6,7 +6,7 @@ const std::vector<QualityPreset>& QualityPresets() {
   // Chosen from, and measured by, `make tradeoff` (scenes/studies/tradeoff_presets.toml, against
   // "paper" on the paper's A = 60 deg case at V = 0.1 and 0.2 m/s, ten seeds each;
   // docs/TRADEOFF.md): "fast" is the largest step the time-step study cannot tell from
-  // 0.02 t_c; "preview" adds grains 1.5x the paper's, the cheapest grain size on the front.
+  // 0.01 t_c; "preview" adds grains 1.5x the paper's, the cheapest grain size on the front.
   static const std::vector<QualityPreset> presets = {
       {.name = "paper",
        .values = {{"time.dt_fraction", "0.272", [](Scene& s) { s.time.dt_fraction = 0.272; }}}},

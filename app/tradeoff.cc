@@ -195,6 +195,15 @@ TradeoffStudy CompareWithReference(const ReportData& data, const StudyIndex& ind
         if (n > 0) own = {sum / n, se / n, n};
       }
       row.values.push_back(own);
+      // One run's sd in a window, mean over the windows (se sqrt(n) of each bin).
+      double sd = 0.0;
+      int bins = 0;
+      if (c && s->curve) {
+        for (const BinStats& b : (c->*(s->curve)).stats) {
+          if (Finite(b.se) && b.n > 1) sd += b.se * std::sqrt(double(b.n)), ++bins;
+        }
+      }
+      row.window_sd.push_back(bins > 0 ? sd / bins : kTradeoffNone);
     }
     out.rows.push_back(std::move(row));
   }
@@ -267,6 +276,40 @@ std::string TradeoffMarkdown(const std::vector<TradeoffStudy>& studies) {
     }
     md += "\n";
   }
+  // The ensemble size: what one seed scatters, from each reference's own standard errors
+  // (sd = se sqrt(n)), and the standard error n seeds give, sd / sqrt(n), against the cost n.
+  md +=
+      "### The ensemble size\n\n"
+      "One run's scatter (sd over the seeds) of its whole-travel drag and of a window's, from "
+      "each reference's ensemble, and the standard error of an ensemble of n seeds, "
+      "sd / sqrt(n), relative to the reference's mean force. The cost is n runs.\n\n"
+      "| study | case | seeds | one run's sd: drag, whole travel | one run's sd: drag, a "
+      "window (mean) | se at 1 / 5 / 10 / 20 / 50 seeds: whole travel | the same: a window |\n"
+      "|---|---|---|---|---|---|---|\n";
+  for (const TradeoffStudy& s : studies) {
+    const auto drag = std::find_if(s.quantities.begin(), s.quantities.end(),
+                                   [](const TradeoffQuantity& q) { return q.name == "drag"; });
+    if (drag == s.quantities.end()) continue;
+    const size_t k = size_t(drag - s.quantities.begin());
+    for (const TradeoffRow& r : s.rows) {
+      if (!r.reference || !Finite(r.values[k].mean) || r.values[k].n < 2) continue;
+      const double level = std::fabs(r.values[k].mean);
+      const double sd_whole = r.values[k].se * std::sqrt(double(r.values[k].n)) / level;
+      const double sd_window = r.window_sd[k] / level;
+      auto series = [](double sd) {
+        std::string out;
+        for (int n : {1, 5, 10, 20, 50}) {
+          out += (out.empty() ? "" : " / ") + Printf("%.1f", 100.0 * sd / std::sqrt(double(n)));
+        }
+        return out + " %";
+      };
+      md += "| " + s.name + " | " + (r.context.empty() ? "—" : r.context) + " | " +
+            std::to_string(r.values[k].n) + " | " + Printf("%.1f %%", 100.0 * sd_whole) + " | " +
+            Printf("%.1f %%", 100.0 * sd_window) + " | " + series(sd_whole) + " | " +
+            series(sd_window) + " |\n";
+    }
+  }
+  md += "\n";
   // The presets: their speed-up and error, as the scene key's documentation quotes them.
   for (const TradeoffStudy& s : studies) {
     if (s.knob != "quality") continue;

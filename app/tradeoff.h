@@ -66,6 +66,8 @@ struct TradeoffRow {
   // The case's own whole-travel value of each quantity (mean and se over its seeds), which
   // the reference's row shows.
   std::vector<BinStats> values;
+  // One run's sd over the seeds in a travel window, mean over the windows (curves only).
+  std::vector<double> window_sd;
 };
 
 struct TradeoffStudy {

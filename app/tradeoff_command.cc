@@ -10,6 +10,7 @@
 #include "app/exit_codes.h"
 #include "app/report_load.h"
 #include "app/study_command.h"
+#include "app/study_ensemble.h"
 #include "app/study_file.h"
 #include "app/study_folder.h"
 #include "app/tradeoff.h"
@@ -22,18 +23,6 @@ namespace furrow {
 namespace fs = std::filesystem;
 
 namespace {
-
-// Mean and standard error of a list (NaN when it is too short).
-std::pair<double, double> MeanAndSe(const std::vector<double>& v) {
-  if (v.empty()) return {kTradeoffNone, kTradeoffNone};
-  double sum = 0.0;
-  for (double x : v) sum += x;
-  const double mean = sum / double(v.size());
-  if (v.size() < 2) return {mean, kTradeoffNone};
-  double ss = 0.0;
-  for (double x : v) ss += (x - mean) * (x - mean);
-  return {mean, std::sqrt(ss / double(v.size() - 1) / double(v.size()))};
-}
 
 // Each case's cost from its complete runs' summary.json, and its grain count (the first
 // complete run's).
@@ -65,9 +54,11 @@ void ReadCosts(const std::string& dir, const StudyPlan& plan, std::vector<Tradeo
   costs->clear();
   for (size_t c = 0; c < plan.cases.size(); ++c) {
     TradeoffCost cost;
-    std::tie(cost.wall_s, cost.wall_se) = MeanAndSe(wall[c]);
-    cost.steps = MeanAndSe(steps[c]).first;
-    cost.grain_steps = MeanAndSe(grain_steps[c]).first;
+    const BinStats w = MeanAndStandardError(wall[c]);
+    cost.wall_s = w.mean;
+    cost.wall_se = w.se;
+    cost.steps = MeanAndStandardError(steps[c]).mean;
+    cost.grain_steps = MeanAndStandardError(grain_steps[c]).mean;
     cost.runs = int(wall[c].size());
     costs->push_back(cost);
   }

@@ -108,6 +108,15 @@ TEST(Tradeoff, TheTableMarksOnlyAResolvedErrorAsSystematic) {
   EXPECT_THAT(marked, Not(HasSubstr("+0.5 % ± 1.4 % **")));
 }
 
+TEST(Tradeoff, TheEnsembleSizeTableScalesOneRunsScatter) {
+  const Synthetic s = TwoByTwo();
+  const std::string md = TradeoffMarkdown({CompareWithReference(s.data, s.index, s.costs, {})});
+  // Case 0: se 3 N/m over 10 seeds is one run's sd 3 sqrt(10) = 9.49 N/m, 9.5 % of 100 N/m;
+  // its windows' se 1 N/m, sd 3.2 %; n seeds give sd / sqrt(n).
+  EXPECT_THAT(md, HasSubstr("| trial | plate.speed=0.1 | 10 | 9.5 % | 3.2 % | "
+                            "9.5 / 4.2 / 3.0 / 2.1 / 1.3 % | 3.2 / 1.4 / 1.0 / 0.7 / 0.4 % |"));
+}
+
 TEST(Tradeoff, ThePresetsTableGivesSpeedUpsAgainstTheReference) {
   Synthetic s = TwoByTwo();
   s.index.plan.axes.back() = "quality";

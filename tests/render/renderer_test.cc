@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "render/canvas.h"
 #include "render/colormap.h"
 #include "tests/render/test_scenes.h"
 
@@ -101,7 +102,8 @@ TEST(Renderer, ArrowEndsWhereItsLengthSays) {
   f.arrows.scale = 2.0;
   ASSERT_EQ(r->Render(f, &img), "");
   const double tip = L.ToPixelX(0.2);
-  const int last = LastDarkX(img, row, static_cast<int>(L.plot.x), static_cast<int>(L.plot.Right()) - 2);
+  const int last =
+      LastDarkX(img, row, static_cast<int>(L.plot.x), static_cast<int>(L.plot.Right()) - 2);
   EXPECT_GT(last + 0.5, tip - 1.0);
   EXPECT_LE(last + 0.5, tip);
   // Nothing drawn beyond the tip but its anti-aliased fringe (< 1.2 px for a 2:1 head).
@@ -141,8 +143,10 @@ TEST(Renderer, ArrowHeadGrowsWithTheVector) {
     EXPECT_EQ(r->Render(f, &img), "");
     const Layout& L = r->last_layout();
     int n = 0;
-    for (int y = static_cast<int>(L.ToPixelY(0.15)) - 12; y <= static_cast<int>(L.ToPixelY(0.15)) + 12; ++y) {
-      for (int x = static_cast<int>(L.ToPixelX(0.1)); x < static_cast<int>(L.ToPixelX(0.1 + len)) + 2; ++x) {
+    for (int y = static_cast<int>(L.ToPixelY(0.15)) - 12;
+         y <= static_cast<int>(L.ToPixelY(0.15)) + 12; ++y) {
+      for (int x = static_cast<int>(L.ToPixelX(0.1));
+           x < static_cast<int>(L.ToPixelX(0.1 + len)) + 2; ++x) {
         if (img.Pixel(x, y)[0] < 128) ++n;
       }
     }
@@ -172,7 +176,8 @@ TEST(Renderer, ColorBarMapsTheGridRangeToTheMapEnds) {
   EXPECT_DOUBLE_EQ(bar.scale.max, 7.0);
   const int bx = static_cast<int>(bar.bar.x + bar.bar.w / 2);
   // The bar's bottom row is the map's low end, its top row the high end (half a row in).
-  EXPECT_LE(Delta(img, bx, static_cast<int>(bar.bar.Bottom()) - 1, MapColor(Colormap::kViridis, 0.0)), 2);
+  EXPECT_LE(
+      Delta(img, bx, static_cast<int>(bar.bar.Bottom()) - 1, MapColor(Colormap::kViridis, 0.0)), 2);
   EXPECT_LE(Delta(img, bx, static_cast<int>(bar.bar.y), MapColor(Colormap::kViridis, 1.0)), 2);
   // The cells holding the minimum (first) and maximum (last) value have those colours.
   const int x_min = static_cast<int>(L.ToPixelX(0.03)), y_min = static_cast<int>(L.ToPixelY(0.03));
@@ -235,7 +240,37 @@ TEST(Renderer, LogScalePutsOneThousandthWhereItsTickSays) {
   EXPECT_LT(img.Pixel(static_cast<int>(bar.bar.Right() + bar.tick_length / 2), y)[0], 100);
   // ... and the grid cell holding 1e-3 has the same colour.
   const Layout& L = r->last_layout();
-  EXPECT_LE(Delta(img, static_cast<int>(L.ToPixelX(0.3)), static_cast<int>(L.ToPixelY(0.15)), mid), 1);
+  EXPECT_LE(Delta(img, static_cast<int>(L.ToPixelX(0.3)), static_cast<int>(L.ToPixelY(0.15)), mid),
+            1);
+}
+
+TEST(Renderer, ALogAxisSpacesDecadesEvenly) {
+  // Dots at x = 1, 10 and 100 on a log axis: the middle one halfway between the others.
+  auto r = MakeRenderer(800, 500);
+  Chart c;
+  c.x_log = true;
+  ChartSeries dots{"", {1.0, 10.0, 100.0}, {1.0, 1.0, 1.0}};
+  dots.markers = true;
+  dots.color = kRed;
+  c.series = {dots};
+  Canvas canvas;
+  canvas.charts = {c};
+  Image img;
+  ASSERT_EQ(r->Render(canvas, &img), "");
+  // The red columns, grouped into dots.
+  std::vector<std::vector<int>> groups;
+  for (int x = 0; x < img.width; ++x) {
+    bool red = false;
+    for (int y = 0; y < img.height && !red; ++y) red = Delta(img, x, y, kRed) < 40;
+    if (!red) continue;
+    if (groups.empty() || x > groups.back().back() + 1) groups.emplace_back();
+    groups.back().push_back(x);
+  }
+  ASSERT_EQ(groups.size(), 3u);
+  std::vector<double> centre;
+  for (const auto& g : groups) centre.push_back(0.5 * (g.front() + g.back()));
+  EXPECT_GT(centre[1] - centre[0], 100.0);
+  EXPECT_NEAR(centre[1] - centre[0], centre[2] - centre[1], 1.5);
 }
 
 TEST(Renderer, TextIsDrawn) {

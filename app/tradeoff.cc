@@ -16,17 +16,32 @@ bool Finite(double v) { return std::isfinite(v); }
 // Quadrature of two independent standard errors.
 double Combined(double a, double b) { return std::sqrt(a * a + b * b); }
 
+// A curve over the travel as one value: the mean of its bins with the mean of their standard
+// errors (a bound: the bins of one run move together), and one run's sd in a bin (se sqrt(n)),
+// mean over the bins.
+struct CurveSummary {
+  BinStats mean;
+  double bin_sd = kTradeoffNone;
+};
+
+CurveSummary Summarise(const EnsembleCurve& curve) {
+  CurveSummary out;
+  double sum = 0.0, se = 0.0, sd = 0.0;
+  int n = 0, with_sd = 0;
+  for (const BinStats& b : curve.stats) {
+    if (Finite(b.mean)) sum += b.mean, se += b.se, ++n;
+    if (Finite(b.se) && b.n > 1) sd += b.se * std::sqrt(double(b.n)), ++with_sd;
+  }
+  if (n > 0) out.mean = {sum / n, se / n, n};
+  if (with_sd > 0) out.bin_sd = sd / with_sd;
+  return out;
+}
+
 // A curve's error: the case's bins against the reference's, relative to the reference's
 // mean over the travel. Bins missing on either side are skipped.
 TradeoffError CurveError(const EnsembleCurve& c, const EnsembleCurve& r, bool whole_from_bins) {
   TradeoffError e;
-  double scale = 0.0;
-  int n = 0;
-  for (const BinStats& b : r.stats) {
-    if (Finite(b.mean)) scale += b.mean, ++n;
-  }
-  if (n == 0) return e;
-  scale = std::fabs(scale / n);
+  const double scale = std::fabs(Summarise(r).mean.mean);
   if (!(scale > 0.0)) return e;
   double sum = 0.0, se_sum = 0.0;
   int used = 0;
@@ -125,9 +140,9 @@ TradeoffStudy CompareWithReference(const ReportData& data, const StudyIndex& ind
     int measure;  // -1 = none: the whole travel from the curve's bins
   };
   const std::vector<Source> sources = {
-      {{"drag", false, "N/m"}, &ReportCase::drag, kMeasureDrag},
-      {{"lift", false, "N/m"}, &ReportCase::lift, kMeasureLift},
-      {{"pile height", false, "m"}, &ReportCase::pile_height, -1},
+      {{"drag", false, "N/m", true}, &ReportCase::drag, kMeasureDrag},
+      {{"lift", false, "N/m", true}, &ReportCase::lift, kMeasureLift},
+      {{"pile height", false, "m", true}, &ReportCase::pile_height, -1},
       {{"phi_d", false, "deg"}, nullptr, kMeasurePhiD},
       {{"bed share I < 1e-3", true, ""}, nullptr, kMeasureBedBelow},
       {{"far-bed share I < 1e-3", true, ""}, nullptr, kMeasureFarBelow},
@@ -182,32 +197,20 @@ TradeoffStudy CompareWithReference(const ReportData& data, const StudyIndex& ind
         }
       }
       row.errors.push_back(e);
-      BinStats own;
-      if (c && s->measure >= 0) {
-        own = c->measures[size_t(s->measure)];
-      } else if (c && s->curve) {  // the mean of the bins, with the mean of their se (a bound)
-        const EnsembleCurve& curve = c->*(s->curve);
-        double sum = 0.0, se = 0.0;
-        int n = 0;
-        for (const BinStats& b : curve.stats) {
-          if (Finite(b.mean)) sum += b.mean, se += b.se, ++n;
-        }
-        if (n > 0) own = {sum / n, se / n, n};
-      }
-      row.values.push_back(own);
-      // One run's sd in a window, mean over the windows (se sqrt(n) of each bin).
-      double sd = 0.0;
-      int bins = 0;
-      if (c && s->curve) {
-        for (const BinStats& b : (c->*(s->curve)).stats) {
-          if (Finite(b.se) && b.n > 1) sd += b.se * std::sqrt(double(b.n)), ++bins;
-        }
-      }
-      row.window_sd.push_back(bins > 0 ? sd / bins : kTradeoffNone);
+      const CurveSummary curve = c && s->curve ? Summarise(c->*(s->curve)) : CurveSummary{};
+      row.values.push_back(c && s->measure >= 0 ? c->measures[size_t(s->measure)] : curve.mean);
+      row.window_sd.push_back(curve.bin_sd);
     }
     out.rows.push_back(std::move(row));
   }
   return out;
+}
+
+int QuantityIndex(const TradeoffStudy& study, std::string_view name) {
+  for (size_t k = 0; k < study.quantities.size(); ++k) {
+    if (study.quantities[k].name == name) return int(k);
+  }
+  return -1;
 }
 
 std::vector<size_t> ParetoFront(const std::vector<std::pair<double, double>>& points) {
@@ -242,15 +245,13 @@ std::string TradeoffMarkdown(const std::vector<TradeoffStudy>& studies) {
     md += " seeds | grains | steps | wall s / run | cost vs ref | grain-steps vs ref |";
     for (const TradeoffQuantity& q : s.quantities) {
       md += " " + q.name + ": whole travel |";
-      if (q.name == "drag" || q.name == "lift" || q.name == "pile height") {
-        md += " " + q.name + ": worst window |";
-      }
+      if (q.windows) md += " " + q.name + ": worst window |";
     }
     md += "\n|";
     const size_t columns = 7 + (context ? 1 : 0);
     for (size_t k = 0; k < columns; ++k) md += "---|";
     for (const TradeoffQuantity& q : s.quantities) {
-      md += (q.name == "drag" || q.name == "lift" || q.name == "pile height") ? "---|---|" : "---|";
+      md += q.windows ? "---|---|" : "---|";
     }
     md += "\n";
     for (const TradeoffRow& r : s.rows) {
@@ -262,8 +263,7 @@ std::string TradeoffMarkdown(const std::vector<TradeoffStudy>& studies) {
       for (size_t k = 0; k < s.quantities.size(); ++k) {
         const TradeoffError& e = r.errors[k];
         const bool points = s.quantities[k].points;
-        const std::string& name = s.quantities[k].name;
-        const bool curve = name == "drag" || name == "lift" || name == "pile height";
+        const bool curve = s.quantities[k].windows;
         if (r.reference) {
           Cell(&md, "ref: " + ValueText(r.values[k], s.quantities[k]));
           if (curve) Cell(&md, "ref");
@@ -287,10 +287,9 @@ std::string TradeoffMarkdown(const std::vector<TradeoffStudy>& studies) {
       "window (mean) | se at 1 / 5 / 10 / 20 / 50 seeds: whole travel | the same: a window |\n"
       "|---|---|---|---|---|---|---|\n";
   for (const TradeoffStudy& s : studies) {
-    const auto drag = std::find_if(s.quantities.begin(), s.quantities.end(),
-                                   [](const TradeoffQuantity& q) { return q.name == "drag"; });
-    if (drag == s.quantities.end()) continue;
-    const size_t k = size_t(drag - s.quantities.begin());
+    const int drag = QuantityIndex(s, "drag");
+    if (drag < 0) continue;
+    const size_t k = size_t(drag);
     for (const TradeoffRow& r : s.rows) {
       if (!r.reference || !Finite(r.values[k].mean) || r.values[k].n < 2) continue;
       const double level = std::fabs(r.values[k].mean);
@@ -318,13 +317,7 @@ std::string TradeoffMarkdown(const std::vector<TradeoffStudy>& studies) {
         "| quality | case | speed-up (wall time) | grain-steps | drag: whole travel | "
         "drag: worst window | lift: whole travel | lift: worst window |\n"
         "|---|---|---|---|---|---|---|---|\n";
-    const auto find = [&](const std::string& name) {
-      for (size_t k = 0; k < s.quantities.size(); ++k) {
-        if (s.quantities[k].name == name) return int(k);
-      }
-      return -1;
-    };
-    const int drag = find("drag"), lift = find("lift");
+    const int drag = QuantityIndex(s, "drag"), lift = QuantityIndex(s, "lift");
     for (const TradeoffRow& r : s.rows) {
       const double speed_up = 1.0 / r.cost_ratio;
       const double speed_up_se = speed_up * r.cost_ratio_se / r.cost_ratio;
@@ -406,16 +399,15 @@ Canvas TradeoffChart(const std::vector<TradeoffStudy>& studies) {
     references.markers = true;
     references.color = {0.1f, 0.1f, 0.1f, 1.0f};
     for (const TradeoffStudy& s : studies) {
-      const auto drag = std::find_if(s.quantities.begin(), s.quantities.end(),
-                                     [](const TradeoffQuantity& q) { return q.name == "drag"; });
+      const int drag = QuantityIndex(s, "drag");
       // Only knobs that change what is simulated (the steps or the grains): the others (the
       // skin, the log, the fields, the frames) run the same runs, their drag error is
       // nothing but the log's sampling, and their table says what they cost.
       const bool changes_runs = std::any_of(s.rows.begin(), s.rows.end(), [](const TradeoffRow& r) {
         return Finite(r.grain_steps_ratio) && r.grain_steps_ratio != 1.0;
       });
-      if (drag == s.quantities.end() || !changes_runs) continue;
-      const size_t k = size_t(drag - s.quantities.begin());
+      if (drag < 0 || !changes_runs) continue;
+      const size_t k = size_t(drag);
       ChartSeries series;
       series.label = s.knob;
       series.markers = true;

@@ -19,6 +19,7 @@
 
 #include <limits>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -47,9 +48,10 @@ struct TradeoffError {
 };
 
 struct TradeoffQuantity {
-  std::string name;     // "drag"
-  bool points = false;  // an absolute difference of a share (percentage points), not relative
-  std::string unit;     // of its own value: "N/m", "m"; "" for a share or a number
+  std::string name;      // "drag"
+  bool points = false;   // an absolute difference of a share (percentage points), not relative
+  std::string unit;      // of its own value: "N/m", "m"; "" for a share or a number
+  bool windows = false;  // a curve over travel: it has a worst window
 };
 
 struct TradeoffRow {
@@ -82,6 +84,9 @@ struct TradeoffStudy {
 TradeoffStudy CompareWithReference(const ReportData& data, const StudyIndex& index,
                                    const std::vector<TradeoffCost>& costs,
                                    const std::vector<int>& grains);
+
+// The index of the quantity called `name` in study.quantities, or -1.
+int QuantityIndex(const TradeoffStudy& study, std::string_view name);
 
 // Indices into `points` (cost, error) of those no other point beats in both (lower or
 // equal in both, lower in one), in order of cost. Points with a NaN are never on it.

@@ -340,11 +340,11 @@ nlohmann::json ToJson(const AnalysisSummary& s) {
   return out;
 }
 
-std::vector<NamedField> FieldsToSave(const CoarseFields& f) {
+std::vector<NamedField> FieldsToSave(const CoarseFields& f, FieldMask saved) {
   std::vector<NamedField> out;
   auto add = [&](FieldFlag flag, const char* name, const std::vector<double>& v,
                  const char* units) {
-    if (f.Has(flag)) out.push_back({name, &v, units});
+    if (f.Has(flag) && (saved & flag)) out.push_back({name, &v, units});
   };
   add(kFieldPackingFraction, "packing_fraction", f.packing_fraction, "1");
   add(kFieldDensity, "density", f.density, "kg/m^3");

@@ -155,6 +155,7 @@ struct NamedField {
   const std::vector<double>* values;
   const char* units;
 };
-std::vector<NamedField> FieldsToSave(const CoarseFields& f);
+// The fields of `f` that are also in `saved` (OutputModel::saved_fields).
+std::vector<NamedField> FieldsToSave(const CoarseFields& f, FieldMask saved);
 
 }  // namespace furrow

@@ -105,6 +105,7 @@ void ForceLogRecorder::Advanced(const PhaseTick& tick, const Simulation& sim) {
 SnapshotRecorder::SnapshotRecorder(const Model& model, RunFile* file, RunAnalysis* analysis)
     : snapshot_every_(model.output.snapshot_interval),
       window_(model.analysis.time_window),
+      saved_fields_(model.output.saved_fields),
       file_(file),
       analysis_(analysis) {}
 
@@ -148,7 +149,7 @@ void SnapshotRecorder::Analyse() {
       pending_.size() == 1 ? analysis_->Analyse(pending_.front()) : analysis_->Analyse(pending_);
   if (latest_->fields && file_ && pending_index_ >= 0) {
     const CoarseFields& f = *latest_->fields;
-    for (const NamedField& field : FieldsToSave(f)) {
+    for (const NamedField& field : FieldsToSave(f, saved_fields_)) {
       file_->WriteField(pending_index_, field.name, f.grid, *field.values, field.units);
     }
   }

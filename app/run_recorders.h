@@ -78,6 +78,7 @@ class SnapshotRecorder : public RunObserver {
   void Take(const Simulation& sim);
   void Analyse();
   double snapshot_every_, window_;
+  FieldMask saved_fields_;
   RunFile* file_;
   RunAnalysis* analysis_;
   double next_snapshot_ = 0.0;

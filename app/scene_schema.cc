@@ -241,6 +241,11 @@ std::vector<TableSpec> BuildSchema() {
                        "rows (a run warns when some hold none)"},
       {.name = "csv", .field = FURROW_FIELD(bool, output.csv), .meaning = "write forces.csv"},
       {.name = "hdf5", .field = FURROW_FIELD(bool, output.hdf5), .meaning = "write run.h5"},
+      {.name = "fields", .field = FURROW_FIELD(std::string, output.fields),
+       .choices = {"computed", "asked"}, .origin = ours,
+       .meaning = "coarse-grained fields kept in run.h5: every one computed (the inertial "
+                  "number's stress, shear rate, velocity, ...) or only those analysis.fields "
+                  "names"},
   }});
 
   schema.push_back(TableSpec{"watchdog", "bounds that stop an unstable run", {

@@ -49,10 +49,45 @@ void GatherForces(const Model& model, State& state) {
   GatherForces(model, state, {0, int64_t(state.grains.size())});
 }
 
-void GatherForces(const Model& model, State& state, Range slice) {
+namespace {
+
+// Gravity, the background drag and the torque arm on the pair sums already in g.fx, g.fy
+// and g.torque (the sum of F_s).
+void FinishGrainForces(const Model& model, State& state, Range slice) {
   Grains& g = state.grains;
+  double* __restrict fx = g.fx.data();
+  double* __restrict fy = g.fy.data();
+  double* __restrict torque = g.torque.data();
   double* __restrict drag_dissipated = state.drag_dissipated.data();
-  const double dt = model.dt;
+  const double* __restrict vx = g.vx.data();
+  const double* __restrict vy = g.vy.data();
+  const double* __restrict inv_mass = g.inv_mass.data();
+  const double* __restrict radius = g.radius.data();
+  const double gravity = model.gravity, gamma = state.background_damping, dt = model.dt;
+#pragma omp simd
+  for (int64_t k = slice.begin; k < slice.end; ++k) {
+    const double mass = 1.0 / inv_mass[k];
+    fx[k] = fx[k] - gamma * mass * vx[k];
+    fy[k] = fy[k] - mass * (gravity + gamma * vy[k]);
+    // Both grains of a pair feel the same-signed torque r F_s (see ComputePairForces).
+    torque[k] = radius[k] * torque[k];
+  }
+  // The drag's work on the velocities it acts on (the pour and the relaxation only).
+  if (gamma > 0.0) {
+    for (int64_t k = slice.begin; k < slice.end; ++k) {
+      const double mass = 1.0 / inv_mass[k];
+      drag_dissipated[k] = gamma * mass * (vx[k] * vx[k] + vy[k] * vy[k]) * dt;
+    }
+  }
+}
+
+// Each grain of the slice sums its own pairs (no thread writes another's grains); the
+// rest of its force comes after, in a loop that vectorises (the division for the mass
+// kept this one from it: the gather stage 15 % faster apart). Adding the pairs in list
+// order to their two grains instead gives the same sums but was 1.4x slower: the stores
+// to a grain wait on each other.
+void GatherPairForces(State& state, Range slice) {
+  Grains& g = state.grains;
   const PairList& pairs = state.pairs;
   const int32_t* i_start = pairs.i_start.data();
   const int32_t* j_start = pairs.j_start.data();
@@ -60,9 +95,6 @@ void GatherForces(const Model& model, State& state, Range slice) {
   const double* pfx = pairs.fx.data();
   const double* pfy = pairs.fy.data();
   const double* pfs = pairs.fs.data();
-  const double gravity = model.gravity;
-  const double gamma = state.background_damping;
-
   for (int64_t k = slice.begin; k < slice.end; ++k) {
     // In pair order: the pairs k is j of have the smaller i, so they come first.
     double fx = 0.0, fy = 0.0, fs = 0.0;
@@ -77,16 +109,17 @@ void GatherForces(const Model& model, State& state, Range slice) {
       fy += pfy[p];
       fs += pfs[p];
     }
-    const double mass = 1.0 / g.inv_mass[k];
-    g.fx[k] = fx - gamma * mass * g.vx[k];
-    g.fy[k] = fy - mass * (gravity + gamma * g.vy[k]);
-    // Both grains of a pair feel the same-signed torque r F_s (see ComputePairForces).
-    g.torque[k] = g.radius[k] * fs;
-    // The drag's work on the velocities it acts on (the pour and the relaxation only).
-    if (gamma > 0.0) {
-      drag_dissipated[k] = gamma * mass * (g.vx[k] * g.vx[k] + g.vy[k] * g.vy[k]) * dt;
-    }
+    g.fx[k] = fx;
+    g.fy[k] = fy;
+    g.torque[k] = fs;
   }
+}
+
+}  // namespace
+
+void GatherForces(const Model& model, State& state, Range slice) {
+  GatherPairForces(state, slice);
+  FinishGrainForces(model, state, slice);
 }
 
 namespace {

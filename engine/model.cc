@@ -42,6 +42,21 @@ FieldMask FieldsNeeded(const Scene& scene) {
   return mask ? WithDependencies(mask) : 0;
 }
 
+// The fields run.h5 keeps: every one computed, or only those the scene lists by name (the
+// inertial number without the stress and shear rate it is made of: a study of 450 runs
+// then writes one field a snapshot, not fourteen).
+FieldMask FieldsSaved(const Scene& scene) {
+  if (scene.output.fields == "computed") return kFieldAll;
+  const std::vector<std::string>& f = scene.analysis.fields;
+  FieldMask mask = 0;
+  if (Lists(f, "density")) mask |= kFieldDensity | kFieldPackingFraction;
+  if (Lists(f, "velocity")) mask |= kFieldVelocity;
+  if (Lists(f, "strain_rate")) mask |= kFieldStrainRate | kFieldShearRate | kFieldVorticity;
+  if (Lists(f, "stress")) mask |= kFieldStress | kFieldPressure | kFieldPrincipalStress;
+  if (Lists(f, "inertial_number")) mask |= kFieldInertialNumber;
+  return mask;
+}
+
 }  // namespace
 
 PlateShape PlateShapeOf(const PlateSpec& p) {
@@ -102,7 +117,7 @@ Model CompileModel(const Scene& scene) {
   m.plan.log_every = std::max<int64_t>(1, Count(std::round(scene.output.log_interval / m.dt)));
 
   const OutputSpec& o = scene.output;
-  m.output = {o.log_interval, o.snapshot_interval, o.windows, o.csv, o.hdf5};
+  m.output = {o.log_interval, o.snapshot_interval, o.windows, o.csv, o.hdf5, FieldsSaved(scene)};
   m.watchdog = {scene.watchdog.max_overlap, scene.watchdog.energy_tolerance,
                 scene.watchdog.on_overlap == "stop"};
 

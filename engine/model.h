@@ -90,6 +90,7 @@ struct OutputModel {
   double snapshot_interval = 0.0;  // m of travel; 0 = none
   int windows = 1;                 // travel windows of summary.json
   bool csv = true, hdf5 = true;
+  FieldMask saved_fields = 0;  // of the fields computed, those run.h5 keeps
   bool operator==(const OutputModel&) const = default;
 };
 

@@ -73,22 +73,31 @@ void FindPairs(const Model& model, const Grains& g, const CellGrid& grid, const 
   for (int64_t k = slice.begin; k < slice.end; ++k) {
     const int32_t a = int32_t(k);
     const int cx = grid.CellX(g.x[a]), cy = grid.CellY(g.y[a]);
-    candidates.clear();
-    for (int ny = std::max(cy - 1, 0); ny <= std::min(cy + 1, grid.ny - 1); ++ny) {
-      for (int nx = std::max(cx - 1, 0); nx <= std::min(cx + 1, grid.nx - 1); ++nx) {
-        const int c = ny * grid.nx + nx;
-        for (int32_t s = grid.start[c]; s < grid.start[c + 1]; ++s) {
-          const int32_t b = grid.grains[s];
-          if (b <= a) continue;
-          const double reach = g.radius[a] + g.radius[b] + model.skin;
-          const double dx = g.x[b] - g.x[a], dy = g.y[b] - g.y[a];
-          if (dx * dx + dy * dy < reach * reach) candidates.push_back(b);
-        }
+    const int y0 = std::max(cy - 1, 0), y1 = std::min(cy + 1, grid.ny - 1);
+    const int x0 = std::max(cx - 1, 0), x1 = std::min(cx + 1, grid.nx - 1);
+    size_t room = 0;
+    for (int ny = y0; ny <= y1; ++ny) {
+      room += size_t(grid.start[ny * grid.nx + x1 + 1] - grid.start[ny * grid.nx + x0]);
+    }
+    if (candidates.size() < room) candidates.resize(room);
+    // Written always, kept when close: no branch for the processor to guess wrong.
+    size_t count = 0;
+    const double xa = g.x[a], ya = g.y[a], ra = g.radius[a];
+    for (int ny = y0; ny <= y1; ++ny) {
+      // The row's cells are consecutive in the grid: their grains are one range.
+      const int32_t first = grid.start[ny * grid.nx + x0], last = grid.start[ny * grid.nx + x1 + 1];
+      for (int32_t s = first; s < last; ++s) {
+        const int32_t b = grid.grains[s];
+        const double reach = ra + g.radius[b] + model.skin;
+        const double dx = g.x[b] - xa, dy = g.y[b] - ya;
+        candidates[count] = b;
+        count += size_t((b > a) & (dx * dx + dy * dy < reach * reach));
       }
     }
     // Pair order depends only on the grains' indices, not on how the grid was cut.
-    std::sort(candidates.begin(), candidates.end());
-    for (int32_t b : candidates) {
+    std::sort(candidates.begin(), candidates.begin() + std::ptrdiff_t(count));
+    for (size_t c = 0; c < count; ++c) {
+      const int32_t b = candidates[c];
       while (cursor < old.size() &&
              (old.i[cursor] < a || (old.i[cursor] == a && old.j[cursor] < b))) {
         ++cursor;

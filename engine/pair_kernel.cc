@@ -14,32 +14,23 @@ namespace {
 // the rest of the program through headers (the contact law) is then safe on any CPU, and
 // only the functions marked with a target below use wider instructions.
 //
-// Pairs are processed in blocks: a scalar pass gathers each pair's relative position and
-// velocity from the two grains into contiguous arrays, then a pass the compiler
-// vectorises does the square roots, divisions and the contact law. sqrt and division
-// share one unit, so running them four or eight wide is where the time goes.
+// Pairs are processed in blocks of kPairBlock: one loop the compiler vectorises reads
+// each pair's two grains, then does the square root, the division and the contact law
+// four or eight wide (sqrt and division share one unit: that is where the time goes).
+// Reading the grains in the same loop, not in a scalar pass before it into arrays of
+// relative positions and velocities, made the loop 1.3x faster (measured with
+// `furrow bench`, AVX-512 and AVX2 alike): the loads overlap the arithmetic.
 [[gnu::always_inline]] inline void PairBlockBody(const ContactLawParams& shared_law, double dt,
                                                  int64_t begin, int64_t end,
                                                  const PairBlockArgs& args) {
   // A copy: the compiler cannot tell that the stores below never change the caller's.
   const ContactLawParams law = shared_law;
-  alignas(64) double bdx[kPairBlock], bdy[kPairBlock], bdvx[kPairBlock], bdvy[kPairBlock],
-      bspin[kPairBlock];
   // Per-pair dissipation, summed after the loop.
   alignas(64) double dn[kPairBlock], dtan[kPairBlock], dsl[kPairBlock];
   const int count = int(end - begin);
   const int32_t* __restrict pi = args.pi + begin;
   const int32_t* __restrict pj = args.pj + begin;
   const GrainKinematics* __restrict kin = args.kinematics;
-  for (int q = 0; q < count; ++q) {
-    const GrainKinematics& a = kin[pi[q]];
-    const GrainKinematics& b = kin[pj[q]];
-    bdx[q] = b.x - a.x;
-    bdy[q] = b.y - a.y;
-    bdvx[q] = b.vx - a.vx;
-    bdvy[q] = b.vy - a.vy;
-    bspin[q] = std::fma(a.omega, a.radius, b.omega * b.radius);
-  }
   const double* __restrict rs = args.radius_sum + begin;
   const double* __restrict cn = args.damping + begin;
   double* __restrict hist = args.xi + begin;
@@ -48,14 +39,18 @@ namespace {
   double* __restrict os = args.fs + begin;
 #pragma omp simd
   for (int q = 0; q < count; ++q) {
-    const double dist = std::sqrt(std::fma(bdx[q], bdx[q], bdy[q] * bdy[q]));
+    const GrainKinematics& a = kin[pi[q]];
+    const GrainKinematics& b = kin[pj[q]];
+    const double dx = b.x - a.x, dy = b.y - a.y, dvx = b.vx - a.vx, dvy = b.vy - a.vy;
+    const double spin = std::fma(a.omega, a.radius, b.omega * b.radius);
+    const double dist = std::sqrt(std::fma(dx, dx, dy * dy));
     // Normal n from a to b, tangent t = n rotated by +90 degrees.
     const double inv = 1.0 / dist;
-    const double nx = bdx[q] * inv, ny = bdy[q] * inv;
+    const double nx = dx * inv, ny = dy * inv;
     const double overlap = rs[q] - dist;
-    const double approach = -std::fma(bdvx[q], nx, bdvy[q] * ny);
+    const double approach = -std::fma(dvx, nx, dvy * ny);
     // Surface velocity of b relative to a at the contact point, along t.
-    const double slip = std::fma(-bdvx[q], ny, bdvy[q] * nx) - bspin[q];
+    const double slip = std::fma(-dvx, ny, dvy * nx) - spin;
     const double before = hist[q];
     double s, history = before;
     const double fn = LinearContactForce(law, cn[q], overlap, approach, slip, dt, history, s);

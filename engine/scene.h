@@ -85,6 +85,7 @@ struct OutputSpec {
   int windows = 4;                  // equal travel windows averaged in summary.json
   bool csv = true;
   bool hdf5 = true;
+  std::string fields = "computed";  // fields saved in run.h5: "computed" or "asked"
 };
 
 struct WatchdogSpec {

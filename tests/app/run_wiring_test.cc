@@ -187,5 +187,32 @@ TEST_F(RunWiring, FitReplaysTheRunToItsOwnPhiD) {
   EXPECT_THAT(other.text, ::testing::Not(::testing::HasSubstr(expected)));
 }
 
+// run.h5 keeps every field the inertial number was made of, unless the scene asks for
+// only the fields it names (output.fields = "asked": a study's runs).
+TEST_F(RunWiring, RunH5KeepsEveryComputedFieldByDefault) {
+  const std::string h5 = RunFilePath(Run());
+  EXPECT_THAT(RunFile::FieldNames(h5, 1),
+              ::testing::IsSupersetOf({"inertial_number", "pressure", "shear_rate", "stress_xy",
+                                       "vx", "density", "packing_fraction"}));
+}
+
+TEST(RunFields, AskedKeepsOnlyTheFieldsTheSceneNames) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("furrow_asked_fields_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  const std::string scene = std::string(FURROW_TEST_DATA) + "/scenes/tiny.toml";
+  const Output out =
+      Furrow("run " + scene + " -q --threads 1 -o " + (dir / "run").string() +
+             " --set 'bed.cache_dir=\"" + (dir / "cache").string() + "\"'" +
+             " --set 'analysis.fields=[\"inertial_number\"]'" + " --set 'output.fields=\"asked\"'");
+  ASSERT_EQ(out.code, 0) << out.text;
+  const std::string h5 = RunFilePath((dir / "run").string());
+  ASSERT_GE(RunFile::SnapshotCount(h5), 2);
+  for (int k = 0; k < RunFile::SnapshotCount(h5); ++k) {
+    EXPECT_THAT(RunFile::FieldNames(h5, k), ::testing::ElementsAre("inertial_number")) << k;
+  }
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace furrow

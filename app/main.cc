@@ -15,6 +15,7 @@
 #include "app/exit_codes.h"
 #include "app/lammps_commands.h"
 #include "app/merge_command.h"
+#include "app/process_pool.h"
 #include "app/replay_commands.h"
 #include "app/report_command.h"
 #include "app/run_command.h"
@@ -57,7 +58,10 @@ int Dispatch(int argc, char** argv);
 }  // namespace
 }  // namespace furrow
 
-int main(int argc, char** argv) { return furrow::Dispatch(argc, argv); }
+int main(int argc, char** argv) {
+  furrow::SetChildEntry(&furrow::Dispatch);  // a study's runs start as copies of this process
+  return furrow::Dispatch(argc, argv);
+}
 
 namespace furrow {
 namespace {

@@ -9,12 +9,32 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <limits>
 #include <thread>
 
 namespace furrow {
 namespace {
+
+ChildEntry child_entry = nullptr;
+
+// The number of threads of this process (/proc/self/status), 0 when it cannot be read.
+int ThreadCount() {
+  std::ifstream status("/proc/self/status");
+  std::string key;
+  while (status >> key) {
+    if (key == "Threads:") {
+      int threads = 0;
+      status >> threads;
+      return threads;
+    }
+    status.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+  }
+  return 0;
+}
 
 struct Running {
   pid_t pid = -1;
@@ -35,6 +55,10 @@ pid_t Spawn(const ChildTask& task, std::string* error) {
   for (const std::string& arg : task.argv) argv.push_back(const_cast<char*>(arg.c_str()));
   argv.push_back(nullptr);
   const pid_t parent = ::getpid();
+  const bool in_process =
+      child_entry && !task.argv.empty() && task.argv[0] == SelfExecutable() && ThreadCount() == 1;
+  // What this process has buffered would otherwise be written twice, once by the child.
+  if (in_process) std::fflush(nullptr);
   const pid_t pid = ::fork();
   if (pid == 0) {
     ::setpgid(0, 0);
@@ -51,6 +75,17 @@ pid_t Spawn(const ChildTask& task, std::string* error) {
     if (input >= 0) ::dup2(input, 0);
     ::dup2(log, 1);
     ::dup2(log, 2);
+    if (in_process) {
+      int code = 70;
+      try {
+        code = child_entry(int(argv.size()) - 1, argv.data());
+      } catch (...) {
+      }
+      // _exit, not exit: the destructors and atexit handlers are the parent's too (HDF5's
+      // would close files the parent has open); the child's own files are closed by now.
+      std::fflush(nullptr);
+      ::_exit(code);
+    }
     ::execv(argv[0], argv.data());
     static const char message[] = "furrow: cannot start the child process (execv failed)\n";
     [[maybe_unused]] const ssize_t written = ::write(2, message, sizeof(message) - 1);
@@ -121,6 +156,8 @@ size_t RunChildren(const std::vector<ChildTask>& tasks, int slots,
   }
   return next;
 }
+
+void SetChildEntry(ChildEntry entry) { child_entry = entry; }
 
 std::string SelfExecutable() {
   std::error_code error;

@@ -38,4 +38,14 @@ size_t RunChildren(const std::vector<ChildTask>& tasks, int slots, const ChildCa
 // The running program's own path (/proc/self/exe), to start more of itself.
 std::string SelfExecutable();
 
+// How a child whose argv[0] is SelfExecutable() starts: with `entry` set (main() sets it to
+// the program's command dispatch), the forked copy of this process calls entry(argv) and
+// exits, instead of exec-ing the program again. That saves the program's start-up, paid
+// once instead of per run: its shared libraries' constructors (OSMesa loads LLVM) take
+// 50-80 ms a process here, a tenth of a paper run. Only while this process has one thread
+// (a forked copy of a threaded process keeps one thread of it: OpenMP's pool would be
+// lost); with more, or another program, the child execs as before.
+using ChildEntry = int (*)(int argc, char** argv);
+void SetChildEntry(ChildEntry entry);
+
 }  // namespace furrow

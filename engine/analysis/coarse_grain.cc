@@ -90,6 +90,42 @@ void Validate(const Snapshot& s, FieldMask m) {
   }
 }
 
+// Rows of the kernel sums: d_k[i] += a_k w[i]. Functions of their own because GCC
+// vectorises a loop over several arrays only when its parameters say that they do not
+// overlap (__restrict on local pointers it ignores here); each element's arithmetic is the
+// same either way.
+void AddRow(int n, const double* __restrict w, double a, double* __restrict da, double b,
+            double* __restrict db) {
+  for (int i = 0; i < n; ++i) {
+    da[i] += a * w[i];
+    db[i] += b * w[i];
+  }
+}
+
+void AddRow(int n, const double* __restrict w, double a, double* __restrict da, double b,
+            double* __restrict db, double c, double* __restrict dc) {
+  for (int i = 0; i < n; ++i) {
+    da[i] += a * w[i];
+    db[i] += b * w[i];
+    dc[i] += c * w[i];
+  }
+}
+
+// A contact's stress row: its branch integral w = sum_q qx_q g_q (engine/analysis/
+// grid_kernel.h, SegmentFactors) formed and spent at once.
+void AddBranchRow(int n, const double* __restrict qx0, const double* __restrict qx1,
+                  const double* __restrict qx2, double g0, double g1, double g2, double txx,
+                  double txy, double tyx, double tyy, double* __restrict sxx,
+                  double* __restrict sxy, double* __restrict syx, double* __restrict syy) {
+  for (int i = 0; i < n; ++i) {
+    const double w = qx0[i] * g0 + qx1[i] * g1 + qx2[i] * g2;
+    sxx[i] += txx * w;
+    sxy[i] += txy * w;
+    syx[i] += tyx * w;
+    syy[i] += tyy * w;
+  }
+}
+
 // Adds one snapshot's grain and contact sums to `sums`.
 void Accumulate(const Snapshot& s, FieldMask m, const Kernel& kernel, const FieldGrid& grid,
                 bool kinetic, Sums* sums, Patch* patch) {
@@ -109,48 +145,15 @@ void Accumulate(const Snapshot& s, FieldMask m, const Kernel& kernel, const Fiel
       const size_t off = static_cast<size_t>(patch->j0 + jj) * nx + patch->i0;
       const size_t pk = static_cast<size_t>(jj) * ni;
       const double* w = &patch->w[pk];
-      double* phi = &sums->phi[off];
-      double* rho = &sums->rho[off];
-      for (int ii = 0; ii < ni; ++ii) {
-        phi[ii] += area * w[ii];
-        rho[ii] += mass * w[ii];
-      }
-      if (vel) {
-        double* px = &sums->px[off];
-        double* py = &sums->py[off];
-        for (int ii = 0; ii < ni; ++ii) {
-          px[ii] += mvx * w[ii];
-          py[ii] += mvy * w[ii];
-        }
-      }
+      AddRow(ni, w, area, &sums->phi[off], mass, &sums->rho[off]);
+      if (vel) AddRow(ni, w, mvx, &sums->px[off], mvy, &sums->py[off]);
       if (grad) {
-        const double* wx = &patch->wx[pk];
-        const double* wy = &patch->wy[pk];
-        double* drx = &sums->drx[off];
-        double* dry = &sums->dry[off];
-        double* dpxx = &sums->dpxx[off];
-        double* dpxy = &sums->dpxy[off];
-        double* dpyx = &sums->dpyx[off];
-        double* dpyy = &sums->dpyy[off];
-        for (int ii = 0; ii < ni; ++ii) {
-          drx[ii] += mass * wx[ii];
-          dry[ii] += mass * wy[ii];
-          dpxx[ii] += mvx * wx[ii];
-          dpxy[ii] += mvx * wy[ii];
-          dpyx[ii] += mvy * wx[ii];
-          dpyy[ii] += mvy * wy[ii];
-        }
+        AddRow(ni, &patch->wx[pk], mass, &sums->drx[off], mvx, &sums->dpxx[off], mvy,
+               &sums->dpyx[off]);
+        AddRow(ni, &patch->wy[pk], mass, &sums->dry[off], mvx, &sums->dpxy[off], mvy,
+               &sums->dpyy[off]);
       }
-      if (kin) {
-        double* kxx = &sums->kxx[off];
-        double* kxy = &sums->kxy[off];
-        double* kyy = &sums->kyy[off];
-        for (int ii = 0; ii < ni; ++ii) {
-          kxx[ii] += mxx * w[ii];
-          kxy[ii] += mxy * w[ii];
-          kyy[ii] += myy * w[ii];
-        }
-      }
+      if (kin) AddRow(ni, w, mxx, &sums->kxx[off], mxy, &sums->kxy[off], myy, &sums->kyy[off]);
     }
   }
   if (!(m & kFieldStress)) return;
@@ -182,24 +185,13 @@ void Accumulate(const Snapshot& s, FieldMask m, const Kernel& kernel, const Fiel
     if (kernel.separable()) {
       // Fused: the branch integral of each cell is formed and spent at once.
       kernel.SegmentFactors(ax, ay, bx, by, patch);
-      const double* qx0 = patch->qx[0].data();
-      const double* qx1 = patch->qx[1].data();
-      const double* qx2 = patch->qx[2].data();
       for (int jj = 0; jj < patch->nj; ++jj) {
         const double g0 = patch->qy[0][jj], g1 = patch->qy[1][jj], g2 = patch->qy[2][jj];
         if (g0 == 0.0 && g1 == 0.0 && g2 == 0.0) continue;
         const size_t off = static_cast<size_t>(patch->j0 + jj) * nx + patch->i0;
-        double* sxx = &sums->sxx[off];
-        double* sxy = &sums->sxy[off];
-        double* syx = &sums->syx[off];
-        double* syy = &sums->syy[off];
-        for (int ii = 0; ii < ni; ++ii) {
-          const double w = qx0[ii] * g0 + qx1[ii] * g1 + qx2[ii] * g2;
-          sxx[ii] += txx * w;
-          sxy[ii] += txy * w;
-          syx[ii] += tyx * w;
-          syy[ii] += tyy * w;
-        }
+        AddBranchRow(ni, patch->qx[0].data(), patch->qx[1].data(), patch->qx[2].data(), g0, g1, g2,
+                     txx, txy, tyx, tyy, &sums->sxx[off], &sums->sxy[off], &sums->syx[off],
+                     &sums->syy[off]);
       }
       continue;
     }
@@ -207,16 +199,8 @@ void Accumulate(const Snapshot& s, FieldMask m, const Kernel& kernel, const Fiel
     for (int jj = 0; jj < patch->nj; ++jj) {
       const size_t off = static_cast<size_t>(patch->j0 + jj) * nx + patch->i0;
       const double* w = &patch->w[static_cast<size_t>(jj) * ni];
-      double* sxx = &sums->sxx[off];
-      double* sxy = &sums->sxy[off];
-      double* syx = &sums->syx[off];
-      double* syy = &sums->syy[off];
-      for (int ii = 0; ii < ni; ++ii) {
-        sxx[ii] += txx * w[ii];
-        sxy[ii] += txy * w[ii];
-        syx[ii] += tyx * w[ii];
-        syy[ii] += tyy * w[ii];
-      }
+      AddRow(ni, w, txx, &sums->sxx[off], txy, &sums->sxy[off]);
+      AddRow(ni, w, tyx, &sums->syx[off], tyy, &sums->syy[off]);
     }
   }
 }

@@ -130,6 +130,9 @@ RunSummary RunOutputs::Finish(const Pipeline& pipeline, double wall_seconds, boo
                                   model_.plate.shape.angle);
   s.energy = SummariseEnergy(rows);
   s.extra["largest_overlap"] = LargestOverlap(sim);
+  // The run's threads, and those its last chunk ran on (engine/thread_governor.h).
+  s.extra["threads"] = {{"run", pipeline.governor().threads()},
+                        {"last_chunk", pipeline.governor().chosen()}};
   // Each output is finished on its own: one that fails is listed, the others still close.
   const auto attempt = [this](auto&& finish) {
     try {

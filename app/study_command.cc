@@ -1,5 +1,6 @@
 #include "app/study_command.h"
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -97,6 +98,11 @@ class StudyRunner {
     }
   }
 
+  // A run's numbers do not depend on its threads: only its speed does.
+  int Threads(const StudyRun& run) const {
+    return ThreadsPerRun(AvailableCores(), jobs_, run.threads);
+  }
+
   // One `furrow bed` per distinct bed the runs to do need, unless it is cached already.
   void PrepareBeds() {
     std::vector<ChildTask> tasks;
@@ -108,7 +114,8 @@ class StudyRunner {
       if (run.bed_key.empty() || seen[run.bed_key] || fs::exists(run.bed_path, error)) continue;
       seen[run.bed_key] = true;
       fs::create_directories(fs::path(out_) / "beds");
-      tasks.push_back({{SelfExecutable(), "bed", (fs::path(Dir(run)) / kRunSceneName).string()},
+      tasks.push_back({{SelfExecutable(), "bed", (fs::path(Dir(run)) / kRunSceneName).string(),
+                        "--set", "threads=" + std::to_string(Threads(run))},
                        (fs::path(out_) / "beds" / ("bed-" + run.bed_key + ".log")).string()});
       bed_runs.push_back(&run);
     }
@@ -135,9 +142,9 @@ class StudyRunner {
     std::vector<ChildTask> tasks;
     for (size_t r : todo_) {
       const std::string dir = Dir(plan_.runs[r]);
-      tasks.push_back(
-          {{SelfExecutable(), "run", (fs::path(dir) / kRunSceneName).string(), "-o", dir, "-q"},
-           (fs::path(dir) / kRunLogName).string()});
+      tasks.push_back({{SelfExecutable(), "run", (fs::path(dir) / kRunSceneName).string(), "-o",
+                        dir, "-q", "--threads", std::to_string(Threads(plan_.runs[r]))},
+                       (fs::path(dir) / kRunLogName).string()});
     }
     const auto [begin, end] = ShardRange(plan_.runs.size(), shard_);
     progress_.Begin("runs", static_cast<int64_t>(end - begin), skipped_);
@@ -253,6 +260,11 @@ class StudyRunner {
 };
 
 }  // namespace
+
+int ThreadsPerRun(int cores, int jobs, int scene_threads) {
+  if (scene_threads > 0) return scene_threads;
+  return std::max(1, cores / std::max(1, jobs));
+}
 
 int StudyCommand(const StudyOptions& options) {
   InterruptGuard interrupt_guard;  // first: a signal from now on stops the study cleanly

@@ -4,7 +4,8 @@
 // written. Then, in the output folder (layout in app/study_folder.h): the runs already
 // finished are kept (their run.hash matches their scene), the others get a fresh folder with
 // their scene.toml; the distinct beds the remaining runs need are prepared, one `furrow bed`
-// process each, in parallel; then the runs, one `furrow run` process each, `--jobs` at once.
+// process each, in parallel; then the runs, one `furrow run` process each, `--jobs` at once,
+// each on its share of the cores (ThreadsPerRun).
 // A run that fails is recorded and the study goes on. Ctrl-C or SIGTERM stops the children
 // cleanly (one SIGTERM each); the same command later resumes. Once the folder holds every
 // run of the study, the ensemble is written (study.h5, study.csv; app/study_output.h).
@@ -26,5 +27,10 @@ struct StudyOptions {
 // folder that holds something else (nothing was written); 3 some runs failed, or the study
 // was interrupted, or the ensemble could not be written.
 int StudyCommand(const StudyOptions& options);
+
+// The threads of one of `jobs` runs side by side on `cores`: the scene's own count when it
+// names one, else its share of the cores (at least one). With two runs on two cores, one
+// thread each: two each would wait at their barriers for threads the other run holds.
+int ThreadsPerRun(int cores, int jobs, int scene_threads);
 
 }  // namespace furrow

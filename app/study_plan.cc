@@ -255,6 +255,7 @@ StudyPlanResult PlanStudy(const StudySpec& spec) {
         continue;
       }
       run.scene_hash = Hex(Fnv1a64(run.scene_text));
+      run.threads = generated.scene->threads;
       const std::string cache =
           generated.scene->bed.cache ? BedCacheDir(CompileModel(*generated.scene)) : "";
       if (!cache.empty()) {

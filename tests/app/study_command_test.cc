@@ -1,12 +1,15 @@
 // `furrow study` and `furrow merge` end to end, through the furrow binary, on the tiny scene:
 // the folder and the ensemble, shards merged = the unsharded study bit for bit, a killed study
 // resumed, a failed run recorded, bad input refused.
+#include "app/study_command.h"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -17,6 +20,7 @@
 #include <string>
 #include <thread>
 
+#include "app/machine.h"
 #include "app/run_file.h"
 #include "app/study_folder.h"
 #include "tests/app/test_folder.h"
@@ -126,6 +130,14 @@ TEST_F(StudyCommandTest, TradeoffRunsTheStudyAndWritesTheTableTheCsvAndTheChart)
   EXPECT_FALSE(fs::exists(Out("U")));
 }
 
+TEST(ThreadsPerRun, RunsSideBySideShareTheCores) {
+  EXPECT_EQ(ThreadsPerRun(2, 2, 0), 1);
+  EXPECT_EQ(ThreadsPerRun(2, 1, 0), 2);
+  EXPECT_EQ(ThreadsPerRun(8, 3, 0), 2);
+  EXPECT_EQ(ThreadsPerRun(2, 4, 0), 1);  // more runs than cores: still one thread each
+  EXPECT_EQ(ThreadsPerRun(2, 2, 4), 4);  // a scene that names its threads keeps them
+}
+
 TEST_F(StudyCommandTest, TheSmallStudyRunsEveryRunAndWritesTheEnsemble) {
   const std::string small = std::string(FURROW_SOURCE_DIR) + "/scenes/studies/small.toml";
   const Result r = Furrow("study " + small + " -o " + Out("A") + " --jobs 2");
@@ -148,6 +160,8 @@ TEST_F(StudyCommandTest, TheSmallStudyRunsEveryRunAndWritesTheEnsemble) {
     EXPECT_THAT(ReadText(folder / "scene.toml"), HasSubstr("seed = " + run.substr(run.size() - 1)));
     const nlohmann::json summary = nlohmann::json::parse(ReadText(folder / "summary.json"));
     EXPECT_EQ(summary["status"]["state"], "complete");
+    // Two runs side by side share the cores: each gets its half.
+    EXPECT_EQ(summary["extra"]["threads"]["run"].get<int>(), std::max(1, AvailableCores() / 2));
     whole_drag[run] = summary["whole_travel"]["mean_drag_N_per_m"].get<double>();
   }
   // study.csv: per case, 5 curve bins (2 mm), 4 windows and the whole travel.

@@ -116,6 +116,7 @@ std::vector<ContactHistory> Simulation::ContactHistories() const {
 // The force pass only looks: the tangential springs keep the elongation they had, so that
 // the next step advances them once, as every step does.
 void Simulation::Rebuild() {
+  looked_.reset();
   BuildNeighborLists(model_, state_);
   SyncKinematics(state_);
   const std::vector<double> pair_xi = state_.pairs.xi, wall_xi = state_.walls.xi,
@@ -127,6 +128,11 @@ void Simulation::Rebuild() {
   state_.walls.xi = wall_xi;
   state_.plate_contacts.xi = plate_xi;
   watchdog_.Arm(state_, Diagnose());
+}
+
+Diagnostics Simulation::Diagnose() const {
+  if (looked_ && looked_->step == state_.step) return looked_->diagnosis;
+  return furrow::Diagnose(model_, state_);
 }
 
 void Simulation::Step() { Advance(1); }
@@ -149,6 +155,7 @@ void Simulation::Advance(int64_t steps) {
   // and sums whatever the thread count, so the same numbers.
   const int threads = omp_get_max_threads();
   thread_max_.assign(size_t(threads), 0.0);
+  looked_.reset();
   const int64_t first_step = state_.step;
   bool unfinished = false;  // a step whose serial end is still to do (master only)
 #pragma omp parallel if (threads > 1)
@@ -204,9 +211,10 @@ void Simulation::Advance(int64_t steps) {
       // (Diagnose starts by waiting for them all), then waits for its verdict, and all
       // stop or all go on.
       if (master) lap(Stage::kIntegrate);
-      const Diagnostics diagnosis = Diagnose();
+      const Diagnostics diagnosis = furrow::Diagnose(model_, state_);
       if (master) {
         FinishStep(&diagnosis);
+        looked_ = Look{state_.step, diagnosis};
         unfinished = false;
         lap(Stage::kCheck);
       }
@@ -219,7 +227,9 @@ void Simulation::Advance(int64_t steps) {
   // The watchdog also looks at the last step, whatever step that is, so that no phase
   // and no run ends between two of its looks (it only reads the state: no number changes).
   if (!instability_ && state_.step > first_step && state_.step % kCheckInterval != 0) {
-    instability_ = watchdog_.Check(state_, Diagnose());
+    const Diagnostics diagnosis = furrow::Diagnose(model_, state_);
+    instability_ = watchdog_.Check(state_, diagnosis);
+    looked_ = Look{state_.step, diagnosis};
     lap(Stage::kCheck);
   }
 }
@@ -270,6 +280,7 @@ int Simulation::InsertPlate(double free_surface) {
 }
 
 void Simulation::StartPlate() {
+  looked_.reset();
   state_.plate.vx = model_.plate.speed;
   state_.plate.displacement = 0.0;
   state_.plate_start_time = state_.time;
@@ -278,12 +289,14 @@ void Simulation::StartPlate() {
 }
 
 void Simulation::Reorder(const std::vector<int32_t>& order) {
+  looked_.reset();
   ReorderGrains(state_, order);
   BuildNeighborLists(model_, state_);
   SyncKinematics(state_);
 }
 
 void Simulation::RestoreState(State state) {
+  looked_.reset();
   state_ = std::move(state);
   instability_.reset();
   watchdog_.Arm(state_, Diagnose());

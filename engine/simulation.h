@@ -53,8 +53,11 @@ class Simulation {
   void SetFriction(double mu) { state_.friction = mu; }
   void SetBackgroundDamping(double gamma) { state_.background_damping = gamma; }
 
-  // Diagnostics now, and the watchdog's verdict on them.
-  Diagnostics Diagnose() const { return furrow::Diagnose(model_, state_); }
+  // Diagnostics now, and the watchdog's verdict on them. The watchdog's own look at the
+  // last step of an Advance is kept and given again (the force log asks at the same step:
+  // one pass over the grains and pairs instead of two); anything that changes the state
+  // otherwise forgets it.
+  Diagnostics Diagnose() const;
   void ArmWatchdog() { watchdog_.Arm(state_, Diagnose()); }
   const std::optional<Instability>& instability() const { return instability_; }
   // The largest overlap the watchdog saw, and its bound (engine/watchdog.h).
@@ -74,7 +77,10 @@ class Simulation {
 
   const Model& model() const { return model_; }
   const State& state() const { return state_; }
-  State& mutable_state() { return state_; }
+  State& mutable_state() {
+    looked_.reset();
+    return state_;
+  }
   const StageTimes& stage_times() const { return times_; }
   void ResetStageTimes() { times_ = StageTimes{}; }
 
@@ -92,6 +98,11 @@ class Simulation {
   StageTimes times_;
   double free_surface_ = 0.0;       // m, the undisturbed surface the plate was placed from
   std::vector<double> thread_max_;  // m^2, each thread's largest displacement this step
+  struct Look {
+    int64_t step = 0;
+    Diagnostics diagnosis;
+  };
+  std::optional<Look> looked_;  // the watchdog's last look, while the state is that step's
 };
 
 }  // namespace furrow

@@ -83,6 +83,26 @@ TEST(Simulation, TheNeighbourSkinChangesNoGrainsMotion) {
   EXPECT_GT(*std::max_element(one.drag.begin(), one.drag.end()), 1.0);
 }
 
+TEST(Simulation, DiagnoseGivesTheWatchdogsLastLookOnlyWhileItIsTheStates) {
+  const Model model = CompileModel(testing::SmallBedScene());
+  Simulation sim(model, PrepareBed(model).grains);
+  auto same = [](const Diagnostics& a, const Diagnostics& b) {
+    return a.kinetic_energy == b.kinetic_energy && a.potential_energy == b.potential_energy &&
+           a.elastic_energy == b.elastic_energy && a.contacts == b.contacts &&
+           a.max_overlap_ratio == b.max_overlap_ratio;
+  };
+  sim.Advance(2 * kCheckInterval);  // ends on a look
+  EXPECT_TRUE(same(sim.Diagnose(), Diagnose(model, sim.state())));
+  sim.Advance(kCheckInterval + 3);  // the look at the last step, off the interval
+  EXPECT_TRUE(same(sim.Diagnose(), Diagnose(model, sim.state())));
+  // A change made through the state is seen, not the look before it.
+  const double before = sim.Diagnose().kinetic_energy;
+  sim.mutable_state().grains.vx[0] += 1.0;
+  const Diagnostics after = sim.Diagnose();
+  EXPECT_GT(after.kinetic_energy, before);
+  EXPECT_TRUE(same(after, Diagnose(model, sim.state())));
+}
+
 TEST(Simulation, ReorderingTheGrainsChangesOnlyRoundOff) {
   const Scene scene = testing::SmallBedScene();
   const Snapshot bed = PrepareBed(CompileModel(scene)).grains;

@@ -25,16 +25,21 @@ bool Lists(const std::vector<std::string>& list, const char* item) {
   return std::find(list.begin(), list.end(), item) != list.end();
 }
 
-// The fields a scene needs: those it lists, the shear rate for a shear band, the inertial
-// number for the inertial-number layer of its frames.
-FieldMask FieldsNeeded(const Scene& scene) {
-  const std::vector<std::string>& f = scene.analysis.fields;
+// The fields analysis.fields names, each with what is shown under its name.
+FieldMask FieldsNamed(const std::vector<std::string>& f) {
   FieldMask mask = 0;
   if (Lists(f, "density")) mask |= kFieldDensity | kFieldPackingFraction;
   if (Lists(f, "velocity")) mask |= kFieldVelocity;
   if (Lists(f, "strain_rate")) mask |= kFieldStrainRate | kFieldShearRate | kFieldVorticity;
   if (Lists(f, "stress")) mask |= kFieldStress | kFieldPressure | kFieldPrincipalStress;
   if (Lists(f, "inertial_number")) mask |= kFieldInertialNumber;
+  return mask;
+}
+
+// The fields a scene needs: those it lists, the shear rate for a shear band, the inertial
+// number for the inertial-number layer of its frames.
+FieldMask FieldsNeeded(const Scene& scene) {
+  FieldMask mask = FieldsNamed(scene.analysis.fields);
   if (scene.analysis.shear_band) mask |= kFieldShearRate;
   if (scene.render.enabled && Lists(scene.render.layers, "inertial_number")) {
     mask |= kFieldInertialNumber;
@@ -46,15 +51,7 @@ FieldMask FieldsNeeded(const Scene& scene) {
 // inertial number without the stress and shear rate it is made of: a study of 450 runs
 // then writes one field a snapshot, not fourteen).
 FieldMask FieldsSaved(const Scene& scene) {
-  if (scene.output.fields == "computed") return kFieldAll;
-  const std::vector<std::string>& f = scene.analysis.fields;
-  FieldMask mask = 0;
-  if (Lists(f, "density")) mask |= kFieldDensity | kFieldPackingFraction;
-  if (Lists(f, "velocity")) mask |= kFieldVelocity;
-  if (Lists(f, "strain_rate")) mask |= kFieldStrainRate | kFieldShearRate | kFieldVorticity;
-  if (Lists(f, "stress")) mask |= kFieldStress | kFieldPressure | kFieldPrincipalStress;
-  if (Lists(f, "inertial_number")) mask |= kFieldInertialNumber;
-  return mask;
+  return scene.output.fields == "computed" ? kFieldAll : FieldsNamed(scene.analysis.fields);
 }
 
 }  // namespace

@@ -262,8 +262,7 @@ class StudyRunner {
 }  // namespace
 
 int ThreadsPerRun(int cores, int jobs, int scene_threads) {
-  if (scene_threads > 0) return scene_threads;
-  return std::max(1, cores / std::max(1, jobs));
+  return std::max(1, std::min(scene_threads, cores / std::max(1, jobs)));
 }
 
 int StudyCommand(const StudyOptions& options) {

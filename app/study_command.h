@@ -5,7 +5,7 @@
 // finished are kept (their run.hash matches their scene), the others get a fresh folder with
 // their scene.toml; the distinct beds the remaining runs need are prepared, one `furrow bed`
 // process each, in parallel; then the runs, one `furrow run` process each, `--jobs` at once,
-// each on its share of the cores (ThreadsPerRun).
+// each on at most its share of the cores (ThreadsPerRun).
 // A run that fails is recorded and the study goes on. Ctrl-C or SIGTERM stops the children
 // cleanly (one SIGTERM each); the same command later resumes. Once the folder holds every
 // run of the study, the ensemble is written (study.h5, study.csv; app/study_output.h).
@@ -28,9 +28,10 @@ struct StudyOptions {
 // was interrupted, or the ensemble could not be written.
 int StudyCommand(const StudyOptions& options);
 
-// The threads of one of `jobs` runs side by side on `cores`: the scene's own count when it
-// names one, else its share of the cores (at least one). With two runs on two cores, one
-// thread each: two each would wait at their barriers for threads the other run holds.
+// The threads of one of `jobs` runs side by side on `cores`: the scene's count (1 unless it
+// says more), at most its share of the cores and at least one. A scene of two threads in a
+// study of two jobs on two cores runs on one: two each would wait at their barriers for
+// threads the other run holds (a run's numbers do not depend on its threads).
 int ThreadsPerRun(int cores, int jobs, int scene_threads);
 
 }  // namespace furrow

@@ -35,7 +35,7 @@ struct StudyRun {
   std::string scene_hash;  // FNV-1a 64 of scene_text, 16 hex digits: recognises a finished run
   std::string bed_key;     // its bed in the cache (BedCacheKey); "" when bed.cache is false
   std::string bed_path;    // the cached bed's file (BedCachePath); "" when bed.cache is false
-  int threads = 0;         // the scene's threads (0: as many as the cores)
+  int threads = 1;         // the scene's threads
 };
 
 struct StudyPlan {

@@ -9,7 +9,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -20,7 +19,6 @@
 #include <string>
 #include <thread>
 
-#include "app/machine.h"
 #include "app/run_file.h"
 #include "app/study_folder.h"
 #include "tests/app/test_folder.h"
@@ -131,11 +129,11 @@ TEST_F(StudyCommandTest, TradeoffRunsTheStudyAndWritesTheTableTheCsvAndTheChart)
 }
 
 TEST(ThreadsPerRun, RunsSideBySideShareTheCores) {
-  EXPECT_EQ(ThreadsPerRun(2, 2, 0), 1);
-  EXPECT_EQ(ThreadsPerRun(2, 1, 0), 2);
-  EXPECT_EQ(ThreadsPerRun(8, 3, 0), 2);
-  EXPECT_EQ(ThreadsPerRun(2, 4, 0), 1);  // more runs than cores: still one thread each
-  EXPECT_EQ(ThreadsPerRun(2, 2, 4), 4);  // a scene that names its threads keeps them
+  EXPECT_EQ(ThreadsPerRun(2, 2, 2), 1);  // two runs of two threads on two cores: one each
+  EXPECT_EQ(ThreadsPerRun(2, 1, 2), 2);  // one run: the scene's two
+  EXPECT_EQ(ThreadsPerRun(8, 3, 4), 2);
+  EXPECT_EQ(ThreadsPerRun(8, 2, 1), 1);  // never more than the scene asks
+  EXPECT_EQ(ThreadsPerRun(2, 4, 1), 1);  // more runs than cores: still one thread each
 }
 
 TEST_F(StudyCommandTest, TheSmallStudyRunsEveryRunAndWritesTheEnsemble) {
@@ -160,8 +158,8 @@ TEST_F(StudyCommandTest, TheSmallStudyRunsEveryRunAndWritesTheEnsemble) {
     EXPECT_THAT(ReadText(folder / "scene.toml"), HasSubstr("seed = " + run.substr(run.size() - 1)));
     const nlohmann::json summary = nlohmann::json::parse(ReadText(folder / "summary.json"));
     EXPECT_EQ(summary["status"]["state"], "complete");
-    // Two runs side by side share the cores: each gets its half.
-    EXPECT_EQ(summary["extra"]["threads"]["run"].get<int>(), std::max(1, AvailableCores() / 2));
+    // The scene's one thread (ThreadsPerRun caps a scene that asks more).
+    EXPECT_EQ(summary["extra"]["threads"]["run"].get<int>(), 1);
     whole_drag[run] = summary["whole_travel"]["mean_drag_N_per_m"].get<double>();
   }
   // study.csv: per case, 5 curve bins (2 mm), 4 windows and the whole travel.

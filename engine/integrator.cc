@@ -42,8 +42,9 @@ void Pack(const double* __restrict x, const double* __restrict y, const double* 
   for (; k < end; ++k) kin[k] = {x[k], y[k], vx[k], vy[k], w[k], r[k], 0.0, 0.0};
 }
 
-template <bool kKickFirst>
-double KickDriftPass(const Model& model, State& state, Range slice) {
+}  // namespace
+
+double KickDrift(const Model& model, State& state, Range slice) {
   Grains& g = state.grains;
   const double half = 0.5 * model.dt, dt = model.dt;
   double* __restrict x = g.x.data();
@@ -69,11 +70,6 @@ double KickDriftPass(const Model& model, State& state, Range slice) {
   double max_d2 = 0.0;
 #pragma omp simd reduction(max : max_d2)
   for (int64_t k = begin; k < end; ++k) {
-    if constexpr (kKickFirst) {
-      vx[k] += half * fx[k] * im[k];
-      vy[k] += half * fy[k] * im[k];
-      w[k] += half * t[k] * ii[k];
-    }
     vx[k] += half * fx[k] * im[k];
     vy[k] += half * fy[k] * im[k];
     w[k] += half * t[k] * ii[k];
@@ -84,16 +80,6 @@ double KickDriftPass(const Model& model, State& state, Range slice) {
   }
   Pack(x, y, vx, vy, w, r, begin, end, kin);
   return max_d2;
-}
-
-}  // namespace
-
-double KickDrift(const Model& model, State& state, Range slice) {
-  return KickDriftPass<false>(model, state, slice);
-}
-
-double KickKickDrift(const Model& model, State& state, Range slice) {
-  return KickDriftPass<true>(model, state, slice);
 }
 
 double KickDrift(const Model& model, State& state) {

@@ -16,10 +16,6 @@ namespace furrow {
 // NeedsRebuild.
 double KickDrift(const Model& model, State& state, Range slice);
 double KickDrift(const Model& model, State& state);
-// Kick (the step before's last half kick, on the forces still in fx, fy and torque), then
-// KickDrift, in one pass over the grains: the same numbers as the two calls, one load
-// of each array instead of two.
-double KickKickDrift(const Model& model, State& state, Range slice);
 void Kick(const Model& model, State& state, Range slice);
 void Kick(const Model& model, State& state);
 // Moves the plate along its imposed velocity by one step.

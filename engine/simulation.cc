@@ -165,16 +165,11 @@ void Simulation::Advance(int64_t steps) {
     // Each thread moves its own copy of the plate (the same arithmetic, the same
     // numbers), so that no thread reads the plate while the master updates the shared one.
     Plate plate = state_.plate;
-    // The step before's last half kick, left to the next drift (one pass over the
-    // grains); never across a watchdog look or the end of the call.
-    bool kick_due = false;
 #pragma omp barrier
     for (int64_t s = 0; s < steps; ++s) {
       const bool check = (first_step + s + 1) % kCheckInterval == 0;
       AdvancePlate(model_, plate);
-      thread_max_[omp_get_thread_num()] =
-          kick_due ? KickKickDrift(model_, state_, slice) : KickDrift(model_, state_, slice);
-      kick_due = false;
+      thread_max_[omp_get_thread_num()] = KickDrift(model_, state_, slice);
 #pragma omp barrier
       const double max_d2 = *std::max_element(thread_max_.begin(), thread_max_.end());
       const bool rebuild = NeedsRebuild(model_, plate, std::sqrt(max_d2));  // same everywhere
@@ -200,12 +195,8 @@ void Simulation::Advance(int64_t steps) {
       if (master) lap(Stage::kGather);
       AddBoundaryForces(model_, state_, slice, plate);
       if (master) lap(Stage::kBoundaries);
-      if (master) unfinished = true;
-      if (!check && s + 1 < steps) {
-        kick_due = true;
-        continue;
-      }
       Kick(model_, state_, slice);
+      if (master) unfinished = true;
       if (!check) continue;
       // The watchdog reads the whole state: every thread takes part in the look
       // (Diagnose starts by waiting for them all), then waits for its verdict, and all

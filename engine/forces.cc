@@ -3,6 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#if defined(__AVX2__)
+#include <immintrin.h>
+#endif
+
 #include "engine/contact_law.h"
 #include "engine/neighbor_list.h"
 #include "engine/pair_kernel.h"
@@ -36,13 +40,44 @@ void ComputePairForces(const Model& model, State& state, int buffer) {
 }
 
 void SyncKinematics(State& state) {
+  state.kinematics.resize(state.grains.size());
+  SyncKinematics(state, {0, int64_t(state.grains.size())});
+}
+
+// With AVX2 four grains at a time: four loads of each array, a 4 x 4 transpose, two stores a
+// grain (not eight); the same values either way.
+void SyncKinematics(State& state, Range slice) {
   const Grains& g = state.grains;
-  const int64_t n = int64_t(g.size());
-  state.kinematics.resize(n);
+  const double* __restrict x = g.x.data();
+  const double* __restrict y = g.y.data();
+  const double* __restrict vx = g.vx.data();
+  const double* __restrict vy = g.vy.data();
+  const double* __restrict w = g.omega.data();
+  const double* __restrict r = g.radius.data();
   GrainKinematics* __restrict kin = state.kinematics.data();
-  for (int64_t k = 0; k < n; ++k) {
-    kin[k] = {g.x[k], g.y[k], g.vx[k], g.vy[k], g.omega[k], g.radius[k], 0.0, 0.0};
+  int64_t k = slice.begin;
+  const int64_t end = slice.end;
+#if defined(__AVX2__)
+  const __m256d zero = _mm256_setzero_pd();
+  for (; k + 4 <= end; k += 4) {
+    const __m256d xy02 = _mm256_unpacklo_pd(_mm256_loadu_pd(x + k), _mm256_loadu_pd(y + k));
+    const __m256d xy13 = _mm256_unpackhi_pd(_mm256_loadu_pd(x + k), _mm256_loadu_pd(y + k));
+    const __m256d v02 = _mm256_unpacklo_pd(_mm256_loadu_pd(vx + k), _mm256_loadu_pd(vy + k));
+    const __m256d v13 = _mm256_unpackhi_pd(_mm256_loadu_pd(vx + k), _mm256_loadu_pd(vy + k));
+    const __m256d wr02 = _mm256_unpacklo_pd(_mm256_loadu_pd(w + k), _mm256_loadu_pd(r + k));
+    const __m256d wr13 = _mm256_unpackhi_pd(_mm256_loadu_pd(w + k), _mm256_loadu_pd(r + k));
+    // GrainKinematics is 64-byte aligned: x at 0, omega at 32.
+    _mm256_store_pd(&kin[k].x, _mm256_permute2f128_pd(xy02, v02, 0x20));
+    _mm256_store_pd(&kin[k + 1].x, _mm256_permute2f128_pd(xy13, v13, 0x20));
+    _mm256_store_pd(&kin[k + 2].x, _mm256_permute2f128_pd(xy02, v02, 0x31));
+    _mm256_store_pd(&kin[k + 3].x, _mm256_permute2f128_pd(xy13, v13, 0x31));
+    _mm256_store_pd(&kin[k].omega, _mm256_permute2f128_pd(wr02, zero, 0x20));
+    _mm256_store_pd(&kin[k + 1].omega, _mm256_permute2f128_pd(wr13, zero, 0x20));
+    _mm256_store_pd(&kin[k + 2].omega, _mm256_permute2f128_pd(wr02, zero, 0x31));
+    _mm256_store_pd(&kin[k + 3].omega, _mm256_permute2f128_pd(wr13, zero, 0x31));
   }
+#endif
+  for (; k < end; ++k) kin[k] = {x[k], y[k], vx[k], vy[k], w[k], r[k], 0.0, 0.0};
 }
 
 void GatherForces(const Model& model, State& state) {

@@ -13,8 +13,10 @@
 
 namespace furrow {
 
-// Copies positions and velocities into State::kinematics for the pair loop.
+// Copies positions and velocities into State::kinematics for the pair loop: all grains
+// (sizing it), or those of `slice` (sized already).
 void SyncKinematics(State& state);
+void SyncKinematics(State& state, Range slice);
 
 // Sizes what the force stages write per block, after the lists change (BuildNeighborLists
 // calls it).

@@ -75,18 +75,20 @@ void FindPairs(const Model& model, const Grains& g, const CellGrid& grid, const 
     const int cx = grid.CellX(g.x[a]), cy = grid.CellY(g.y[a]);
     const int y0 = std::max(cy - 1, 0), y1 = std::min(cy + 1, grid.ny - 1);
     const int x0 = std::max(cx - 1, 0), x1 = std::min(cx + 1, grid.nx - 1);
+    // The cells of a row are consecutive in the grid: their grains are one range.
+    int32_t first[3], last[3];
     size_t room = 0;
     for (int ny = y0; ny <= y1; ++ny) {
-      room += size_t(grid.start[ny * grid.nx + x1 + 1] - grid.start[ny * grid.nx + x0]);
+      first[ny - y0] = grid.start[ny * grid.nx + x0];
+      last[ny - y0] = grid.start[ny * grid.nx + x1 + 1];
+      room += size_t(last[ny - y0] - first[ny - y0]);
     }
     if (candidates.size() < room) candidates.resize(room);
     // Written always, kept when close: no branch for the processor to guess wrong.
     size_t count = 0;
     const double xa = g.x[a], ya = g.y[a], ra = g.radius[a];
-    for (int ny = y0; ny <= y1; ++ny) {
-      // The row's cells are consecutive in the grid: their grains are one range.
-      const int32_t first = grid.start[ny * grid.nx + x0], last = grid.start[ny * grid.nx + x1 + 1];
-      for (int32_t s = first; s < last; ++s) {
+    for (int row = 0; row <= y1 - y0; ++row) {
+      for (int32_t s = first[row]; s < last[row]; ++s) {
         const int32_t b = grid.grains[s];
         const double reach = ra + g.radius[b] + model.skin;
         const double dx = g.x[b] - xa, dy = g.y[b] - ya;

@@ -4,6 +4,10 @@
 #include <cstdlib>
 #include <cstring>
 
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
 #include "engine/lane_sum.h"
 
 namespace furrow {
@@ -19,10 +23,25 @@ namespace {
 // four or eight wide (sqrt and division share one unit: that is where the time goes).
 // Reading the grains in the same loop, not in a scalar pass before it into arrays of
 // relative positions and velocities, made the loop 1.3x faster (measured with
-// `furrow bench`, AVX-512 and AVX2 alike): the loads overlap the arithmetic.
+// `furrow bench`, AVX-512 and AVX2 alike): the loads overlap the arithmetic. The AVX-512
+// path goes further: a pass of its own loads each grain's whole line and transposes eight
+// at a time (LoadRelativeAvx512), where the compiler loaded and inserted every field alone
+// (the pair stage 0.214 -> 0.185 s per 20,000 bench steps, the same numbers).
+
+// What a pair needs of its two grains: b - a in position and velocity, and the two
+// surface speeds of the spins summed, a.omega a.r + b.omega b.r (one fma, as below).
+struct RelativeBlock {
+  alignas(64) double dx[kPairBlock], dy[kPairBlock], dvx[kPairBlock], dvy[kPairBlock],
+      spin[kPairBlock];
+};
+
+// kGiven: the relative motion is in `given` (filled by a path's own loader), else the
+// loop reads the two grains itself.
+template <bool kGiven>
 [[gnu::always_inline]] inline void PairBlockBody(const ContactLawParams& shared_law, double dt,
                                                  int64_t begin, int64_t end,
-                                                 const PairBlockArgs& args) {
+                                                 const PairBlockArgs& args,
+                                                 const RelativeBlock* given = nullptr) {
   // A copy: the compiler cannot tell that the stores below never change the caller's.
   const ContactLawParams law = shared_law;
   // Per-pair dissipation, summed after the loop.
@@ -39,10 +58,16 @@ namespace {
   double* __restrict os = args.fs + begin;
 #pragma omp simd
   for (int q = 0; q < count; ++q) {
-    const GrainKinematics& a = kin[pi[q]];
-    const GrainKinematics& b = kin[pj[q]];
-    const double dx = b.x - a.x, dy = b.y - a.y, dvx = b.vx - a.vx, dvy = b.vy - a.vy;
-    const double spin = std::fma(a.omega, a.radius, b.omega * b.radius);
+    double dx, dy, dvx, dvy, spin;
+    if constexpr (kGiven) {
+      dx = given->dx[q], dy = given->dy[q], dvx = given->dvx[q], dvy = given->dvy[q];
+      spin = given->spin[q];
+    } else {
+      const GrainKinematics& a = kin[pi[q]];
+      const GrainKinematics& b = kin[pj[q]];
+      dx = b.x - a.x, dy = b.y - a.y, dvx = b.vx - a.vx, dvy = b.vy - a.vy;
+      spin = std::fma(a.omega, a.radius, b.omega * b.radius);
+    }
     const double dist = std::sqrt(std::fma(dx, dx, dy * dy));
     // Normal n from a to b, tangent t = n rotated by +90 degrees.
     const double inv = 1.0 / dist;
@@ -73,7 +98,7 @@ namespace {
 
 void PairBlockSse2(const ContactLawParams& law, double dt, int64_t begin, int64_t end,
                    const PairBlockArgs& args) {
-  PairBlockBody(law, dt, begin, end, args);
+  PairBlockBody<false>(law, dt, begin, end, args);
 }
 
 #if defined(__x86_64__)
@@ -83,16 +108,84 @@ void PairBlockSse2(const ContactLawParams& law, double dt, int64_t begin, int64_
 [[gnu::target(FURROW_V3_ISA)]] void PairBlockAvx2(const ContactLawParams& law, double dt,
                                                   int64_t begin, int64_t end,
                                                   const PairBlockArgs& args) {
-  PairBlockBody(law, dt, begin, end, args);
+  PairBlockBody<false>(law, dt, begin, end, args);
 }
+
+#define FURROW_V4_ISA FURROW_V3_ISA ",avx512f,avx512bw,avx512cd,avx512dq,avx512vl"
+
+// GCC 12's AVX-512 headers start the unpack and shuffle results from an undefined value
+// (_mm512_undefined_pd) and then warn that it may be used uninitialised: it is not.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+// Eight grains' lines (x, y, vx, vy, omega, radius, pad, pad), one per row, to their first
+// six fields, one per vector of eight grains: a transpose in 22 shuffles. The compiler's
+// own version of these loads (each field of each grain loaded alone and inserted) was
+// half of the pair loop's instructions.
+[[gnu::target(FURROW_V4_ISA)]] inline void Transpose8x6(const __m512d r[8], __m512d c[6]) {
+  __m512d t[8], u[8];
+  for (int k = 0; k < 8; k += 2) {
+    t[k] = _mm512_unpacklo_pd(r[k], r[k + 1]);      // fields 0 2 4 6 of rows k, k+1
+    t[k + 1] = _mm512_unpackhi_pd(r[k], r[k + 1]);  // fields 1 3 5 7
+  }
+  const __m512i lo = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0);
+  const __m512i hi = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
+  for (int k = 0; k < 8; k += 4) {
+    u[k] = _mm512_permutex2var_pd(t[k], lo, t[k + 2]);          // fields 0, 4 of 4 rows
+    u[k + 1] = _mm512_permutex2var_pd(t[k], hi, t[k + 2]);      // 2, 6
+    u[k + 2] = _mm512_permutex2var_pd(t[k + 1], lo, t[k + 3]);  // 1, 5
+    u[k + 3] = _mm512_permutex2var_pd(t[k + 1], hi, t[k + 3]);  // 3, 7
+  }
+  c[0] = _mm512_shuffle_f64x2(u[0], u[4], _MM_SHUFFLE(1, 0, 1, 0));
+  c[4] = _mm512_shuffle_f64x2(u[0], u[4], _MM_SHUFFLE(3, 2, 3, 2));
+  c[2] = _mm512_shuffle_f64x2(u[1], u[5], _MM_SHUFFLE(1, 0, 1, 0));
+  c[1] = _mm512_shuffle_f64x2(u[2], u[6], _MM_SHUFFLE(1, 0, 1, 0));
+  c[5] = _mm512_shuffle_f64x2(u[2], u[6], _MM_SHUFFLE(3, 2, 3, 2));
+  c[3] = _mm512_shuffle_f64x2(u[3], u[7], _MM_SHUFFLE(1, 0, 1, 0));
+}
+
+// The relative motion of `count` pairs, eight at a time by whole lines, the rest one by
+// one: the same operations as PairBlockBody's own loads, so the same numbers.
+[[gnu::target(FURROW_V4_ISA)]] void LoadRelativeAvx512(const int32_t* __restrict pi,
+                                                      const int32_t* __restrict pj,
+                                                      const GrainKinematics* __restrict kin,
+                                                      int count, RelativeBlock& out) {
+  static_assert(sizeof(GrainKinematics) == 64 && alignof(GrainKinematics) == 64);
+  const double* base = &kin[0].x;
+  int q = 0;
+  for (; q + 8 <= count; q += 8) {
+    __m512d ra[8], rb[8], a[6], b[6];
+    for (int k = 0; k < 8; ++k) {
+      ra[k] = _mm512_load_pd(base + 8 * int64_t(pi[q + k]));
+      rb[k] = _mm512_load_pd(base + 8 * int64_t(pj[q + k]));
+    }
+    Transpose8x6(ra, a);
+    Transpose8x6(rb, b);
+    _mm512_store_pd(out.dx + q, _mm512_sub_pd(b[0], a[0]));
+    _mm512_store_pd(out.dy + q, _mm512_sub_pd(b[1], a[1]));
+    _mm512_store_pd(out.dvx + q, _mm512_sub_pd(b[2], a[2]));
+    _mm512_store_pd(out.dvy + q, _mm512_sub_pd(b[3], a[3]));
+    _mm512_store_pd(out.spin + q, _mm512_fmadd_pd(a[4], a[5], _mm512_mul_pd(b[4], b[5])));
+  }
+  for (; q < count; ++q) {
+    const GrainKinematics& a = kin[pi[q]];
+    const GrainKinematics& b = kin[pj[q]];
+    out.dx[q] = b.x - a.x, out.dy[q] = b.y - a.y, out.dvx[q] = b.vx - a.vx;
+    out.dvy[q] = b.vy - a.vy;
+    out.spin[q] = std::fma(a.omega, a.radius, b.omega * b.radius);
+  }
+}
+
+#pragma GCC diagnostic pop
 
 // prefer-vector-width: GCC's default tuning keeps AVX-512 code 256 bits wide; eight lanes
 // are what makes this path worth having (pair loop 1.4x the AVX2 path's speed, measured).
-[[gnu::target(FURROW_V3_ISA
-              ",avx512f,avx512bw,avx512cd,avx512dq,avx512vl,prefer-vector-width=512")]] void
+[[gnu::target(FURROW_V4_ISA ",prefer-vector-width=512")]] void
 PairBlockAvx512(const ContactLawParams& law, double dt, int64_t begin, int64_t end,
                 const PairBlockArgs& args) {
-  PairBlockBody(law, dt, begin, end, args);
+  RelativeBlock relative;
+  LoadRelativeAvx512(args.pi + begin, args.pj + begin, args.kinematics, int(end - begin),
+                     relative);
+  PairBlockBody<true>(law, dt, begin, end, args, &relative);
 }
 #endif
 

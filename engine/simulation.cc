@@ -158,8 +158,9 @@ void Simulation::Advance(int64_t steps) {
   looked_.reset();
   const int64_t first_step = state_.step;
   bool unfinished = false;  // a step whose serial end is still to do (master only)
-#pragma omp parallel if (threads > 1)
-  {
+  // The steps, on the team (or alone); the barriers and the pair loop's `omp for` bind to
+  // the region they run in.
+  const auto run_steps = [&] {
     const bool master = omp_get_thread_num() == 0;
     const Range slice = ThreadSlice(int64_t(state_.grains.size()));
     // Each thread moves its own copy of the plate (the same arithmetic, the same
@@ -212,6 +213,15 @@ void Simulation::Advance(int64_t steps) {
 #pragma omp barrier
       if (instability_) break;
     }
+  };
+  // One thread runs outside any parallel region: in a team of one, every barrier is still a
+  // futex wake-up, a system call (two or three a step, 1 to 2 us each on these machines);
+  // outside a region a barrier is a return.
+  if (threads > 1) {
+#pragma omp parallel
+    run_steps();
+  } else {
+    run_steps();
   }
   if (unfinished) FinishStep();
   lap(Stage::kIntegrate);

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -68,21 +69,24 @@ Output RunPath(Isa isa, const RandomPairs& pairs, int64_t begin, int64_t end) {
   return out;
 }
 
-// Every block length from 1 to a full block (the vector loops' remainders differ by width):
-// each path the machine has against SSE2's scalar code, bit for bit.
+// Every block length from 1 to a full block (the vector loops' remainders differ by width,
+// and the AVX-512 path loads eight pairs' grains at a time, the rest one by one), starting
+// at several places in the list: each path the machine has against SSE2's scalar code, bit
+// for bit.
 TEST(PairKernel, EveryPathGivesTheSameNumbersToTheLastBit) {
   const RandomPairs pairs(kPairBlock);
   const Isa machine = MachineIsa();
   std::printf("this machine's widest path: %s\n", IsaName(machine));
   int compared = 0;
   for (int64_t count = 1; count <= kPairBlock; count += (count < 40 ? 1 : 24)) {
-    SCOPED_TRACE("block of " + std::to_string(count) + " pairs");
-    const Output reference = RunPath(Isa::kSse2, pairs, 0, count);
+    const int64_t begin = std::min<int64_t>(count % 5, kPairBlock - count), end = begin + count;
+    SCOPED_TRACE("block of " + std::to_string(count) + " pairs from " + std::to_string(begin));
+    const Output reference = RunPath(Isa::kSse2, pairs, begin, end);
     for (Isa isa : {Isa::kAvx2, Isa::kAvx512}) {
       if (int(isa) > int(machine)) continue;
       SCOPED_TRACE(IsaName(isa));
-      const Output out = RunPath(isa, pairs, 0, count);
-      for (int64_t p = 0; p < count; ++p) {
+      const Output out = RunPath(isa, pairs, begin, end);
+      for (int64_t p = begin; p < end; ++p) {
         EXPECT_EQ(out.fx[p], reference.fx[p]);
         EXPECT_EQ(out.fy[p], reference.fy[p]);
         EXPECT_EQ(out.fs[p], reference.fs[p]);

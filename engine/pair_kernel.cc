@@ -146,9 +146,9 @@ void PairBlockSse2(const ContactLawParams& law, double dt, int64_t begin, int64_
 // The relative motion of `count` pairs, eight at a time by whole lines, the rest one by
 // one: the same operations as PairBlockBody's own loads, so the same numbers.
 [[gnu::target(FURROW_V4_ISA)]] void LoadRelativeAvx512(const int32_t* __restrict pi,
-                                                      const int32_t* __restrict pj,
-                                                      const GrainKinematics* __restrict kin,
-                                                      int count, RelativeBlock& out) {
+                                                       const int32_t* __restrict pj,
+                                                       const GrainKinematics* __restrict kin,
+                                                       int count, RelativeBlock& out) {
   static_assert(sizeof(GrainKinematics) == 64 && alignof(GrainKinematics) == 64);
   const double* base = &kin[0].x;
   int q = 0;
@@ -179,12 +179,10 @@ void PairBlockSse2(const ContactLawParams& law, double dt, int64_t begin, int64_
 
 // prefer-vector-width: GCC's default tuning keeps AVX-512 code 256 bits wide; eight lanes
 // are what makes this path worth having (pair loop 1.4x the AVX2 path's speed, measured).
-[[gnu::target(FURROW_V4_ISA ",prefer-vector-width=512")]] void
-PairBlockAvx512(const ContactLawParams& law, double dt, int64_t begin, int64_t end,
-                const PairBlockArgs& args) {
+[[gnu::target(FURROW_V4_ISA ",prefer-vector-width=512")]] void PairBlockAvx512(
+    const ContactLawParams& law, double dt, int64_t begin, int64_t end, const PairBlockArgs& args) {
   RelativeBlock relative;
-  LoadRelativeAvx512(args.pi + begin, args.pj + begin, args.kinematics, int(end - begin),
-                     relative);
+  LoadRelativeAvx512(args.pi + begin, args.pj + begin, args.kinematics, int(end - begin), relative);
   PairBlockBody<true>(law, dt, begin, end, args, &relative);
 }
 #endif

@@ -178,7 +178,8 @@ void PairBlockSse2(const ContactLawParams& law, double dt, int64_t begin, int64_
 #pragma GCC diagnostic pop
 
 // prefer-vector-width: GCC's default tuning keeps AVX-512 code 256 bits wide; eight lanes
-// are what makes this path worth having (pair loop 1.4x the AVX2 path's speed, measured).
+// are what makes this path worth having (with the line loads, the pair stage 1.5x the AVX2
+// path's speed, measured with `FURROW_ISA=avx2 furrow bench`).
 [[gnu::target(FURROW_V4_ISA ",prefer-vector-width=512")]] void PairBlockAvx512(
     const ContactLawParams& law, double dt, int64_t begin, int64_t end, const PairBlockArgs& args) {
   RelativeBlock relative;

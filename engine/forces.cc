@@ -30,7 +30,7 @@ void ComputePairForces(const Model& model, State& state, int buffer) {
       pairs.i.data(),       pairs.j.data(),  state.kinematics.data(), pairs.radius_sum.data(),
       pairs.damping.data(), pairs.xi.data(), pairs.fx.data(),         pairs.fy.data(),
       pairs.fs.data(),      nullptr};
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
   for (int64_t block = 0; block < blocks; ++block) {
     const int64_t begin = block * kPairBlock, end = std::min(m, begin + kPairBlock);
     PairBlockArgs block_args = args;

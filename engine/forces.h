@@ -24,7 +24,9 @@ void PrepareForceBuffers(State& state);
 
 // Grain-grain contacts over the half list; writes PairList::fx, fy, fs, updates xi, and
 // writes each block's dissipation into block_dissipation[buffer] (two buffers, so that
-// the serial end of a step can read one while the next step writes the other).
+// the serial end of a step can read one while the next step writes the other). In a
+// parallel region it ends without a barrier: the caller waits before anything reads the
+// pairs' forces (Simulation::Advance, its step barrier).
 void ComputePairForces(const Model& model, State& state, int buffer = 0);
 
 // Sets each grain's force and torque: gravity plus its pairs' forces (the grains of

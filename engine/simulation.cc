@@ -14,6 +14,7 @@
 #include "engine/neighbor_list.h"
 #include "engine/parallel.h"
 #include "engine/plate.h"
+#include "engine/spin_barrier.h"
 
 namespace furrow {
 
@@ -160,6 +161,9 @@ void Simulation::Advance(int64_t steps) {
   bool unfinished = false;  // a step whose serial end is still to do (master only)
   // The steps, on the team (or alone); the barriers and the pair loop's `omp for` bind to
   // the region they run in.
+  // The two barriers every step meets (engine/spin_barrier.h); the rarer ones, around a
+  // rebuild and a watchdog look, are OpenMP's.
+  SpinBarrier step_barrier(threads);
   const auto run_steps = [&] {
     const bool master = omp_get_thread_num() == 0;
     const Range slice = ThreadSlice(int64_t(state_.grains.size()));
@@ -171,7 +175,7 @@ void Simulation::Advance(int64_t steps) {
       const bool check = (first_step + s + 1) % kCheckInterval == 0;
       AdvancePlate(model_, plate);
       thread_max_[omp_get_thread_num()] = KickDrift(model_, state_, slice);
-#pragma omp barrier
+      step_barrier.Wait();
       const double max_d2 = *std::max_element(thread_max_.begin(), thread_max_.end());
       const bool rebuild = NeedsRebuild(model_, plate, std::sqrt(max_d2));  // same everywhere
       if (master) {
@@ -188,9 +192,11 @@ void Simulation::Advance(int64_t steps) {
         plate.x_at_build = plate.pose.lower_x;
       }
       if (master) lap(Stage::kNeighbors);
-      // Shared by pairs; ends with a barrier. The dissipation goes to the buffer of this
-      // step's parity: the serial end of the step before reads the other one meanwhile.
+      // Shared by pairs, then a barrier: the gather reads every thread's pairs. The
+      // dissipation goes to the buffer of this step's parity: the serial end of the step
+      // before reads the other one meanwhile.
       ComputePairForces(model_, state_, int((first_step + s + 1) & 1));
+      step_barrier.Wait();
       if (master) lap(Stage::kPairForces);
       GatherForces(model_, state_, slice);
       if (master) lap(Stage::kGather);

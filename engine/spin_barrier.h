@@ -1,0 +1,53 @@
+// A barrier for the threads of one parallel region that waits by spinning, then by
+// yielding. The step meets at two barriers; libgomp's `omp barrier` ends each with a futex
+// wake-up, a system call whether anyone sleeps or not, and on these virtual machines that
+// took more time than the work of a small step (measured: `furrow bench` on two threads).
+// Yielding after a few tens of microseconds keeps a thread that waits for a descheduled
+// one from taking its core for the rest of the time slice; the thread governor
+// (engine/thread_governor.h) then moves the run to one thread.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <thread>
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
+namespace furrow {
+
+class SpinBarrier {
+ public:
+  static constexpr int kSpins = 4096;  // pauses before the first yield (~10-50 us)
+
+  explicit SpinBarrier(int threads) : threads_(threads) {}
+
+  // Returns when all `threads` have called it; what each wrote before is visible to all.
+  void Wait() {
+    if (threads_ <= 1) return;
+    const uint32_t generation = generation_.load(std::memory_order_acquire);
+    if (arrived_.fetch_add(1, std::memory_order_acq_rel) == threads_ - 1) {
+      arrived_.store(0, std::memory_order_relaxed);
+      generation_.store(generation + 1, std::memory_order_release);
+      return;
+    }
+    for (int spins = 0; generation_.load(std::memory_order_acquire) == generation;) {
+      if (spins < kSpins) {
+        ++spins;
+#if defined(__x86_64__)
+        _mm_pause();
+#endif
+      } else {
+        std::this_thread::yield();
+      }
+    }
+  }
+
+ private:
+  const int threads_;
+  alignas(64) std::atomic<int> arrived_{0};
+  alignas(64) std::atomic<uint32_t> generation_{0};
+};
+
+}  // namespace furrow

@@ -36,8 +36,9 @@ void ThreadGovernor::Done(int64_t steps, int64_t grains, double seconds) {
     return;
   }
   other_ += rate;
-  if (looked_++ < kLookChunks) return;
-  const bool switch_count = other_ / kLookChunks < kClearlyFaster * usual_;
+  const bool hopeless = looked_ == 1 && rate > kClearlySlower * usual_;
+  if (!hopeless && looked_++ < kLookChunks) return;
+  const bool switch_count = !hopeless && other_ / kLookChunks < kClearlyFaster * usual_;
   if (switch_count) {
     chosen_ = chosen_ == 1 ? threads_ : 1;
     usual_ = other_ / kLookChunks;

@@ -3,9 +3,11 @@
 // process takes one of their cores; then two threads run at a third to a half of one
 // thread's speed (measured: `furrow bench --grains 1e4` beside a busy loop). The governor
 // times the chunks and now and then runs a few chunks on the other count, switching when
-// that was clearly faster: the first look after 16 chunks, then twice as long after every
-// look that changed nothing (up to 128 chunks), so that looking costs little. The thread
-// count changes no number (engine/parallel.h), only the wall time.
+// that was clearly faster: the first look after 4 chunks, then twice as long after every
+// look that changed nothing (up to 128 chunks), so that looking costs little. A look whose
+// first chunk is clearly slower ends there: beside a busy core a chunk on two threads takes
+// two to three times as long, and four of them every 128 chunks cost a run 4-7 % (measured,
+// README). The thread count changes no number (engine/parallel.h), only the wall time.
 #pragma once
 
 #include <cstdint>
@@ -16,9 +18,11 @@ class Simulation;
 
 class ThreadGovernor {
  public:
-  static constexpr int64_t kFirstLook = 16, kLongestWait = 128, kLookChunks = 4;
-  static constexpr double kClearlyFaster =
-      0.9;  // the other count's time per grain-step below this share
+  static constexpr int64_t kFirstLook = 4, kLongestWait = 128, kLookChunks = 4;
+  // The other count's time per grain-step below this share of the usual: switch.
+  static constexpr double kClearlyFaster = 0.9;
+  // A look's first chunk above this share of the usual: the look ends, no switch.
+  static constexpr double kClearlySlower = 1.25;
 
   // `threads`: the run's count (omp_get_max_threads() when 0).
   explicit ThreadGovernor(int threads = 0);

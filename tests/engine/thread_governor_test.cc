@@ -26,8 +26,9 @@ TEST(ThreadGovernor, KeepsTheThreadsWhileTheyAreFaster) {
   ThreadGovernor g(2);
   const int on_one = Drive(g, 400, 30e-9, 18e-9);
   EXPECT_EQ(g.chosen(), 2);
-  // Its looks at one thread: 4 chunks after 16, 32, 64, 128 and 128 chunks.
-  EXPECT_LE(on_one, 4 * 6);
+  // Its looks at one thread, after 4, 8, 16, 32, 64, 128 and 128 chunks: each ends after
+  // its first chunk, which is clearly slower (30 against 18 ns a grain-step).
+  EXPECT_LE(on_one, 7);
   EXPECT_GT(on_one, 0);
   omp_set_num_threads(1);
 }

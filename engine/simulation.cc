@@ -159,17 +159,20 @@ void Simulation::Advance(int64_t steps) {
   looked_.reset();
   const int64_t first_step = state_.step;
   bool unfinished = false;  // a step whose serial end is still to do (master only)
-  // The steps, on the team (or alone); the barriers and the pair loop's `omp for` bind to
-  // the region they run in.
   // The two barriers every step meets (engine/spin_barrier.h); the rarer ones, around a
   // rebuild and a watchdog look, are OpenMP's.
-  SpinBarrier step_barrier(threads);
+  SpinBarrier step_barrier;
+  // The steps, on the team (or alone); the barriers and the pair loop's `omp for` bind to
+  // the region they run in.
   const auto run_steps = [&] {
     const bool master = omp_get_thread_num() == 0;
     const Range slice = ThreadSlice(int64_t(state_.grains.size()));
     // Each thread moves its own copy of the plate (the same arithmetic, the same
     // numbers), so that no thread reads the plate while the master updates the shared one.
     Plate plate = state_.plate;
+    // The team the runtime gave, which may be smaller than asked (OMP_THREAD_LIMIT): a
+    // barrier that waits for threads that are not there would never return.
+    if (master) step_barrier.SetThreads(omp_get_num_threads());
 #pragma omp barrier
     for (int64_t s = 0; s < steps; ++s) {
       const bool check = (first_step + s + 1) % kCheckInterval == 0;

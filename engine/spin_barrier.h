@@ -21,7 +21,9 @@ class SpinBarrier {
  public:
   static constexpr int kSpins = 4096;  // pauses before the first yield (~10-50 us)
 
-  explicit SpinBarrier(int threads) : threads_(threads) {}
+  explicit SpinBarrier(int threads = 1) : threads_(threads) {}
+  // The team's size; only while no thread waits.
+  void SetThreads(int threads) { threads_ = threads; }
 
   // Returns when all `threads` have called it; what each wrote before is visible to all.
   void Wait() {
@@ -45,7 +47,7 @@ class SpinBarrier {
   }
 
  private:
-  const int threads_;
+  int threads_;
   alignas(64) std::atomic<int> arrived_{0};
   alignas(64) std::atomic<uint32_t> generation_{0};
 };

@@ -26,10 +26,10 @@ TEST(ThreadGovernor, KeepsTheThreadsWhileTheyAreFaster) {
   ThreadGovernor g(2);
   const int on_one = Drive(g, 400, 30e-9, 18e-9);
   EXPECT_EQ(g.chosen(), 2);
-  // Its looks at one thread, after 4, 8, 16, 32, 64, 128 and 128 chunks: each ends after
-  // its first chunk, which is clearly slower (30 against 18 ns a grain-step).
-  EXPECT_LE(on_one, 7);
-  EXPECT_GT(on_one, 0);
+  // Its looks at one thread: each ends after its first chunk, which is clearly slower (30
+  // against 18 ns a grain-step), and loses 2/3 of a chunk, so that the next comes 66
+  // chunks later (1 % of the time), then twice that up to 128: after 1, 67, 195 and 323.
+  EXPECT_EQ(on_one, 4);
   omp_set_num_threads(1);
 }
 
@@ -45,6 +45,36 @@ TEST(ThreadGovernor, MovesToOneThreadWhenTheOtherCoreIsBusyAndBack) {
   // The core is free again: back to two threads at the next look.
   Drive(g, 200, 30e-9, 18e-9);
   EXPECT_EQ(g.chosen(), 2);
+  omp_set_num_threads(1);
+}
+
+// Beside a busy core from the start, two threads' chunks can take many times one thread's:
+// the first look, after the first chunk, switches at once, not after four chunks.
+TEST(ThreadGovernor, StartingBesideABusyCoreItSwitchesAfterOneLookedChunk) {
+  ThreadGovernor g(2);
+  EXPECT_EQ(g.Next(), 2);
+  g.Done(100, 1000, 1e5 * 200e-9);
+  EXPECT_EQ(g.Next(), 1);  // the look
+  g.Done(100, 1000, 1e5 * 15e-9);
+  EXPECT_EQ(g.chosen(), 1);
+  // A look at two threads would lose 12 chunks' time: the next one comes after 1 / 0.01
+  // times that, about 1,233 chunks, and no later than 4,096.
+  EXPECT_EQ(Drive(g, 1200, 15e-9, 200e-9), 1200);
+  EXPECT_LT(Drive(g, ThreadGovernor::kLongestBudgetWait, 15e-9, 200e-9),
+            ThreadGovernor::kLongestBudgetWait);
+  EXPECT_EQ(g.chosen(), 1);
+  omp_set_num_threads(1);
+}
+
+// A look's first chunk only a little faster does not switch alone: the look runs on.
+TEST(ThreadGovernor, AFasterFirstChunkSwitchesOnlyWhenManyTimesFaster) {
+  ThreadGovernor g(2);
+  EXPECT_EQ(g.Next(), 2);
+  g.Done(100, 1000, 1e5 * 20e-9);
+  EXPECT_EQ(g.Next(), 1);
+  g.Done(100, 1000, 1e5 * 11e-9);  // 0.55 of the usual: not yet
+  EXPECT_EQ(g.chosen(), 2);
+  EXPECT_EQ(g.Next(), 1);  // the look goes on
   omp_set_num_threads(1);
 }
 

@@ -18,20 +18,26 @@ void PrepareForceBuffers(State& state) {
   for (auto& buffer : state.pairs.block_dissipation) buffer.assign(3 * blocks, 0.0);
 }
 
+int64_t PairBlockCount(const State& state) {
+  return int64_t((state.pairs.size() + kPairBlock - 1) / kPairBlock);
+}
+
 void ComputePairForces(const Model& model, State& state, int buffer) {
+  ComputePairForces(model, state, buffer, {0, PairBlockCount(state)});
+}
+
+void ComputePairForces(const Model& model, State& state, int buffer, Range blocks) {
   PairList& pairs = state.pairs;
   double* dissipated = pairs.block_dissipation[buffer].data();
   const ContactLawParams law = MakeContactLaw(model.contact.kn, model.contact.ks, state.friction,
                                               model.contact.tangential_damping);
   const int64_t m = int64_t(pairs.size());
-  const int64_t blocks = (m + kPairBlock - 1) / kPairBlock;
   const Isa isa = KernelIsa();
   const PairBlockArgs args{
       pairs.i.data(),       pairs.j.data(),  state.kinematics.data(), pairs.radius_sum.data(),
       pairs.damping.data(), pairs.xi.data(), pairs.fx.data(),         pairs.fy.data(),
       pairs.fs.data(),      nullptr};
-#pragma omp for schedule(static) nowait
-  for (int64_t block = 0; block < blocks; ++block) {
+  for (int64_t block = blocks.begin; block < blocks.end; ++block) {
     const int64_t begin = block * kPairBlock, end = std::min(m, begin + kPairBlock);
     PairBlockArgs block_args = args;
     block_args.dissipated = dissipated + 3 * block;

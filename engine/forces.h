@@ -1,6 +1,6 @@
-// The force stages of a step. Their loops are `omp for` work-sharing loops: inside the
-// step's one parallel region they split across the threads; called anywhere else they
-// run on the calling thread.
+// The force stages of a step. Inside the step's one parallel region each thread runs its
+// own part of them (a slice of the grains, a range of pair blocks); called anywhere else
+// they run on the calling thread.
 // Pair forces are computed into per-pair slots, then each
 // grain gathers its own pairs in a fixed order: no scattered read-modify-write, no
 // atomics, and the same sums whatever the thread count.
@@ -22,12 +22,15 @@ void SyncKinematics(State& state, Range slice);
 // calls it).
 void PrepareForceBuffers(State& state);
 
-// Grain-grain contacts over the half list; writes PairList::fx, fy, fs, updates xi, and
-// writes each block's dissipation into block_dissipation[buffer] (two buffers, so that
-// the serial end of a step can read one while the next step writes the other). In a
-// parallel region it ends without a barrier: the caller waits before anything reads the
-// pairs' forces (Simulation::Advance, its step barrier).
+// Grain-grain contacts over the half list, in blocks of kPairBlock pairs: writes
+// PairList::fx, fy, fs, updates xi, and writes each block's dissipation into
+// block_dissipation[buffer] (two buffers, so that the serial end of a step can read one
+// while the next step writes the other). All blocks, or those of `blocks` (a thread's part
+// inside the step's region: the caller waits for all parts before anything reads the
+// pairs' forces, Simulation::Advance).
+int64_t PairBlockCount(const State& state);
 void ComputePairForces(const Model& model, State& state, int buffer = 0);
+void ComputePairForces(const Model& model, State& state, int buffer, Range blocks);
 
 // Sets each grain's force and torque: gravity plus its pairs' forces (the grains of
 // `slice`, or all of them).

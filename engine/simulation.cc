@@ -156,6 +156,8 @@ void Simulation::Advance(int64_t steps) {
   // and sums whatever the thread count, so the same numbers.
   const int threads = omp_get_max_threads();
   thread_max_.assign(size_t(threads), 0.0);
+  grain_seconds_.assign(size_t(threads), 0.0);
+  pair_seconds_.assign(size_t(threads), 0.0);
   looked_.reset();
   const int64_t first_step = state_.step;
   bool unfinished = false;  // a step whose serial end is still to do (master only)
@@ -165,20 +167,40 @@ void Simulation::Advance(int64_t steps) {
   // The steps, on the team (or alone); the barriers and the pair loop's `omp for` bind to
   // the region they run in.
   const auto run_steps = [&] {
-    const bool master = omp_get_thread_num() == 0;
-    const Range slice = ThreadSlice(int64_t(state_.grains.size()));
+    const int me = omp_get_thread_num();
+    const bool master = me == 0;
+    // The team the runtime gave, which may be smaller than asked (OMP_THREAD_LIMIT): a
+    // barrier that waits for threads that are not there would never return.
+    const int team = omp_get_num_threads();
+    const bool timed = team > 1;
+    const int64_t n = int64_t(state_.grains.size());
+    // Each thread's own copies of the cuts (engine/work_split.h), updated alike.
+    WorkSplit grain_split = grain_split_, pair_split = pair_split_;
+    grain_split.Size(team);
+    pair_split.Size(team);
+    // Slices cut at whole cache lines of the grains' arrays: no line written by two threads.
+    constexpr int64_t kLine = 64 / sizeof(double);
+    Range slice = grain_split.Of(me, n, kLine);
     // Each thread moves its own copy of the plate (the same arithmetic, the same
     // numbers), so that no thread reads the plate while the master updates the shared one.
     Plate plate = state_.plate;
-    // The team the runtime gave, which may be smaller than asked (OMP_THREAD_LIMIT): a
-    // barrier that waits for threads that are not there would never return.
-    if (master) step_barrier.SetThreads(omp_get_num_threads());
+    if (master) step_barrier.SetThreads(team);
 #pragma omp barrier
+    // The per-grain stages run from the pair barrier to the next step's first barrier; a
+    // watchdog look, with its barriers, spoils that time, and so does the region's start.
+    auto mark = Clock::now();
+    bool slice_timed = false;
     for (int64_t s = 0; s < steps; ++s) {
       const bool check = (first_step + s + 1) % kCheckInterval == 0;
       AdvancePlate(model_, plate);
-      thread_max_[omp_get_thread_num()] = KickDrift(model_, state_, slice);
+      thread_max_[me] = KickDrift(model_, state_, slice);
+      if (timed) grain_seconds_[me] = std::chrono::duration<double>(Clock::now() - mark).count();
       step_barrier.Wait();
+      if (timed) mark = Clock::now();
+      if (slice_timed) {
+        grain_split.Update(grain_seconds_.data());
+        slice = grain_split.Of(me, n, kLine);
+      }
       const double max_d2 = *std::max_element(thread_max_.begin(), thread_max_.end());
       const bool rebuild = NeedsRebuild(model_, plate, std::sqrt(max_d2));  // same everywhere
       if (master) {
@@ -198,8 +220,14 @@ void Simulation::Advance(int64_t steps) {
       // Shared by pairs, then a barrier: the gather reads every thread's pairs. The
       // dissipation goes to the buffer of this step's parity: the serial end of the step
       // before reads the other one meanwhile.
-      ComputePairForces(model_, state_, int((first_step + s + 1) & 1));
+      ComputePairForces(model_, state_, int((first_step + s + 1) & 1),
+                        pair_split.Of(me, PairBlockCount(state_)));
+      if (timed) pair_seconds_[me] = std::chrono::duration<double>(Clock::now() - mark).count();
       step_barrier.Wait();
+      if (timed) mark = Clock::now();
+      // A rebuild's own barriers spoil the pair loop's time.
+      if (timed && !rebuild) pair_split.Update(pair_seconds_.data());
+      slice_timed = timed && !check;
       if (master) lap(Stage::kPairForces);
       GatherForces(model_, state_, slice);
       if (master) lap(Stage::kGather);
@@ -221,6 +249,10 @@ void Simulation::Advance(int64_t steps) {
       }
 #pragma omp barrier
       if (instability_) break;
+    }
+    if (master && timed) {
+      grain_split_ = grain_split;
+      pair_split_ = pair_split;
     }
   };
   // One thread runs outside any parallel region: in a team of one, every barrier is still a

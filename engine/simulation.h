@@ -12,6 +12,7 @@
 #include "engine/snapshot.h"
 #include "engine/state.h"
 #include "engine/watchdog.h"
+#include "engine/work_split.h"
 
 namespace furrow {
 
@@ -98,6 +99,10 @@ class Simulation {
   StageTimes times_;
   double free_surface_ = 0.0;       // m, the undisturbed surface the plate was placed from
   std::vector<double> thread_max_;  // m^2, each thread's largest displacement this step
+  // How the step's per-grain stages and its pair loop are cut among the threads, kept from
+  // one Advance to the next, and each thread's seconds in its part of the last step.
+  WorkSplit grain_split_, pair_split_;
+  std::vector<double> grain_seconds_, pair_seconds_;
   struct Look {
     int64_t step = 0;
     Diagnostics diagnosis;

@@ -50,11 +50,17 @@ TEST(Simulation, ThreadCountDoesNotChangeTheResult) {
   omp_set_num_threads(2);
   const PreparedBed bed2 = PrepareBed(model);
   const testing::PlowRecord two = testing::RunPlow(model, bed2, 500);
+  // Three threads on two cores: each step's cut of the grains and of the pair blocks
+  // follows the threads' times (engine/work_split.h), which swing as they take turns.
+  omp_set_num_threads(3);
+  const testing::PlowRecord three = testing::RunPlow(model, bed2, 500);
   omp_set_num_threads(1);
   EXPECT_EQ(bed1.grains.x, bed2.grains.x);
   EXPECT_EQ(bed1.grains.y, bed2.grains.y);
   EXPECT_EQ(one.drag, two.drag);
   EXPECT_EQ(one.final_hash, two.final_hash);
+  EXPECT_EQ(one.drag, three.drag);
+  EXPECT_EQ(one.final_hash, three.final_hash);
 }
 #endif
 

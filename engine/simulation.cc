@@ -138,6 +138,10 @@ Diagnostics Simulation::Diagnose() const {
 
 void Simulation::Step() { Advance(1); }
 
+// Pair blocks a group of the one-thread step takes (engine/simulation.cc, Advance): 2,048
+// pairs, some 500 grains, a quarter of a megabyte of their state.
+constexpr int64_t kGroupBlocks = 8;
+
 void Simulation::Advance(int64_t steps) {
   using Clock = std::chrono::steady_clock;
   auto mark = Clock::now();
@@ -255,14 +259,69 @@ void Simulation::Advance(int64_t steps) {
       pair_split_ = pair_split;
     }
   };
-  // One thread runs outside any parallel region: in a team of one, every barrier is still a
-  // futex wake-up, a system call (two or three a step, 1 to 2 us each on these machines);
-  // outside a region a barrier is a return.
+  // One thread, outside any parallel region (in a team of one, every barrier is still a
+  // futex wake-up, a system call: 1 to 2 us each on these machines), takes each step in
+  // groups of pair blocks: after a group's pairs, the grains whose pairs are all done (those
+  // below the next pair's i: the list is sorted by i, and j > i) gather, meet the walls, take
+  // their kick and the next step's kick and drift, while their grains and pairs are still in
+  // the cache; no later pair of the step reads them (its i and j are larger). One pass over
+  // the state a step instead of five: at a million grains each pass waited on memory. The
+  // next drift waits for the step's end when something reads the state between the two (the
+  // watchdog's look, the end of the Advance). Each grain's arithmetic is the same, in the
+  // same order: the same numbers.
+  const auto run_in_groups = [&] {
+    Plate plate = state_.plate;
+    const int64_t n = int64_t(state_.grains.size());
+    bool drifted = false;  // the step's kick and drift done by the step before
+    double max_d2 = 0.0;
+    for (int64_t s = 0; s < steps; ++s) {
+      const bool check = (first_step + s + 1) % kCheckInterval == 0;
+      AdvancePlate(model_, plate);
+      if (!drifted) max_d2 = KickDrift(model_, state_);
+      state_.plate.pose = plate.pose;
+      state_.plate.displacement = plate.displacement;
+      lap(Stage::kIntegrate);
+      if (NeedsRebuild(model_, plate, std::sqrt(max_d2))) {
+        BuildNeighborLists(model_, state_);
+        plate.x_at_build = plate.pose.lower_x;
+      }
+      lap(Stage::kNeighbors);
+      drifted = !check && s + 1 < steps;
+      max_d2 = 0.0;
+      const int buffer = int((first_step + s + 1) & 1);
+      const int64_t blocks = PairBlockCount(state_);
+      const int32_t* pair_i = state_.pairs.i.data();
+      int64_t done = 0;  // grains [0, done) have their forces and kicks
+      for (int64_t b = 0; done < n; b += kGroupBlocks) {
+        const int64_t b_end = std::min(blocks, b + kGroupBlocks);
+        if (b < b_end) ComputePairForces(model_, state_, buffer, {b, b_end});
+        lap(Stage::kPairForces);
+        const Range ready{done, b_end < blocks ? pair_i[b_end * kPairBlock] : n};
+        GatherForces(model_, state_, ready);
+        lap(Stage::kGather);
+        AddBoundaryForces(model_, state_, ready, plate);
+        lap(Stage::kBoundaries);
+        Kick(model_, state_, ready);
+        if (drifted) max_d2 = std::max(max_d2, KickDrift(model_, state_, ready));
+        lap(Stage::kIntegrate);
+        done = ready.end;
+      }
+      if (!check) {
+        FinishStep();
+        continue;
+      }
+      const Diagnostics diagnosis = furrow::Diagnose(model_, state_);
+      FinishStep(&diagnosis);
+      looked_ = Look{state_.step, diagnosis};
+      lap(Stage::kCheck);
+      if (instability_) break;
+    }
+  };
   if (threads > 1) {
 #pragma omp parallel
     run_steps();
   } else {
-    run_steps();
+    run_in_groups();
   }
   if (unfinished) FinishStep();
   lap(Stage::kIntegrate);

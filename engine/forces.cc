@@ -22,24 +22,38 @@ int64_t PairBlockCount(const State& state) {
   return int64_t((state.pairs.size() + kPairBlock - 1) / kPairBlock);
 }
 
-void ComputePairForces(const Model& model, State& state, int buffer) {
-  ComputePairForces(model, state, buffer, {0, PairBlockCount(state)});
+PairForceSlots OwnSlots(State& state) {
+  return {state.pairs.fx.data(), state.pairs.fy.data(), state.pairs.fs.data(), -1};
 }
 
-void ComputePairForces(const Model& model, State& state, int buffer, Range blocks) {
+void ComputePairForces(const Model& model, State& state, int buffer) {
+  ComputePairForces(model, state, buffer, {0, PairBlockCount(state)}, OwnSlots(state));
+}
+
+void ComputePairForces(const Model& model, State& state, int buffer, Range blocks,
+                       const PairForceSlots& slots) {
   PairList& pairs = state.pairs;
   double* dissipated = pairs.block_dissipation[buffer].data();
   const ContactLawParams law = MakeContactLaw(model.contact.kn, model.contact.ks, state.friction,
                                               model.contact.tangential_damping);
   const int64_t m = int64_t(pairs.size());
   const Isa isa = KernelIsa();
-  const PairBlockArgs args{
-      pairs.i.data(),       pairs.j.data(),  state.kinematics.data(), pairs.radius_sum.data(),
-      pairs.damping.data(), pairs.xi.data(), pairs.fx.data(),         pairs.fy.data(),
-      pairs.fs.data(),      nullptr};
+  const PairBlockArgs args{pairs.i.data(),
+                           pairs.j.data(),
+                           state.kinematics.data(),
+                           pairs.radius_sum.data(),
+                           pairs.damping.data(),
+                           pairs.xi.data(),
+                           nullptr,
+                           nullptr,
+                           nullptr,
+                           nullptr};
   for (int64_t block = blocks.begin; block < blocks.end; ++block) {
     const int64_t begin = block * kPairBlock, end = std::min(m, begin + kPairBlock);
     PairBlockArgs block_args = args;
+    block_args.fx = slots.fx + (begin & slots.mask);
+    block_args.fy = slots.fy + (begin & slots.mask);
+    block_args.fs = slots.fs + (begin & slots.mask);
     block_args.dissipated = dissipated + 3 * block;
     PairBlock(isa, law, model.dt, begin, end, block_args);
   }
@@ -87,7 +101,7 @@ void SyncKinematics(State& state, Range slice) {
 }
 
 void GatherForces(const Model& model, State& state) {
-  GatherForces(model, state, {0, int64_t(state.grains.size())});
+  GatherForces(model, state, {0, int64_t(state.grains.size())}, OwnSlots(state));
 }
 
 namespace {
@@ -127,25 +141,27 @@ void FinishGrainForces(const Model& model, State& state, Range slice) {
 // kept this one from it: the gather stage 15 % faster apart). Adding the pairs in list
 // order to their two grains instead gives the same sums but was 1.4x slower: the stores
 // to a grain wait on each other.
-void GatherPairForces(State& state, Range slice) {
+void GatherPairForces(State& state, Range slice, const PairForceSlots& slots) {
   Grains& g = state.grains;
   const PairList& pairs = state.pairs;
   const int32_t* i_start = pairs.i_start.data();
   const int32_t* j_start = pairs.j_start.data();
   const int32_t* j_pair = pairs.j_pair.data();
-  const double* pfx = pairs.fx.data();
-  const double* pfy = pairs.fy.data();
-  const double* pfs = pairs.fs.data();
+  const double* pfx = slots.fx;
+  const double* pfy = slots.fy;
+  const double* pfs = slots.fs;
+  const int64_t mask = slots.mask;
   for (int64_t k = slice.begin; k < slice.end; ++k) {
     // In pair order: the pairs k is j of have the smaller i, so they come first.
     double fx = 0.0, fy = 0.0, fs = 0.0;
     for (int32_t e = j_start[k]; e < j_start[k + 1]; ++e) {
-      const int32_t p = j_pair[e];
+      const int64_t p = j_pair[e] & mask;
       fx -= pfx[p];
       fy -= pfy[p];
       fs += pfs[p];
     }
-    for (int32_t p = i_start[k]; p < i_start[k + 1]; ++p) {
+    for (int64_t q = i_start[k]; q < i_start[k + 1]; ++q) {
+      const int64_t p = q & mask;
       fx += pfx[p];
       fy += pfy[p];
       fs += pfs[p];
@@ -159,7 +175,11 @@ void GatherPairForces(State& state, Range slice) {
 }  // namespace
 
 void GatherForces(const Model& model, State& state, Range slice) {
-  GatherPairForces(state, slice);
+  GatherForces(model, state, slice, OwnSlots(state));
+}
+
+void GatherForces(const Model& model, State& state, Range slice, const PairForceSlots& slots) {
+  GatherPairForces(state, slice, slots);
   FinishGrainForces(model, state, slice);
 }
 

@@ -28,14 +28,18 @@ void PrepareForceBuffers(State& state);
 // while the next step writes the other). All blocks, or those of `blocks` (a thread's part
 // inside the step's region: the caller waits for all parts before anything reads the
 // pairs' forces, Simulation::Advance).
+// Forces go to the pairs' own slots (OwnSlots), or where `slots` says.
 int64_t PairBlockCount(const State& state);
+PairForceSlots OwnSlots(State& state);
 void ComputePairForces(const Model& model, State& state, int buffer = 0);
-void ComputePairForces(const Model& model, State& state, int buffer, Range blocks);
+void ComputePairForces(const Model& model, State& state, int buffer, Range blocks,
+                       const PairForceSlots& slots);
 
 // Sets each grain's force and torque: gravity plus its pairs' forces (the grains of
 // `slice`, or all of them).
 void GatherForces(const Model& model, State& state, Range slice);
 void GatherForces(const Model& model, State& state);
+void GatherForces(const Model& model, State& state, Range slice, const PairForceSlots& slots);
 
 // Adds the container walls' and the plate's contact forces to the grains of `slice`,
 // with the plate where `plate` says (a thread's own copy inside the step's region).

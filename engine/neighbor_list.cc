@@ -180,7 +180,12 @@ void BuildPairs(const Model& model, State& state) {
     }
     pairs.j_pair.resize(m);
     std::vector<int32_t> fill(pairs.j_start.begin(), pairs.j_start.end() - 1);
-    for (size_t p = 0; p < m; ++p) pairs.j_pair[fill[pairs.j[p]]++] = int32_t(p);
+    pairs.force_span = 0;
+    for (size_t p = 0; p < m; ++p) {
+      pairs.j_pair[fill[pairs.j[p]]++] = int32_t(p);
+      pairs.force_span =
+          std::max(pairs.force_span, int64_t(pairs.i_start[pairs.j[p] + 1]) - int64_t(p));
+    }
   }
 }
 

@@ -53,9 +53,9 @@ template <bool kGiven>
   const double* __restrict rs = args.radius_sum + begin;
   const double* __restrict cn = args.damping + begin;
   double* __restrict hist = args.xi + begin;
-  double* __restrict ox = args.fx + begin;
-  double* __restrict oy = args.fy + begin;
-  double* __restrict os = args.fs + begin;
+  double* __restrict ox = args.fx;
+  double* __restrict oy = args.fy;
+  double* __restrict os = args.fs;
 #pragma omp simd
   for (int q = 0; q < count; ++q) {
     double dx, dy, dvx, dvy, spin;

@@ -29,7 +29,9 @@ bool ParseIsa(const char* name, Isa& isa);
 // Pairs per block of the pair loop: a block is a unit of work and of the dissipation sums.
 inline constexpr int kPairBlock = 256;
 
-// The inputs and outputs of pairs [begin, end) of the half list (engine/state.h, PairList).
+// The inputs and outputs of pairs [begin, end) of the half list (engine/state.h, PairList):
+// the inputs and xi at [begin, end) of the list's arrays, the forces at [0, end - begin) of
+// the block's own slots (engine/state.h, PairForceSlots).
 struct PairBlockArgs {
   const int32_t* pi;
   const int32_t* pj;

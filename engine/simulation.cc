@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <unordered_map>
@@ -138,9 +139,31 @@ Diagnostics Simulation::Diagnose() const {
 
 void Simulation::Step() { Advance(1); }
 
-// Pair blocks a group of the one-thread step takes (engine/simulation.cc, Advance): 2,048
-// pairs, some 500 grains, a quarter of a megabyte of their state.
+namespace {
+
+// Pair blocks a group of the one-thread step takes (Simulation::Advance): 2,048 pairs, some
+// 500 grains, a quarter of a megabyte of their state.
 constexpr int64_t kGroupBlocks = 8;
+
+// Where a grouped step writes its pair forces: a ring just long enough that no slot is
+// reused before both grains of its pair have gathered. A pair's force is last read when its
+// j gathers, at the latest one group after the pairs up to j's last one
+// (PairList::force_span). The pairs' own slots when the ring would be no shorter: a small
+// bed, or one whose grains are not in spatial order. At a million grains the pairs' own
+// forces were 24 bytes a pair written to memory and read back (pair stage 13.2 -> 12.2 ns a
+// grain-step with the ring).
+PairForceSlots RingSlots(State& state) {
+  const uint64_t need = uint64_t(state.pairs.force_span + (kGroupBlocks + 1) * kPairBlock);
+  const size_t slots = std::bit_ceil(need);
+  if (slots >= state.pairs.size()) return OwnSlots(state);
+  PairForceRing& ring = state.force_ring;
+  if (ring.fx.size() < slots) {
+    for (auto* v : {&ring.fx, &ring.fy, &ring.fs}) v->assign(slots, 0.0);
+  }
+  return {ring.fx.data(), ring.fy.data(), ring.fs.data(), int64_t(slots) - 1};
+}
+
+}  // namespace
 
 void Simulation::Advance(int64_t steps) {
   using Clock = std::chrono::steady_clock;
@@ -225,7 +248,7 @@ void Simulation::Advance(int64_t steps) {
       // dissipation goes to the buffer of this step's parity: the serial end of the step
       // before reads the other one meanwhile.
       ComputePairForces(model_, state_, int((first_step + s + 1) & 1),
-                        pair_split.Of(me, PairBlockCount(state_)));
+                        pair_split.Of(me, PairBlockCount(state_)), OwnSlots(state_));
       if (timed) pair_seconds_[me] = std::chrono::duration<double>(Clock::now() - mark).count();
       step_barrier.Wait();
       if (timed) mark = Clock::now();
@@ -291,13 +314,14 @@ void Simulation::Advance(int64_t steps) {
       const int buffer = int((first_step + s + 1) & 1);
       const int64_t blocks = PairBlockCount(state_);
       const int32_t* pair_i = state_.pairs.i.data();
+      const PairForceSlots slots = drifted ? RingSlots(state_) : OwnSlots(state_);
       int64_t done = 0;  // grains [0, done) have their forces and kicks
       for (int64_t b = 0; done < n; b += kGroupBlocks) {
         const int64_t b_end = std::min(blocks, b + kGroupBlocks);
-        if (b < b_end) ComputePairForces(model_, state_, buffer, {b, b_end});
+        if (b < b_end) ComputePairForces(model_, state_, buffer, {b, b_end}, slots);
         lap(Stage::kPairForces);
         const Range ready{done, b_end < blocks ? pair_i[b_end * kPairBlock] : n};
-        GatherForces(model_, state_, ready);
+        GatherForces(model_, state_, ready, slots);
         lap(Stage::kGather);
         AddBoundaryForces(model_, state_, ready, plate);
         lap(Stage::kBoundaries);

@@ -31,6 +31,7 @@ size_t StateBytes(const State& s) {
     return b;
   };
   bytes += pair_bytes(s.pairs) + pair_bytes(s.list_build.old);
+  bytes += Bytes(s.force_ring.fx) + Bytes(s.force_ring.fy) + Bytes(s.force_ring.fs);
   for (const PairList& piece : s.list_build.pieces) bytes += pair_bytes(piece);
   bytes += Bytes(s.list_build.grid.start) + Bytes(s.list_build.grid.grains);
   return bytes + Bytes(s.walls) + Bytes(s.plate_contacts);

@@ -54,6 +54,10 @@ struct PairList {
   std::vector<int32_t> i_start;
   std::vector<int32_t> j_start;
   std::vector<int32_t> j_pair;
+  // The furthest a pair's force is needed ahead of it: max over pairs p = (i, j) of
+  // i_start[j + 1] - p, the pairs up to the last one of j (engine/simulation.cc, the
+  // one-thread step's ring of forces).
+  int64_t force_span = 0;
   // J, per block of the pair loop (engine/forces.h): normal, tangential, sliding; two
   // buffers, by the parity of the step that wrote them.
   std::vector<double> block_dissipation[2];
@@ -116,10 +120,26 @@ struct ListBuild {
   std::vector<size_t> offsets;
 };
 
+// Where the pair loop writes its forces and the gather reads them: PairList::fx, fy, fs
+// (mask -1: every pair its own slot), or a ring whose slot p & mask a later pair reuses once
+// both grains of p have gathered (engine/simulation.cc, Advance).
+struct PairForceSlots {
+  double* fx = nullptr;
+  double* fy = nullptr;
+  double* fs = nullptr;
+  int64_t mask = -1;
+};
+
+// The ring's storage: a power of two of slots.
+struct PairForceRing {
+  std::vector<double> fx, fy, fs;
+};
+
 struct State {
   Grains grains;
   std::vector<GrainKinematics> kinematics;  // mirror of grains for the pair loop
   PairList pairs;
+  PairForceRing force_ring;
   BoundaryList walls;
   BoundaryList plate_contacts;
   Plate plate;

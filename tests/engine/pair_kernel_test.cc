@@ -64,8 +64,8 @@ Output RunPath(Isa isa, const RandomPairs& pairs, int64_t begin, int64_t end) {
              std::vector<double>(3)};
   PairBlock(isa, law, 6.2e-5, begin, end,
             {pairs.i.data(), pairs.j.data(), pairs.kin.data(), pairs.radius_sum.data(),
-             pairs.damping.data(), out.xi.data(), out.fx.data(), out.fy.data(), out.fs.data(),
-             out.dissipated.data()});
+             pairs.damping.data(), out.xi.data(), out.fx.data() + begin, out.fy.data() + begin,
+             out.fs.data() + begin, out.dissipated.data()});
   return out;
 }
 

@@ -64,6 +64,63 @@ TEST(Simulation, ThreadCountDoesNotChangeTheResult) {
 }
 #endif
 
+#ifdef _OPENMP
+// A wide bed of 2,400 disks in column order, so that each grain's contacts are near it in
+// the list: one thread takes its steps in groups of pair blocks with its pair forces in a
+// ring (engine/simulation.cc), two threads in the plain order, and one thread a step at a
+// time takes neither the ring nor the next drift early. All three the same to the last bit.
+TEST(Simulation, StepsInGroupsWithARingOfForcesGiveTheSameNumbers) {
+  Scene scene;
+  scene.grains.polydispersity = 0.2;
+  const double r = 0.005;
+  const int columns = 80, rows = 30;
+  scene.container.width = columns * 2.0 * r;
+  scene.container.height = 0.5;
+  scene.time.dt = 6.2e-5;
+  std::vector<testing::Disk> disks;
+  uint32_t seed = 12345;
+  auto uniform = [&seed] {  // the same numbers on every machine
+    seed = seed * 1664525u + 1013904223u;
+    return double(seed >> 8) / double(1u << 24);
+  };
+  for (int c = 0; c < columns; ++c) {
+    for (int row = 0; row < rows; ++row) {
+      // Radii up to 4 % above the lattice's: the grains start pressed together.
+      const double radius = r * (0.9 + 0.14 * uniform());
+      disks.push_back({(c + 0.5) * 2.0 * r, (row + 0.5) * 2.0 * r, radius, 0.05 * (uniform() - 0.5),
+                       0.05 * (uniform() - 0.5), 0.0});
+    }
+  }
+  const Model model = CompileModel(scene);
+  const Snapshot start = testing::MakeDisks(disks);
+  omp_set_num_threads(1);
+  Simulation grouped(model, start);
+  grouped.Advance(300);
+  ASSERT_FALSE(grouped.instability());
+  const State& g = grouped.state();
+  // The ring was used, and is shorter than the list.
+  EXPECT_GT(g.force_ring.fx.size(), 0u);
+  EXPECT_LT(g.force_ring.fx.size(), g.pairs.size());
+  Simulation one_by_one(model, start);
+  for (int k = 0; k < 300; ++k) one_by_one.Advance(1);
+  omp_set_num_threads(2);
+  Simulation plain(model, start);
+  plain.Advance(300);
+  omp_set_num_threads(1);
+  EXPECT_EQ(one_by_one.state().force_ring.fx.size(), 0u);
+  for (const Simulation* other : {&one_by_one, &plain}) {
+    EXPECT_EQ(g.grains.x, other->state().grains.x);
+    EXPECT_EQ(g.grains.vy, other->state().grains.vy);
+    EXPECT_EQ(g.grains.omega, other->state().grains.omega);
+    EXPECT_EQ(g.pairs.fx, other->state().pairs.fx);
+    EXPECT_EQ(testing::HashState(g), testing::HashState(other->state()));
+  }
+  // Not a bed at rest: the grains moved and pressed on each other.
+  EXPECT_NE(g.grains.x, start.x);
+  EXPECT_GT(*std::max_element(g.pairs.fx.begin(), g.pairs.fx.end()), 0.1);
+}
+#endif
+
 TEST(Simulation, TheNeighbourSkinChangesNoGrainsMotion) {
   // A pair in the list that does not touch adds an exact 0 to its grains' forces, and the
   // pairs are summed in grain order whatever the list holds: a wider skin only lists more

@@ -6,9 +6,25 @@
 
 #include "engine/contact_law.h"
 #include "engine/forces.h"
+#include "engine/pair_kernel.h"
 #include "engine/parallel.h"
 
 namespace furrow {
+
+void IndexPairGroups(PairList& pairs) {
+  const size_t m = pairs.size();
+  pairs.force_span = 0;
+  pairs.max_j_before.assign((m + kPairBlock - 1) / kPairBlock + 1, -1);
+  for (size_t p = 0; p < m; ++p) {
+    pairs.force_span =
+        std::max(pairs.force_span, int64_t(pairs.i_start[size_t(pairs.j[p]) + 1]) - int64_t(p));
+    int32_t& block_max = pairs.max_j_before[p / kPairBlock + 1];
+    block_max = std::max(block_max, pairs.j[p]);
+  }
+  for (size_t b = 1; b < pairs.max_j_before.size(); ++b) {
+    pairs.max_j_before[b] = std::max(pairs.max_j_before[b], pairs.max_j_before[b - 1]);
+  }
+}
 
 bool NeedsRebuild(const Model& model, const Plate& plate, double max_d) {
   const double plate_d = std::abs(plate.pose.lower_x - plate.x_at_build);
@@ -180,12 +196,8 @@ void BuildPairs(const Model& model, State& state) {
     }
     pairs.j_pair.resize(m);
     std::vector<int32_t> fill(pairs.j_start.begin(), pairs.j_start.end() - 1);
-    pairs.force_span = 0;
-    for (size_t p = 0; p < m; ++p) {
-      pairs.j_pair[fill[pairs.j[p]]++] = int32_t(p);
-      pairs.force_span =
-          std::max(pairs.force_span, int64_t(pairs.i_start[pairs.j[p] + 1]) - int64_t(p));
-    }
+    for (size_t p = 0; p < m; ++p) pairs.j_pair[fill[pairs.j[p]]++] = int32_t(p);
+    IndexPairGroups(pairs);
   }
 }
 

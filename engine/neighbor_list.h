@@ -21,6 +21,10 @@ inline uint64_t PairKey(uint32_t a, uint32_t b) {
 inline uint32_t BoundaryKeyId(int32_t boundary) { return 0xFFFFFFF0u + uint32_t(-boundary); }
 inline bool IsBoundaryKeyId(uint32_t id) { return id >= 0xFFFFFFF0u; }
 
+// PairList::force_span and max_j_before from i, j and i_start: a rebuild sets them, and
+// so must whatever gives a state its lists otherwise (a checkpoint, Simulation::RestoreState).
+void IndexPairGroups(PairList& pairs);
+
 // True when the lists may have missed a contact: a grain moved more than half the skin,
 // or a grain and the plate together closed more than the skin, since the last build.
 // max_displacement is the largest grain displacement since the build (from KickDrift).

@@ -3,9 +3,13 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <thread>
 #include <unordered_map>
 #include <utility>
 
@@ -165,15 +169,71 @@ PairForceSlots RingSlots(State& state) {
 
 }  // namespace
 
+// The stage times, kept by the master thread alone: each lap adds the time since the last
+// one to a stage.
+struct Simulation::StageClock {
+  using Clock = std::chrono::steady_clock;
+  StageTimes& times;
+  Clock::time_point mark = Clock::now();
+  void Lap(Stage stage) {
+    const auto now = Clock::now();
+    times.seconds[int(stage)] += std::chrono::duration<double>(now - mark).count();
+    mark = now;
+  }
+};
+
+// Grains [begin, end) whose pairs are all done: their forces, the walls', the kick that
+// ends the step and, when `drift`, the next step's kick and drift (its largest displacement
+// squared, else 0).
+double Simulation::FinishGrains(Range grains, const PairForceSlots& slots, const Plate& plate,
+                                bool drift, StageClock* clock) {
+  if (grains.begin >= grains.end) return 0.0;
+  GatherForces(model_, state_, grains, slots);
+  if (clock) clock->Lap(Stage::kGather);
+  AddBoundaryForces(model_, state_, grains, plate);
+  if (clock) clock->Lap(Stage::kBoundaries);
+  Kick(model_, state_, grains);
+  const double max_d2 = drift ? KickDrift(model_, state_, grains) : 0.0;
+  if (clock) clock->Lap(Stage::kIntegrate);
+  return max_d2;
+}
+
+// Pair blocks `blocks` in groups of kGroupBlocks: after each group, the grains of `grains`
+// (from its start) whose pairs are all done, those below the next block's first i, are
+// finished (FinishGrains) while they are still in the cache. The pair list is sorted by i
+// and j > i, so no later pair reads a finished grain. With a `gate`, the first grain waits
+// until it reaches `gate_step`. Returns where the finished grains end (at most grains.end)
+// and the next drift's largest displacement squared.
+Simulation::Finished Simulation::StepInGroups(Range blocks, Range grains, int buffer,
+                                              const PairForceSlots& slots, const Plate& plate,
+                                              bool drift, StageClock* clock,
+                                              const std::atomic<int64_t>* gate, int64_t gate_step) {
+  const int64_t all_blocks = PairBlockCount(state_);
+  const int32_t* pair_i = state_.pairs.i.data();
+  Finished done{grains.begin, 0.0};
+  bool first = true;
+  for (int64_t b = blocks.begin; b < blocks.end; b += kGroupBlocks) {
+    const int64_t b_end = std::min(blocks.end, b + kGroupBlocks);
+    ComputePairForces(model_, state_, buffer, {b, b_end}, slots);
+    if (clock) clock->Lap(Stage::kPairForces);
+    const int64_t ready =
+        b_end < all_blocks ? std::min<int64_t>(grains.end, pair_i[b_end * kPairBlock]) : grains.end;
+    if (ready <= done.end) continue;
+    if (first && gate) {
+      while (gate->load(std::memory_order_acquire) < gate_step) std::this_thread::yield();
+    }
+    first = false;
+    done.max_d2 =
+        std::max(done.max_d2, FinishGrains({done.end, ready}, slots, plate, drift, clock));
+    done.end = ready;
+  }
+  return done;
+}
+
 void Simulation::Advance(int64_t steps) {
   using Clock = std::chrono::steady_clock;
-  auto mark = Clock::now();
-  // The stage clock is kept by the master thread alone.
-  auto lap = [&](Stage stage) {
-    const auto now = Clock::now();
-    times_.seconds[int(stage)] += std::chrono::duration<double>(now - mark).count();
-    mark = now;
-  };
+  StageClock clock{times_};
+  const auto lap = [&clock](Stage stage) { clock.Lap(stage); };
 
   // One parallel region for all the steps, two barriers a step (a rebuild adds one, a
   // watchdog check two): each thread keeps one slice of the grains for drift, gather,
@@ -183,14 +243,16 @@ void Simulation::Advance(int64_t steps) {
   // and sums whatever the thread count, so the same numbers.
   const int threads = omp_get_max_threads();
   thread_max_.assign(size_t(threads), 0.0);
-  grain_seconds_.assign(size_t(threads), 0.0);
-  pair_seconds_.assign(size_t(threads), 0.0);
+  for (auto* v : {&sweep_seconds_, &after_seconds_}) v->assign(size_t(threads), 0.0);
+  left_.assign(size_t(2 * threads), Range{});
   looked_.reset();
   const int64_t first_step = state_.step;
   bool unfinished = false;  // a step whose serial end is still to do (master only)
   // The two barriers every step meets (engine/spin_barrier.h); the rarer ones, around a
   // rebuild and a watchdog look, are OpenMP's.
   SpinBarrier step_barrier;
+  // The last step (of this Advance, from 0) whose serial end of the step before is done.
+  std::atomic<int64_t> serial_end_done{-1};
   // The steps, on the team (or alone); the barriers and the pair loop's `omp for` bind to
   // the region they run in.
   const auto run_steps = [&] {
@@ -199,12 +261,10 @@ void Simulation::Advance(int64_t steps) {
     // The team the runtime gave, which may be smaller than asked (OMP_THREAD_LIMIT): a
     // barrier that waits for threads that are not there would never return.
     const int team = omp_get_num_threads();
-    const bool timed = team > 1;
     const int64_t n = int64_t(state_.grains.size());
-    // Each thread's own copies of the cuts (engine/work_split.h), updated alike.
-    WorkSplit grain_split = grain_split_, pair_split = pair_split_;
+    // Each thread's own copy of the cut (engine/work_split.h), updated alike.
+    WorkSplit grain_split = grain_split_;
     grain_split.Size(team);
-    pair_split.Size(team);
     // Slices cut at whole cache lines of the grains' arrays: no line written by two threads.
     constexpr int64_t kLine = 64 / sizeof(double);
     Range slice = grain_split.Of(me, n, kLine);
@@ -213,26 +273,38 @@ void Simulation::Advance(int64_t steps) {
     Plate plate = state_.plate;
     if (master) step_barrier.SetThreads(team);
 #pragma omp barrier
-    // The per-grain stages run from the pair barrier to the next step's first barrier; a
-    // watchdog look, with its barriers, spoils that time, and so does the region's start.
+    // A thread's work in a step runs from the first barrier to the second (its pairs and
+    // the grains it finishes meanwhile) and from there to the next step's first (the rest of
+    // its grains); a rebuild's or a watchdog look's barriers spoil that time, and so does
+    // the region's start.
     auto mark = Clock::now();
-    bool slice_timed = false;
+    // This thread's copy of every thread's time in the step's two phases.
+    std::vector<double> sweep(size_t(team), 0.0), rest(size_t(team), 0.0);
+    // The grains left for after the pair barrier are shared out by a cut of their own: a slice
+    // holds most of its thread's grains' work on an ordered bed, and all of it on an unordered
+    // one, where none is done before the barrier.
+    WorkSplit rest_split = rest_split_;
+    rest_split.Size(team);
+    bool work_timed = false, drifted = false;
     for (int64_t s = 0; s < steps; ++s) {
       const bool check = (first_step + s + 1) % kCheckInterval == 0;
       AdvancePlate(model_, plate);
-      thread_max_[me] = KickDrift(model_, state_, slice);
-      if (timed) grain_seconds_[me] = std::chrono::duration<double>(Clock::now() - mark).count();
+      if (!drifted) thread_max_[me] = KickDrift(model_, state_, slice);
+      after_seconds_[me] = std::chrono::duration<double>(Clock::now() - mark).count();
       step_barrier.Wait();
-      if (timed) mark = Clock::now();
-      if (slice_timed) {
-        grain_split.Update(grain_seconds_.data());
+      mark = Clock::now();
+      if (work_timed) {
+        grain_split.Update(sweep.data());
         slice = grain_split.Of(me, n, kLine);
+        std::copy(after_seconds_.begin(), after_seconds_.begin() + team, rest.begin());
+        rest_split.Update(rest.data());
       }
       const double max_d2 = *std::max_element(thread_max_.begin(), thread_max_.end());
       const bool rebuild = NeedsRebuild(model_, plate, std::sqrt(max_d2));  // same everywhere
       if (master) {
         if (unfinished) FinishStep();  // the step before, now that every thread is done
         unfinished = false;
+        serial_end_done.store(s, std::memory_order_release);
         state_.plate.pose = plate.pose;
         state_.plate.displacement = plate.displacement;
         lap(Stage::kIntegrate);
@@ -244,29 +316,64 @@ void Simulation::Advance(int64_t steps) {
         plate.x_at_build = plate.pose.lower_x;
       }
       if (master) lap(Stage::kNeighbors);
-      // Shared by pairs, then a barrier: the gather reads every thread's pairs. The
-      // dissipation goes to the buffer of this step's parity: the serial end of the step
-      // before reads the other one meanwhile.
-      ComputePairForces(model_, state_, int((first_step + s + 1) & 1),
-                        pair_split.Of(me, PairBlockCount(state_)), OwnSlots(state_));
-      if (timed) pair_seconds_[me] = std::chrono::duration<double>(Clock::now() - mark).count();
+      drifted = !check && s + 1 < steps;
+      // This thread's pair blocks: from the first whose pairs all have their i in its
+      // slice to the next thread's first. Its grains whose pairs all lie in them (above
+      // the largest j of the blocks before, and i of none after) it finishes while it
+      // goes; the rest wait for every thread's pairs, at the barrier.
+      const PairList& pairs = state_.pairs;
+      const int64_t blocks = PairBlockCount(state_);
+      const auto first_block = [&](int t) -> int64_t {
+        if (t == 0) return 0;
+        if (t >= team) return blocks;
+        const int64_t first_pair = pairs.i_start[size_t(grain_split.Of(t, n, kLine).begin)];
+        return (first_pair + kPairBlock - 1) / kPairBlock;
+      };
+      const int64_t b_begin = first_block(me), b_end = first_block(me + 1);
+      const int64_t after_j = b_begin > 0 ? pairs.max_j_before[size_t(b_begin)] + 1 : 0;
+      const int64_t own_i = std::lower_bound(pairs.i_start.begin(), pairs.i_start.end(),
+                                             int32_t(b_begin * kPairBlock)) -
+                            pairs.i_start.begin();
+      const int64_t interior = std::clamp(std::max(after_j, own_i), slice.begin, slice.end);
+      // The serial end of the step before reads the boundary lists and the drag's work,
+      // which finishing a grain writes: the other threads wait for it before their first
+      // grain (it is short, and they have a group of pairs to do first).
+      const Finished swept = StepInGroups(
+          {b_begin, b_end}, {interior, slice.end}, int((first_step + s + 1) & 1), OwnSlots(state_),
+          plate, drifted, master ? &clock : nullptr, master ? nullptr : &serial_end_done, s);
+      sweep_seconds_[me] = std::chrono::duration<double>(Clock::now() - mark).count();
+      left_[size_t(2 * me)] = {slice.begin, interior};
+      left_[size_t(2 * me + 1)] = {swept.end, slice.end};
       step_barrier.Wait();
-      if (timed) mark = Clock::now();
-      // A rebuild's own barriers spoil the pair loop's time.
-      if (timed && !rebuild) pair_split.Update(pair_seconds_.data());
-      slice_timed = timed && !check;
-      if (master) lap(Stage::kPairForces);
-      GatherForces(model_, state_, slice);
-      if (master) lap(Stage::kGather);
-      AddBoundaryForces(model_, state_, slice, plate);
-      if (master) lap(Stage::kBoundaries);
-      Kick(model_, state_, slice);
+      mark = Clock::now();
+      // Read here, between the barrier after which no thread writes them and the next step's
+      // first barrier, before which none does.
+      std::copy(sweep_seconds_.begin(), sweep_seconds_.begin() + team, sweep.begin());
+      work_timed = !rebuild && !check;
+      // Every thread's grains left, in grain order, as one sequence; this thread takes its cut.
+      int64_t left_count = 0;
+      for (int k = 0; k < 2 * team; ++k)
+        left_count += left_[size_t(k)].end - left_[size_t(k)].begin;
+      const Range mine = rest_split.Of(me, left_count, kLine);
+      double next_max = swept.max_d2;
+      int64_t at = 0;  // position in the sequence of the range's first grain
+      for (int k = 0; k < 2 * team; ++k) {
+        const Range range = left_[size_t(k)];
+        const int64_t from = std::max(mine.begin - at, int64_t(0));
+        const int64_t to = std::min(mine.end - at, range.end - range.begin);
+        at += range.end - range.begin;
+        if (from >= to) continue;
+        next_max = std::max(
+            next_max, FinishGrains({range.begin + from, range.begin + to}, OwnSlots(state_), plate,
+                                   drifted, master ? &clock : nullptr));
+      }
+      if (drifted) thread_max_[me] = next_max;
+      if (master) lap(Stage::kIntegrate);
       if (master) unfinished = true;
       if (!check) continue;
       // The watchdog reads the whole state: every thread takes part in the look
       // (Diagnose starts by waiting for them all), then waits for its verdict, and all
       // stop or all go on.
-      if (master) lap(Stage::kIntegrate);
       const Diagnostics diagnosis = furrow::Diagnose(model_, state_);
       if (master) {
         FinishStep(&diagnosis);
@@ -277,9 +384,9 @@ void Simulation::Advance(int64_t steps) {
 #pragma omp barrier
       if (instability_) break;
     }
-    if (master && timed) {
+    if (master && team > 1) {
       grain_split_ = grain_split;
-      pair_split_ = pair_split;
+      rest_split_ = rest_split;
     }
   };
   // One thread, outside any parallel region (in a team of one, every barrier is still a
@@ -310,26 +417,11 @@ void Simulation::Advance(int64_t steps) {
       }
       lap(Stage::kNeighbors);
       drifted = !check && s + 1 < steps;
-      max_d2 = 0.0;
-      const int buffer = int((first_step + s + 1) & 1);
-      const int64_t blocks = PairBlockCount(state_);
-      const int32_t* pair_i = state_.pairs.i.data();
       const PairForceSlots slots = drifted ? RingSlots(state_) : OwnSlots(state_);
-      int64_t done = 0;  // grains [0, done) have their forces and kicks
-      for (int64_t b = 0; done < n; b += kGroupBlocks) {
-        const int64_t b_end = std::min(blocks, b + kGroupBlocks);
-        if (b < b_end) ComputePairForces(model_, state_, buffer, {b, b_end}, slots);
-        lap(Stage::kPairForces);
-        const Range ready{done, b_end < blocks ? pair_i[b_end * kPairBlock] : n};
-        GatherForces(model_, state_, ready, slots);
-        lap(Stage::kGather);
-        AddBoundaryForces(model_, state_, ready, plate);
-        lap(Stage::kBoundaries);
-        Kick(model_, state_, ready);
-        if (drifted) max_d2 = std::max(max_d2, KickDrift(model_, state_, ready));
-        lap(Stage::kIntegrate);
-        done = ready.end;
-      }
+      const Finished swept =
+          StepInGroups({0, PairBlockCount(state_)}, {0, n}, int((first_step + s + 1) & 1), slots,
+                       plate, drifted, &clock);
+      max_d2 = std::max(swept.max_d2, FinishGrains({swept.end, n}, slots, plate, drifted, &clock));
       if (!check) {
         FinishStep();
         continue;
@@ -423,6 +515,7 @@ void Simulation::Reorder(const std::vector<int32_t>& order) {
 void Simulation::RestoreState(State state) {
   looked_.reset();
   state_ = std::move(state);
+  IndexPairGroups(state_.pairs);
   instability_.reset();
   watchdog_.Arm(state_, Diagnose());
 }

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <optional>
 #include <vector>
 
@@ -91,6 +92,17 @@ class Simulation {
   // `diagnosis`: the state's, when the step is one the watchdog looks at and the threads
   // have measured it together (null: measured here).
   void FinishStep(const Diagnostics* diagnosis = nullptr);
+  // A step's pairs in groups and its grains as they are done (engine/simulation.cc).
+  struct StageClock;
+  struct Finished {
+    int64_t end = 0;      // grains finished up to here
+    double max_d2 = 0.0;  // m^2, the next drift's largest displacement squared
+  };
+  double FinishGrains(Range grains, const PairForceSlots& slots, const Plate& plate, bool drift,
+                      StageClock* clock);
+  Finished StepInGroups(Range blocks, Range grains, int buffer, const PairForceSlots& slots,
+                        const Plate& plate, bool drift, StageClock* clock,
+                        const std::atomic<int64_t>* gate = nullptr, int64_t gate_step = 0);
 
   Model model_;
   State state_;
@@ -99,10 +111,12 @@ class Simulation {
   StageTimes times_;
   double free_surface_ = 0.0;       // m, the undisturbed surface the plate was placed from
   std::vector<double> thread_max_;  // m^2, each thread's largest displacement this step
-  // How the step's per-grain stages and its pair loop are cut among the threads, kept from
-  // one Advance to the next, and each thread's seconds in its part of the last step.
-  WorkSplit grain_split_, pair_split_;
-  std::vector<double> grain_seconds_, pair_seconds_;
+  // How the grains (and with them the pair blocks) are cut among the threads, and the grains
+  // left after the pair barrier, kept from one Advance to the next; each thread's seconds in
+  // the last step before the pair barrier and after it, and the grains it left.
+  WorkSplit grain_split_, rest_split_;
+  std::vector<double> sweep_seconds_, after_seconds_;
+  std::vector<Range> left_;
   struct Look {
     int64_t step = 0;
     Diagnostics diagnosis;

@@ -58,6 +58,9 @@ struct PairList {
   // i_start[j + 1] - p, the pairs up to the last one of j (engine/simulation.cc, the
   // one-thread step's ring of forces).
   int64_t force_span = 0;
+  // The largest j of the pairs before block b (blocks of kPairBlock pairs), b = 0..blocks: a
+  // thread's grains above it are j of no other thread's pair (engine/simulation.cc).
+  std::vector<int32_t> max_j_before;
   // J, per block of the pair loop (engine/forces.h): normal, tangential, sliding; two
   // buffers, by the parity of the step that wrote them.
   std::vector<double> block_dissipation[2];

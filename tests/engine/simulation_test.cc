@@ -67,8 +67,9 @@ TEST(Simulation, ThreadCountDoesNotChangeTheResult) {
 #ifdef _OPENMP
 // A wide bed of 2,400 disks in column order, so that each grain's contacts are near it in
 // the list: one thread takes its steps in groups of pair blocks with its pair forces in a
-// ring (engine/simulation.cc), two threads in the plain order, and one thread a step at a
-// time takes neither the ring nor the next drift early. All three the same to the last bit.
+// ring (engine/simulation.cc), two threads in groups too (each its own blocks, the grains
+// whose pairs all lie in them finished as they go), and one thread a step at a time takes
+// neither the ring nor the next drift early. All the same to the last bit.
 TEST(Simulation, StepsInGroupsWithARingOfForcesGiveTheSameNumbers) {
   Scene scene;
   scene.grains.polydispersity = 0.2;
@@ -106,9 +107,19 @@ TEST(Simulation, StepsInGroupsWithARingOfForcesGiveTheSameNumbers) {
   omp_set_num_threads(2);
   Simulation plain(model, start);
   plain.Advance(300);
+  // A state given back whole (as from a checkpoint) with a wrong group index: the
+  // simulation derives it again (with no j above each block, a thread would finish grains
+  // whose pairs another thread has still to compute).
+  Simulation restored(model, start);
+  restored.Advance(150);
+  State halfway = restored.state();
+  halfway.pairs.force_span = 0;
+  std::fill(halfway.pairs.max_j_before.begin(), halfway.pairs.max_j_before.end(), -1);
+  restored.RestoreState(halfway);
+  restored.Advance(150);
   omp_set_num_threads(1);
   EXPECT_EQ(one_by_one.state().force_ring.fx.size(), 0u);
-  for (const Simulation* other : {&one_by_one, &plain}) {
+  for (const Simulation* other : {&one_by_one, &plain, &restored}) {
     EXPECT_EQ(g.grains.x, other->state().grains.x);
     EXPECT_EQ(g.grains.vy, other->state().grains.vy);
     EXPECT_EQ(g.grains.omega, other->state().grains.omega);

@@ -135,14 +135,19 @@ void BuildPairs(const Model& model, State& state) {
   ListBuild& build = state.list_build;
   const int64_t n = int64_t(g.size());
   const int thread = omp_get_thread_num();
-#pragma omp single
+  // Two pieces of serial work, one thread each when there are two.
+#pragma omp sections
   {
+#pragma omp section
     BinGrains(model, g, 2.0 * model.grains.max_radius + model.skin, build.grid);
-    // The old list's pairs and springs, read while the new list is written in place.
-    build.old.i = state.pairs.i;
-    build.old.j = state.pairs.j;
-    build.old.xi = state.pairs.xi;
-    build.pieces.resize(size_t(omp_get_num_threads()));
+#pragma omp section
+    {
+      // The old list's pairs and springs, read while the new list is written in place.
+      build.old.i = state.pairs.i;
+      build.old.j = state.pairs.j;
+      build.old.xi = state.pairs.xi;
+      build.pieces.resize(size_t(omp_get_num_threads()));
+    }
   }
   FindPairs(model, g, build.grid, build.old, ThreadSlice(n), build.pieces[thread]);
 #pragma omp barrier
@@ -174,31 +179,29 @@ void BuildPairs(const Model& model, State& state) {
     }
   }
 #pragma omp barrier
-#pragma omp single
-  {
-    PairList& pairs = state.pairs;
-    const size_t m = pairs.i.size();
-    pairs.fx.assign(m, 0.0);
-    pairs.fy.assign(m, 0.0);
-    pairs.fs.assign(m, 0.0);
-    PrepareForceBuffers(state);
-    // Gather lists: for each grain the pairs it is j of, in pair order (those it is i of
-    // are a range of the list).
-    pairs.i_start.assign(n + 1, 0);
-    pairs.j_start.assign(n + 1, 0);
-    for (size_t p = 0; p < m; ++p) {
-      ++pairs.i_start[pairs.i[p] + 1];
-      ++pairs.j_start[pairs.j[p] + 1];
-    }
-    for (int64_t k = 1; k <= n; ++k) {
-      pairs.i_start[k] += pairs.i_start[k - 1];
-      pairs.j_start[k] += pairs.j_start[k - 1];
-    }
-    pairs.j_pair.resize(m);
-    std::vector<int32_t> fill(pairs.j_start.begin(), pairs.j_start.end() - 1);
-    for (size_t p = 0; p < m; ++p) pairs.j_pair[fill[pairs.j[p]]++] = int32_t(p);
-    IndexPairGroups(pairs);
+}
+
+// The lists' indexes and buffers once the pairs are in place (serial).
+void IndexPairs(State& state) {
+  PairList& pairs = state.pairs;
+  const size_t m = pairs.i.size();
+  const int64_t n = int64_t(state.grains.size());
+  // Gather lists: for each grain the pairs it is j of, in pair order (those it is i of
+  // are a range of the list).
+  pairs.i_start.assign(n + 1, 0);
+  pairs.j_start.assign(n + 1, 0);
+  for (size_t p = 0; p < m; ++p) {
+    ++pairs.i_start[pairs.i[p] + 1];
+    ++pairs.j_start[pairs.j[p] + 1];
   }
+  for (int64_t k = 1; k <= n; ++k) {
+    pairs.i_start[k] += pairs.i_start[k - 1];
+    pairs.j_start[k] += pairs.j_start[k - 1];
+  }
+  pairs.j_pair.resize(m);
+  std::vector<int32_t> fill(pairs.j_start.begin(), pairs.j_start.end() - 1);
+  for (size_t p = 0; p < m; ++p) pairs.j_pair[fill[pairs.j[p]]++] = int32_t(p);
+  IndexPairGroups(pairs);
 }
 
 void ResizeForces(BoundaryList& list) {
@@ -253,14 +256,26 @@ void BuildPlateList(const Model& model, State& state) {
 
 void BuildNeighborLists(const Model& model, State& state) {
   BuildPairs(model, state);
-#pragma omp single
+  // The serial rest in three independent parts, shared out among the threads.
+#pragma omp sections
   {
-    BuildWallList(model, state);
-    BuildPlateList(model, state);
-    state.x_build = state.grains.x;
-    state.y_build = state.grains.y;
-    state.plate.x_at_build = state.plate.pose.lower_x;
-    ++state.rebuilds;
+#pragma omp section
+    IndexPairs(state);
+#pragma omp section
+    {
+      PairList& pairs = state.pairs;
+      for (auto* v : {&pairs.fx, &pairs.fy, &pairs.fs}) v->assign(pairs.size(), 0.0);
+      PrepareForceBuffers(state);
+    }
+#pragma omp section
+    {
+      BuildWallList(model, state);
+      BuildPlateList(model, state);
+      state.x_build = state.grains.x;
+      state.y_build = state.grains.y;
+      state.plate.x_at_build = state.plate.pose.lower_x;
+      ++state.rebuilds;
+    }
   }
 }
 

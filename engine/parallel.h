@@ -1,7 +1,8 @@
-// How a step's loops are shared among OpenMP threads: each thread takes one contiguous
-// slice of the grains, the same slice in every per-grain stage of a step, so that the
-// stages of one slice follow each other without a barrier and the result does not
-// depend on the number of threads.
+// How loops are shared among OpenMP threads: each thread takes contiguous ranges of the
+// items, and every item's result is its own (sums run over fixed blocks in a fixed order), so
+// that the result depends neither on the number of threads nor on where the ranges are cut.
+// A step's cuts follow the threads' times (engine/work_split.h, Simulation::Advance); the
+// neighbour search cuts the grains evenly (ThreadSlice).
 #pragma once
 
 #include <omp.h>

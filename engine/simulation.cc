@@ -7,8 +7,6 @@
 #include <bit>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <thread>
 #include <unordered_map>
 #include <utility>
@@ -235,12 +233,15 @@ void Simulation::Advance(int64_t steps) {
   StageClock clock{times_};
   const auto lap = [&clock](Stage stage) { clock.Lap(stage); };
 
-  // One parallel region for all the steps, two barriers a step (a rebuild adds one, a
-  // watchdog check two): each thread keeps one slice of the grains for drift, gather,
-  // boundaries and kick, so those need no barrier between them; the pair loop is shared
-  // by pairs. The serial end of a step (the plate's reaction, the clock) waits for the
-  // next step's first barrier, where every thread has finished the step. The same slices
-  // and sums whatever the thread count, so the same numbers.
+  // Several threads: one parallel region for all the steps, two barriers a step (a rebuild
+  // adds one, a watchdog check two). The first barrier follows the drift (the rebuild
+  // decision needs every grain's), the second every thread's pairs. Between them each thread
+  // takes the pair blocks of its slice of the grains in groups and finishes the grains whose
+  // pairs all lie there (StepInGroups); after the second, the threads share out the grains
+  // left. The serial end of a step (the plate's reaction, the ledger, the clock) waits for
+  // the next step's first barrier, where every thread has finished the step. Every grain's
+  // and every pair's arithmetic is its own, and sums run over fixed blocks: the same numbers
+  // whatever the thread count and the cuts.
   const int threads = omp_get_max_threads();
   thread_max_.assign(size_t(threads), 0.0);
   for (auto* v : {&sweep_seconds_, &after_seconds_}) v->assign(size_t(threads), 0.0);
@@ -253,8 +254,6 @@ void Simulation::Advance(int64_t steps) {
   SpinBarrier step_barrier;
   // The last step (of this Advance, from 0) whose serial end of the step before is done.
   std::atomic<int64_t> serial_end_done{-1};
-  // The steps, on the team (or alone); the barriers and the pair loop's `omp for` bind to
-  // the region they run in.
   const auto run_steps = [&] {
     const int me = omp_get_thread_num();
     const bool master = me == 0;

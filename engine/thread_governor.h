@@ -19,7 +19,7 @@
 // runs at least 4 chunks and 50 ms, but ends as soon as its mean is clearly slower, and
 // switches after its first chunk if that was many times faster (a run that starts on two
 // threads beside a busy core). Measured on a 10,117-grain bed beside `yes`, whole runs of
-// 1,134 chunks: two threads 0.99 of one thread (medians of six), 0.93 before. The thread
+// 1,134 chunks: two threads 0.99 of one thread (medians of six), 0.92 before. The thread
 // count changes no number (engine/parallel.h), only the wall time.
 #pragma once
 

@@ -9,11 +9,21 @@
 namespace furrow {
 namespace {
 
-// Runs `chunks` chunks of 100 steps of 1000 grains; a grain-step takes `one` s on one
-// thread and `all` s on two. Returns how many chunks ran on one thread.
+// One chunk of 100 steps of 1000 grains at `rate` s a grain-step; returns the threads it
+// ran on.
+int Chunk(ThreadGovernor& g, double rate) {
+  const int threads = g.Next();
+  EXPECT_EQ(omp_get_max_threads(), threads);
+  g.Done(100, 1000, 1e5 * rate);
+  return threads;
+}
+
+// Runs `chunks` chunks; a grain-step takes `one` s on one thread and `all` s on two.
+// Returns how many chunks ran on one thread.
 int Drive(ThreadGovernor& g, int chunks, double one, double all) {
   int on_one = 0;
   for (int c = 0; c < chunks; ++c) {
+    // The count the next chunk runs on decides its rate: ask before running it.
     const int threads = g.Next();
     EXPECT_EQ(omp_get_max_threads(), threads);
     on_one += threads == 1;
@@ -52,10 +62,8 @@ TEST(ThreadGovernor, MovesToOneThreadWhenTheOtherCoreIsBusyAndBack) {
 // the first look, after the first chunk, switches at once, not after four chunks.
 TEST(ThreadGovernor, StartingBesideABusyCoreItSwitchesAfterOneLookedChunk) {
   ThreadGovernor g(2);
-  EXPECT_EQ(g.Next(), 2);
-  g.Done(100, 1000, 1e5 * 200e-9);
-  EXPECT_EQ(g.Next(), 1);  // the look
-  g.Done(100, 1000, 1e5 * 15e-9);
+  EXPECT_EQ(Chunk(g, 200e-9), 2);
+  EXPECT_EQ(Chunk(g, 15e-9), 1);  // the look
   EXPECT_EQ(g.chosen(), 1);
   // A look at two threads would lose 12 chunks' time: the next one comes after 1 / 0.01
   // times that, about 1,233 chunks, and no later than 4,096.
@@ -69,10 +77,8 @@ TEST(ThreadGovernor, StartingBesideABusyCoreItSwitchesAfterOneLookedChunk) {
 // A look's first chunk only a little faster does not switch alone: the look runs on.
 TEST(ThreadGovernor, AFasterFirstChunkSwitchesOnlyWhenManyTimesFaster) {
   ThreadGovernor g(2);
-  EXPECT_EQ(g.Next(), 2);
-  g.Done(100, 1000, 1e5 * 20e-9);
-  EXPECT_EQ(g.Next(), 1);
-  g.Done(100, 1000, 1e5 * 11e-9);  // 0.55 of the usual: not yet
+  EXPECT_EQ(Chunk(g, 20e-9), 2);
+  EXPECT_EQ(Chunk(g, 11e-9), 1);  // the look's first chunk, 0.55 of the usual: not yet
   EXPECT_EQ(g.chosen(), 2);
   EXPECT_EQ(g.Next(), 1);  // the look goes on
   omp_set_num_threads(1);

@@ -138,7 +138,8 @@ Measured RunAnalysis::OverTheRun(double AnalysisRow::*value, double AnalysisRow:
   for (const AnalysisRow* r : used) sum += r->*value;
   m.value = sum / m.samples;
   if (m.samples == 1) {
-    m.sigma = used.front()->*sigma;
+    // One sample: its own error where it has one (a fit's), none for a share.
+    if (sigma) m.sigma = used.front()->*sigma;
     return m;
   }
   double var = 0.0;
@@ -202,8 +203,8 @@ AnalysisSummary RunAnalysis::Summarise(const std::vector<ForceLogRow>& rows) con
   out.repose = MeasuredRepose();
   out.band_angle = MeasuredBandAngle();
   out.figure8 = figure8_;
-  out.quasi_static = OverTheRun(&AnalysisRow::quasi_static, &AnalysisRow::quasi_static);
-  out.far_quasi_static = OverTheRun(&AnalysisRow::far_quasi_static, &AnalysisRow::far_quasi_static);
+  out.quasi_static = OverTheRun(&AnalysisRow::quasi_static, nullptr);
+  out.far_quasi_static = OverTheRun(&AnalysisRow::far_quasi_static, nullptr);
   if (out.repose.ok()) {
     out.model_band_angle = BandAngle(WedgeModelFor(model_, out.repose.value), model_.plate.travel);
   }

@@ -60,7 +60,8 @@ struct AnalysisRow {
 
 // A number measured over a run's snapshots: the mean over the second half of the travel
 // (where the pile has grown; all of it when that half has fewer than two), with the
-// standard error of that mean (sd / sqrt(n); one snapshot's own error when n = 1).
+// standard error of that mean (sd / sqrt(n); when n = 1, that snapshot's own error where it
+// has one, a fit's, and none for a share).
 struct Measured {
   double value = NAN, sigma = NAN;
   int samples = 0;

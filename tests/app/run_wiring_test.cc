@@ -119,6 +119,28 @@ TEST_F(RunWiring, RunAnalysisMeasuresTheRealRun) {
   EXPECT_GT(s.figure8->cells, 100);
   EXPECT_GE(s.figure8->below, 0.0);
   EXPECT_LE(s.figure8->below, 1.0);
+  // The share of the bed below 1e-3 over the run: the mean of the late snapshots' shares
+  // and its standard error. A single snapshot's share has no error of its own.
+  double sum = 0.0, sum2 = 0.0;
+  int n = 0;
+  for (const AnalysisRow& row : s.snapshots) {
+    if (row.x < 0.5 * r.model.plate.travel || !std::isfinite(row.quasi_static)) continue;
+    sum += row.quasi_static;
+    sum2 += row.quasi_static * row.quasi_static;
+    ++n;
+  }
+  ASSERT_GE(n, 2);
+  const double mean = sum / n;
+  EXPECT_EQ(s.quasi_static.samples, n);
+  EXPECT_NEAR(s.quasi_static.value, mean, 1e-12);
+  EXPECT_NEAR(s.quasi_static.sigma, std::sqrt((sum2 - n * mean * mean) / (n - 1) / n), 1e-9);
+  RunAnalysis last_only(r.model);
+  last_only.Analyse(r.snapshots.back());
+  const AnalysisSummary one = last_only.Summarise(r.rows);
+  EXPECT_EQ(one.quasi_static.samples, 1);
+  EXPECT_DOUBLE_EQ(one.quasi_static.value, s.snapshots.back().quasi_static);
+  EXPECT_TRUE(std::isnan(one.quasi_static.sigma));
+  EXPECT_TRUE(std::isnan(one.far_quasi_static.sigma));
   // The summary's numbers come from the same code over windows; the replay, from single
   // snapshots: the same snapshots are measured, at the same travel.
   const nlohmann::json run = Summary()["extra"]["analysis"];

@@ -166,6 +166,8 @@ InertialNumberCensus CensusOfInertialNumber(const CoarseFields& f, const Snapsho
   std::vector<double> values, near;
   int below = 0, near_above = 0, far_below = 0;
   const double d = f.mean_diameter;
+  constexpr int kBands = int(std::size(kCensusBandEdges));
+  std::vector<std::vector<double>> banded(kBands);
   for (int j = 0; j < f.grid.ny; ++j) {
     for (int i = 0; i < f.grid.nx; ++i) {
       const double v = f.inertial_number[f.grid.Index(i, j)];
@@ -185,7 +187,26 @@ InertialNumberCensus CensusOfInertialNumber(const CoarseFields& f, const Snapsho
         ++c.far_cells;
         far_below += v < 1e-3;
       }
+      const double* edge =
+          std::upper_bound(std::begin(kCensusBandEdges), std::end(kCensusBandEdges), gap / d);
+      if (edge != std::begin(kCensusBandEdges))
+        banded[edge - std::begin(kCensusBandEdges) - 1].push_back(v);
     }
+  }
+  for (int b = 0; b < kBands; ++b) {
+    if (banded[b].empty()) continue;
+    InertialNumberCensus::Band band;
+    band.from_d = kCensusBandEdges[b];
+    band.to_d = b + 1 < kBands ? kCensusBandEdges[b + 1] : INFINITY;
+    band.cells = int(banded[b].size());
+    band.below = double(std::count_if(banded[b].begin(), banded[b].end(),
+                                      [](double v) { return v < 1e-3; })) /
+                 band.cells;
+    band.median = Median(banded[b]);
+    c.bands.push_back(band);
+  }
+  for (auto band = c.bands.rbegin(); band != c.bands.rend() && band->below > 0.5; ++band) {
+    c.quasi_static_from_d = band->from_d;
   }
   c.cells = int(values.size());
   if (values.empty()) return c;
@@ -291,6 +312,20 @@ nlohmann::json ToJson(const AnalysisSummary& s) {
                       {"regions",
                        "near: within 2 d of the plate's face, in front of it; far: more "
                        "than 10 d from the plate"}};
+    nlohmann::json bands = nlohmann::json::array();
+    for (const InertialNumberCensus::Band& b : c.bands) {
+      bands.push_back({{"from_d", b.from_d},
+                       {"to_d", NumberOrNull(b.to_d)},
+                       {"cells", b.cells},
+                       {"fraction_below_1e-3", NumberOrNull(b.below)},
+                       {"median_inertial_number", NumberOrNull(b.median)}});
+    }
+    out["figure8"]["by_distance"] = std::move(bands);
+    out["figure8"]["quasi_static_from_d"] = NumberOrNull(c.quasi_static_from_d);
+    out["figure8"]["by_distance_what"] =
+        "the cells in bands of distance from the plate's surface (mean grain diameters d; "
+        "to_d null: no bound), and the distance from which every band has most of its cells "
+        "below I = 1e-3 (null: none)";
   }
   if (s.quasi_static.ok()) {
     auto share = [](const Measured& m) {

@@ -81,7 +81,22 @@ struct InertialNumberCensus {
   double near_median = NAN;  // median I over those
   int far_cells = 0;         // cells more than 10 d from the plate
   double far_below = NAN;    // share of those with I < 1e-3
+  // The same by distance from the plate, in bands of kCensusBandEdges mean diameters
+  // (the last band open): how far the flow reaches.
+  struct Band {
+    double from_d = 0.0, to_d = 0.0;  // mean grain diameters; to_d infinite for the last
+    int cells = 0;
+    double below = NAN;   // share with I < 1e-3
+    double median = NAN;  // median I
+  };
+  std::vector<Band> bands;  // those with cells, nearest first
+  // The distance (d) from which every band is mostly quasi-static (below > 1/2): where
+  // the quasi-static bed begins; NaN when even the farthest band is not.
+  double quasi_static_from_d = NAN;
 };
+
+// The band edges of InertialNumberCensus::bands, mean grain diameters.
+inline constexpr double kCensusBandEdges[] = {0, 2, 5, 10, 15, 20, 30, 40, 60, 80, 120};
 
 // Plate displacement of the paper's Fig. 8: six mean grain diameters.
 double Figure8Displacement(const Model& model);

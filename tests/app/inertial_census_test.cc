@@ -59,6 +59,26 @@ TEST(InertialNumberCensusTest, SharesNearAndFarFromTheFieldAndThePlate) {
   ASSERT_GT(2 * far, cells);
   EXPECT_DOUBLE_EQ(c.median, 1e-4);
 
+  // By distance: every band below 10 d flows, every one beyond is quasi-static, each band
+  // holding the cells whose gap falls in it.
+  ASSERT_FALSE(c.bands.empty());
+  int banded = 0;
+  for (const InertialNumberCensus::Band& b : c.bands) {
+    int expected = 0;
+    for (int j = 0; j < f.grid.ny - 1; ++j) {
+      for (int i = 0; i < f.grid.nx; ++i) {
+        const double g = gap(f.grid.CellX(i), f.grid.CellY(j)) / d;
+        expected += g >= b.from_d && g < b.to_d;
+      }
+    }
+    EXPECT_EQ(b.cells, expected) << b.from_d;
+    banded += b.cells;
+    EXPECT_DOUBLE_EQ(b.below, b.from_d >= 10.0 ? 1.0 : 0.0) << b.from_d;
+    EXPECT_DOUBLE_EQ(b.median, b.from_d >= 10.0 ? 1e-4 : 1e-2) << b.from_d;
+  }
+  EXPECT_EQ(banded, cells);  // no cell lies inside the plate here
+  EXPECT_DOUBLE_EQ(c.quasi_static_from_d, 10.0);
+
   // Half the near cells quasi-static: the near share halves.
   int flipped = 0;
   for (int j = 0; j < f.grid.ny - 1; ++j) {
@@ -72,6 +92,20 @@ TEST(InertialNumberCensusTest, SharesNearAndFarFromTheFieldAndThePlate) {
   const InertialNumberCensus h = CensusOfInertialNumber(f, s, 0.05);
   EXPECT_DOUBLE_EQ(h.near_above, double(near - (near + 1) / 2) / near);
   EXPECT_DOUBLE_EQ(h.below, double(far + (near + 1) / 2) / cells);
+
+  // A band between 20 and 30 d that flows again: the quasi-static bed begins beyond it.
+  for (int j = 0; j < f.grid.ny - 1; ++j) {
+    for (int i = 0; i < f.grid.nx; ++i) {
+      const double g = gap(f.grid.CellX(i), f.grid.CellY(j)) / d;
+      if (g >= 20.0 && g < 30.0) f.inertial_number[f.grid.Index(i, j)] = 2e-3;
+    }
+  }
+  EXPECT_DOUBLE_EQ(CensusOfInertialNumber(f, s, 0.05).quasi_static_from_d, 30.0);
+  // And nowhere quasi-static: no such distance.
+  for (double& v : f.inertial_number) {
+    if (std::isfinite(v)) v = 2e-3;
+  }
+  EXPECT_TRUE(std::isnan(CensusOfInertialNumber(f, s, 0.05).quasi_static_from_d));
 }
 
 }  // namespace

@@ -73,6 +73,10 @@ struct InertialMap {
   double window = 0.0;         // s, the velocities' time window
   Snapshot snapshot;           // the first run's, for the plate and the box
   Model model;                 // the case's, for the frame's caption
+  // The share of the bed below I = 1e-3 by distance from the plate (the census's bands,
+  // kCensusBandEdges), mean and SE over the runs that reach each band.
+  std::vector<double> band_from_d, band_to_d;
+  std::vector<BinStats> band_below;
 };
 
 struct ReportData {

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
 
 #include "app/report_runs.h"
 #include "app/run_analysis.h"
@@ -149,6 +150,7 @@ struct MapSums {
   std::optional<InertialMap> map;
   std::vector<double> sum;
   std::vector<int> count;
+  std::map<double, std::pair<double, std::vector<double>>> bands;  // from_d: to_d, shares
 
   void Add(const RunFigure8& f) {
     if (!map) {
@@ -159,6 +161,11 @@ struct MapSums {
       map->snapshot = f.snapshot;
       sum.assign(f.field.values.size(), 0.0);
       count.assign(f.field.values.size(), 0);
+    }
+    for (const InertialNumberCensus::Band& b : f.census.bands) {
+      auto& band = bands[b.from_d];
+      band.first = b.to_d;
+      band.second.push_back(b.below);
     }
     if (f.field.values.size() != sum.size()) return;  // another grid: not averaged with it
     for (size_t k = 0; k < sum.size(); ++k) {
@@ -172,6 +179,11 @@ struct MapSums {
 
   void Finish() {
     if (!map) return;
+    for (const auto& [from_d, band] : bands) {
+      map->band_from_d.push_back(from_d);
+      map->band_to_d.push_back(band.first);
+      map->band_below.push_back(MeanAndStandardError(band.second));
+    }
     map->mean_i.assign(sum.size(), kNaN);
     for (size_t k = 0; k < sum.size(); ++k) {
       if (count[k] > 0 && 2 * count[k] >= map->runs)

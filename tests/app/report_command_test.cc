@@ -7,10 +7,12 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <regex>
 #include <sstream>
 #include <string>
 
+#include "app/report_load.h"
 #include "tests/app/test_folder.h"
 
 namespace furrow {
@@ -104,6 +106,34 @@ TEST_F(ReportCommand, WritesTheFiguresTablesAndVerdictsOfARealStudy) {
                 Count(html, "<td class=\"open\">"),
             11);
   EXPECT_THAT(md, HasSubstr("How the verdicts are computed"));
+
+  // Fig. 8's reach chart: each band's share is the mean of the runs' own censuses by
+  // distance (their summary.json), over the runs that reach it.
+  const ReportData data = LoadReportData(study.string(), false);
+  const ReportCase* fast = FindCase(data, 60.0, 0.2);
+  ASSERT_NE(fast, nullptr);
+  const auto map = std::find_if(data.maps.begin(), data.maps.end(),
+                                [&](const InertialMap& m) { return m.case_index == fast->index; });
+  ASSERT_NE(map, data.maps.end());
+  std::map<double, std::vector<double>> shares;
+  for (const auto& run :
+       fs::directory_iterator(study / "runs" / ("case-00" + std::to_string(fast->index)))) {
+    const nlohmann::json summary = nlohmann::json::parse(ReadText(run.path() / "summary.json"));
+    for (const nlohmann::json& band : summary["extra"]["analysis"]["figure8"]["by_distance"]) {
+      shares[band["from_d"].get<double>()].push_back(band["fraction_below_1e-3"].get<double>());
+    }
+  }
+  ASSERT_EQ(map->band_from_d.size(), shares.size());
+  ASSERT_GE(shares.size(), 3u);
+  size_t k = 0;
+  for (const auto& [from_d, values] : shares) {
+    EXPECT_DOUBLE_EQ(map->band_from_d[k], from_d);
+    double sum = 0.0;
+    for (double v : values) sum += v;
+    EXPECT_NEAR(map->band_below[k].mean, sum / double(values.size()), 1e-12) << from_d;
+    EXPECT_EQ(map->band_below[k].n, int64_t(values.size())) << from_d;
+    ++k;
+  }
 }
 
 TEST_F(ReportCommand, RefusesWhatIsNotAFinishedStudy) {

@@ -45,13 +45,13 @@ Frame MapPanel(const InertialMap& map, const ReportCase& c, char letter) {
   frame.world.y0 = std::max(-0.01, surface - 0.16);
   frame.world.y1 = std::min(s.container_height + 0.01, surface + 0.05);
   char title[160];
-  std::snprintf(title, sizeof title, "(%c) A = %g°, V = %g m/s, x = %.0f mm: %d seeds", letter,
-                c.angle_deg, c.speed, 1e3 * map.x, map.runs);
+  std::snprintf(title, sizeof title, "(%c) A = %g°, V = %g m/s, %d seeds", letter, c.angle_deg,
+                c.speed, map.runs);
   frame.title = title;
   frame.texts.push_back({"I < 10⁻³ in " + Percent(c.measures[kMeasureBedBelow]) + " of the bed"});
   frame.texts.push_back({"(far: " + Percent(c.measures[kMeasureFarBelow]) + ")"});
   frame.texts.push_back(
-      {"I > 10⁻³ in " + Percent(c.measures[kMeasureNearAbove]) + " within 2 d of the face"});
+      {"I > 10⁻³ in " + Percent(c.measures[kMeasureNearAbove]) + " near the face"});
   return frame;
 }
 

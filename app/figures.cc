@@ -59,13 +59,17 @@ std::string WriteFigure8(const Model& model, const RenderModel& render, FrameRec
                 100.0 * census.below, 100.0 * census.far_below, 100.0 * census.near_above,
                 1e3 * census.window);
   frame.texts.push_back({line});
-  if (std::isfinite(census.quasi_static_from_d)) {
-    std::snprintf(line, sizeof line, "mostly quasi-static (I < 10⁻³) from %.0f d of the plate on",
-                  census.quasi_static_from_d);
-  } else {
-    std::snprintf(line, sizeof line, "mostly flowing (I > 10⁻³) at every distance from the plate");
+  // Where the bed turns quasi-static (no bands: no plate in the snapshot, no distances).
+  if (!census.bands.empty()) {
+    if (std::isfinite(census.quasi_static_from_d)) {
+      std::snprintf(line, sizeof line, "mostly quasi-static (I < 10⁻³) from %.0f d of the plate on",
+                    census.quasi_static_from_d);
+    } else {
+      std::snprintf(line, sizeof line,
+                    "mostly flowing (I > 10⁻³) at every distance from the plate");
+    }
+    frame.texts.push_back({line});
   }
-  frame.texts.push_back({line});
   return Save(recorder, frame, dir + "/fig8_inertial_number.png");
 }
 

@@ -215,9 +215,10 @@ ClaimResult WedgeMassIndependentOfSpeed(const ReportData& d, const TestMargins& 
               v, n);
 }
 
-// The share tests on the paper's Fig. 8 cases that the study holds.
+// The share tests on the paper's Fig. 8 cases that the study holds; with `reach`, each
+// case's note also says where its bed turns mostly quasi-static (kMeasureQuasiFrom).
 ClaimResult ShareClaim(const ReportData& d, ClaimId id, int measure, double threshold,
-                       std::string claim, std::string test) {
+                       std::string claim, std::string test, bool reach = false) {
   std::vector<Verdict> v;
   std::vector<std::string> n;
   for (const auto& fc : kFigure8Cases) {
@@ -228,6 +229,12 @@ ClaimResult ShareClaim(const ReportData& d, ClaimId id, int measure, double thre
     v.push_back(verdict);
     n.push_back(Printf("A = %g°, V = %g: %s → %s", fc[0], fc[1],
                        FormatEstimate(s.mean, s.se).c_str(), VerdictText(verdict)));
+    const BinStats& from = c->measures[kMeasureQuasiFrom];
+    if (reach && std::isfinite(from.mean)) {
+      n.back() += Printf(" (mostly quasi-static from %s d of the plate on, %lld of %lld runs)",
+                         FormatEstimate(from.mean, from.se).c_str(), static_cast<long long>(from.n),
+                         static_cast<long long>(c->complete));
+    }
   }
   if (n.empty()) n.push_back("the study holds none of the paper's Fig. 8 cases");
   return Make(id, std::move(claim), std::move(test), v, n);
@@ -325,7 +332,8 @@ std::vector<ClaimResult> EvaluateClaims(const ReportData& d, const TestMargins& 
                            "The inertial number is below 1e-3 (quasi-static) in most of the bed "
                            "(Fig. 8 cases, x = 6 d).",
                            "share of the bed's cells with I < 1e-3, mean over seeds; above one "
-                           "half"));
+                           "half",
+                           true));
   out.push_back(InertialGrowsWithSpeed(d, m));
   out.push_back(PhiDGrows(d, m));
   out.push_back(ConsistencyLiftFalls(d, m));

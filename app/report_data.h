@@ -32,6 +32,7 @@ enum CaseMeasure {
   kMeasureFarBelow,      // the same, more than 10 d from the plate
   kMeasureNearAbove,     // share within 2 d of the plate's face with I > 1e-3
   kMeasureNearI,         // median I within 2 d of the plate's face
+  kMeasureQuasiFrom,     // mean diameters: where the bed turns mostly quasi-static (x = 6 d)
   kCaseMeasures
 };
 

@@ -244,6 +244,7 @@ const CaseMeasureInfo& MeasureInfo(int measure) {
       {"share of the far bed with I < 1e-3", ""},
       {"share near the plate with I > 1e-3", ""},
       {"median I near the plate", ""},
+      {"distance from the plate where the bed turns quasi-static", "d"},
   };
   return kInfo[measure];
 }

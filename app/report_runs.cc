@@ -112,6 +112,7 @@ ReportRun ReadReportRun(const std::string& dir, double travel, int bins, double 
     run.measures[kMeasureFarBelow] = c.far_below;
     run.measures[kMeasureNearAbove] = c.near_above;
     run.measures[kMeasureNearI] = c.near_median;
+    run.measures[kMeasureQuasiFrom] = c.quasi_static_from_d;
     if (!keep_field) {
       run.figure8->field.values.clear();
       run.figure8->snapshot = Snapshot();

@@ -144,9 +144,11 @@ TradeoffStudy CompareWithReference(const ReportData& data, const StudyIndex& ind
       {{"lift", false, "N/m", true}, &ReportCase::lift, kMeasureLift},
       {{"pile height", false, "m", true}, &ReportCase::pile_height, -1},
       {{"phi_d", false, "deg"}, nullptr, kMeasurePhiD},
-      {{"bed share I < 1e-3", true, ""}, nullptr, kMeasureBedBelow},
-      {{"far-bed share I < 1e-3", true, ""}, nullptr, kMeasureFarBelow},
-      {{"near-plate median I", false, ""}, nullptr, kMeasureNearI},
+      // The census of the inertial number (the paper's Fig. 8) is taken at x = 6 d.
+      {{"bed share I < 1e-3", true, "", false, "x = 6 d"}, nullptr, kMeasureBedBelow},
+      {{"far-bed share I < 1e-3", true, "", false, "x = 6 d"}, nullptr, kMeasureFarBelow},
+      {{"near-plate median I", false, "", false, "x = 6 d"}, nullptr, kMeasureNearI},
+      {{"quasi-static from", false, "d", false, "x = 6 d"}, nullptr, kMeasureQuasiFrom},
   };
   std::vector<const Source*> used;
   for (const Source& s : sources) {
@@ -244,7 +246,7 @@ std::string TradeoffMarkdown(const std::vector<TradeoffStudy>& studies) {
     if (context) md += " case |";
     md += " seeds | grains | steps | wall s / run | cost vs ref | grain-steps vs ref |";
     for (const TradeoffQuantity& q : s.quantities) {
-      md += " " + q.name + ": whole travel |";
+      md += " " + q.name + ": " + q.over + " |";
       if (q.windows) md += " " + q.name + ": worst window |";
     }
     md += "\n|";

@@ -52,6 +52,7 @@ struct TradeoffQuantity {
   bool points = false;   // an absolute difference of a share (percentage points), not relative
   std::string unit;      // of its own value: "N/m", "m"; "" for a share or a number
   bool windows = false;  // a curve over travel: it has a worst window
+  std::string over = "whole travel";  // what a run's value is taken over
 };
 
 struct TradeoffRow {

@@ -169,6 +169,26 @@ TEST(ReportClaims, InertialNumberNearThePlateAndInTheBed) {
   EXPECT_EQ(VerdictOf(half, ClaimId::kInertialBelowInMostOfBed), Verdict::kNotResolved);
 }
 
+// The bed's claim also says, per Fig. 8 case, where the bed turns mostly quasi-static
+// and in how many runs it does; a case with no such distance says nothing of it.
+TEST(ReportClaims, TheBedsClaimSaysWhereTheBedTurnsQuasiStatic) {
+  ReportData d = NineCases({{kMeasureQuasiFrom, [](double a, double) {
+                               return Estimate{a / 2.0, 0.5};
+                             }}});
+  for (ReportCase& c : d.cases) {
+    c.measures[kMeasureQuasiFrom].n = 48;
+    if (c.angle_deg == 30.0) c.measures[kMeasureQuasiFrom] = {};
+  }
+  std::string numbers;
+  for (const ClaimResult& c : EvaluateClaims(d)) {
+    if (c.id == ClaimId::kInertialBelowInMostOfBed) numbers = c.numbers;
+  }
+  EXPECT_THAT(numbers, ::testing::HasSubstr("V = 0.2: 1.000 ± 0.010 → holds (mostly quasi-static "
+                                            "from 30.00 ± 0.50 d of the plate on, 48 of 50 runs)"));
+  EXPECT_THAT(numbers, ::testing::HasSubstr("from 22.50 ± 0.50 d"));
+  EXPECT_THAT(numbers, ::testing::EndsWith("V = 0.02: 1.000 ± 0.010 → holds"));
+}
+
 TEST(ReportClaims, InertialNumberGrowsWithSpeed) {
   const ReportData grows = NineCases(
       {{kMeasureNearI, Relative([](double, double v) { return 1e-3 + 0.05 * v; }, kSmall)}});

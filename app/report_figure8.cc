@@ -120,12 +120,14 @@ std::optional<FigureSpec> BuildInertialFigure(const ReportData& d, std::string* 
   for (const ChartSeries& s : reach.series) {
     if (!s.x.empty()) reach_end = std::max(reach_end, s.x.back());
   }
-  reach.series.push_back({.label = "half the cells",
-                          .x = {0.0, reach_end},
-                          .y = {50.0, 50.0},
-                          .color = {0.45f, 0.45f, 0.45f, 1.0f},
-                          .dashed = true});
-  f.canvas.chart = reach;
+  if (reach_end > 0.0) {  // some case has bands (its snapshot had the plate)
+    reach.series.push_back({.label = "half the cells",
+                            .x = {0.0, reach_end},
+                            .y = {50.0, 50.0},
+                            .color = {0.45f, 0.45f, 0.45f, 1.0f},
+                            .dashed = true});
+    f.canvas.chart = reach;
+  }
   f.caption =
       "Each cell is the geometric mean of I over the seeds (the mean of log10 I over the runs "
       "with material there; blank where fewer than half have), at each run's first analysed "

@@ -66,17 +66,11 @@ void Kick(const Model& model, State& state, Range slice) {
   }
 }
 
-void Kick(const Model& model, State& state) {
-  Kick(model, state, {0, int64_t(state.grains.size())});
-}
-
 void AdvancePlate(const Model& model, Plate& plate) {
   if (!plate.present || plate.vx == 0.0) return;
   const double step = plate.vx * model.dt;
   plate.pose = plate.pose.Shifted(step);
   plate.displacement += step;
 }
-
-void AdvancePlate(const Model& model, State& state) { AdvancePlate(model, state.plate); }
 
 }  // namespace furrow

@@ -11,15 +11,13 @@
 
 namespace furrow {
 
-// On the grains of `slice` (engine/parallel.h); without one, on all of them. KickDrift
+// On the grains of `slice` (engine/parallel.h); KickDrift without one, on all of them. It
 // returns the largest squared displacement since the lists were built (m^2), for
 // NeedsRebuild.
 double KickDrift(const Model& model, State& state, Range slice);
 double KickDrift(const Model& model, State& state);
 void Kick(const Model& model, State& state, Range slice);
-void Kick(const Model& model, State& state);
 // Moves the plate along its imposed velocity by one step.
-void AdvancePlate(const Model& model, State& state);
 void AdvancePlate(const Model& model, Plate& plate);
 
 }  // namespace furrow

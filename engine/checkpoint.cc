@@ -155,7 +155,7 @@ void Validate(const Reader& r, const State& s) {
   }
   const PairList& p = s.pairs;
   const size_t m = p.i.size();
-  for (const auto* v : {&p.radius_sum, &p.damping, &p.xi, &p.fx, &p.fy, &p.fs}) {
+  for (const auto* v : {&p.damping, &p.xi, &p.fx, &p.fy, &p.fs}) {
     same(v->size(), m, "a pair array");
   }
   same(p.j.size(), m, "pairs.j");
@@ -232,7 +232,7 @@ void SaveCheckpoint(const std::string& path, const Simulation& sim) {
   const PairList& p = s.pairs;
   w.PutVector(p.i);
   w.PutVector(p.j);
-  for (const auto* v : {&p.radius_sum, &p.damping, &p.xi, &p.fx, &p.fy, &p.fs}) w.PutVector(*v);
+  for (const auto* v : {&p.damping, &p.xi, &p.fx, &p.fy, &p.fs}) w.PutVector(*v);
   w.PutVector(p.i_start);
   w.PutVector(p.j_start);
   w.PutVector(p.j_pair);
@@ -342,7 +342,7 @@ Simulation LoadCheckpoint(const std::string& path, const Model& model) {
   PairList& p = s.pairs;
   p.i = r.GetVector<int32_t>("pairs.i");
   p.j = r.GetVector<int32_t>("pairs.j");
-  for (auto* v : {&p.radius_sum, &p.damping, &p.xi, &p.fx, &p.fy, &p.fs}) {
+  for (auto* v : {&p.damping, &p.xi, &p.fx, &p.fy, &p.fs}) {
     *v = r.GetVector<double>("a pair array");
   }
   p.i_start = r.GetVector<int32_t>("pairs.i_start");

@@ -18,7 +18,7 @@
 
 namespace furrow {
 
-inline constexpr uint32_t kCheckpointVersion = 4;
+inline constexpr uint32_t kCheckpointVersion = 5;
 
 // Writes atomically (to path + ".tmp", then renamed). Throws IoError naming the path
 // when the file cannot be written.

@@ -43,7 +43,7 @@ void AddPairs(const Model& model, const State& state, int64_t begin, int64_t end
     const int32_t a = pairs.i[p], b = pairs.j[p];
     const double dx = g.x[b] - g.x[a], dy = g.y[b] - g.y[a];
     const double dist = std::sqrt(dx * dx + dy * dy);  // not hypot: 10x slower, no gain here
-    AddSpring(d, model.contact.kn, model.contact.ks, pairs.radius_sum[p] - dist, pairs.xi[p],
+    AddSpring(d, model.contact.kn, model.contact.ks, g.radius[a] + g.radius[b] - dist, pairs.xi[p],
               std::min(g.radius[a], g.radius[b]));
   }
 }

@@ -41,7 +41,6 @@ void ComputePairForces(const Model& model, State& state, int buffer, Range block
   const PairBlockArgs args{pairs.i.data(),
                            pairs.j.data(),
                            state.kinematics.data(),
-                           pairs.radius_sum.data(),
                            pairs.damping.data(),
                            pairs.xi.data(),
                            nullptr,
@@ -74,11 +73,12 @@ void SyncKinematics(State& state, Range slice) {
   const double* __restrict vy = g.vy.data();
   const double* __restrict w = g.omega.data();
   const double* __restrict r = g.radius.data();
+  const double* __restrict im = g.inv_mass.data();
+  const double* __restrict ii = g.inv_inertia.data();
   GrainKinematics* __restrict kin = state.kinematics.data();
   int64_t k = slice.begin;
   const int64_t end = slice.end;
 #if defined(__AVX2__)
-  const __m256d zero = _mm256_setzero_pd();
   for (; k + 4 <= end; k += 4) {
     const __m256d xy02 = _mm256_unpacklo_pd(_mm256_loadu_pd(x + k), _mm256_loadu_pd(y + k));
     const __m256d xy13 = _mm256_unpackhi_pd(_mm256_loadu_pd(x + k), _mm256_loadu_pd(y + k));
@@ -86,18 +86,39 @@ void SyncKinematics(State& state, Range slice) {
     const __m256d v13 = _mm256_unpackhi_pd(_mm256_loadu_pd(vx + k), _mm256_loadu_pd(vy + k));
     const __m256d wr02 = _mm256_unpacklo_pd(_mm256_loadu_pd(w + k), _mm256_loadu_pd(r + k));
     const __m256d wr13 = _mm256_unpackhi_pd(_mm256_loadu_pd(w + k), _mm256_loadu_pd(r + k));
+    const __m256d m02 = _mm256_unpacklo_pd(_mm256_loadu_pd(im + k), _mm256_loadu_pd(ii + k));
+    const __m256d m13 = _mm256_unpackhi_pd(_mm256_loadu_pd(im + k), _mm256_loadu_pd(ii + k));
     // GrainKinematics is 64-byte aligned: x at 0, omega at 32.
     _mm256_store_pd(&kin[k].x, _mm256_permute2f128_pd(xy02, v02, 0x20));
     _mm256_store_pd(&kin[k + 1].x, _mm256_permute2f128_pd(xy13, v13, 0x20));
     _mm256_store_pd(&kin[k + 2].x, _mm256_permute2f128_pd(xy02, v02, 0x31));
     _mm256_store_pd(&kin[k + 3].x, _mm256_permute2f128_pd(xy13, v13, 0x31));
-    _mm256_store_pd(&kin[k].omega, _mm256_permute2f128_pd(wr02, zero, 0x20));
-    _mm256_store_pd(&kin[k + 1].omega, _mm256_permute2f128_pd(wr13, zero, 0x20));
-    _mm256_store_pd(&kin[k + 2].omega, _mm256_permute2f128_pd(wr02, zero, 0x31));
-    _mm256_store_pd(&kin[k + 3].omega, _mm256_permute2f128_pd(wr13, zero, 0x31));
+    _mm256_store_pd(&kin[k].omega, _mm256_permute2f128_pd(wr02, m02, 0x20));
+    _mm256_store_pd(&kin[k + 1].omega, _mm256_permute2f128_pd(wr13, m13, 0x20));
+    _mm256_store_pd(&kin[k + 2].omega, _mm256_permute2f128_pd(wr02, m02, 0x31));
+    _mm256_store_pd(&kin[k + 3].omega, _mm256_permute2f128_pd(wr13, m13, 0x31));
   }
 #endif
-  for (; k < end; ++k) kin[k] = {x[k], y[k], vx[k], vy[k], w[k], r[k], 0.0, 0.0};
+  for (; k < end; ++k) kin[k] = {x[k], y[k], vx[k], vy[k], w[k], r[k], im[k], ii[k]};
+}
+
+void StoreKinematics(State& state) { StoreKinematics(state, {0, int64_t(state.grains.size())}); }
+
+void StoreKinematics(State& state, Range slice) {
+  Grains& g = state.grains;
+  const GrainKinematics* __restrict kin = state.kinematics.data();
+  double* __restrict x = g.x.data();
+  double* __restrict y = g.y.data();
+  double* __restrict vx = g.vx.data();
+  double* __restrict vy = g.vy.data();
+  double* __restrict w = g.omega.data();
+  for (int64_t k = slice.begin; k < slice.end; ++k) {
+    x[k] = kin[k].x;
+    y[k] = kin[k].y;
+    vx[k] = kin[k].vx;
+    vy[k] = kin[k].vy;
+    w[k] = kin[k].omega;
+  }
 }
 
 void GatherForces(const Model& model, State& state) {
@@ -114,24 +135,34 @@ void FinishGrainForces(const Model& model, State& state, Range slice) {
   double* __restrict fy = g.fy.data();
   double* __restrict torque = g.torque.data();
   double* __restrict drag_dissipated = state.drag_dissipated.data();
-  const double* __restrict vx = g.vx.data();
-  const double* __restrict vy = g.vy.data();
+  const GrainKinematics* __restrict kin = state.kinematics.data();
   const double* __restrict inv_mass = g.inv_mass.data();
   const double* __restrict radius = g.radius.data();
   const double gravity = model.gravity, gamma = state.background_damping, dt = model.dt;
+  if (gamma == 0.0) {
+    // No drag (every run): the grains' constants, not their velocities.
 #pragma omp simd
-  for (int64_t k = slice.begin; k < slice.end; ++k) {
-    const double mass = 1.0 / inv_mass[k];
-    fx[k] = fx[k] - gamma * mass * vx[k];
-    fy[k] = fy[k] - mass * (gravity + gamma * vy[k]);
-    // Both grains of a pair feel the same-signed torque r F_s (see ComputePairForces).
-    torque[k] = radius[k] * torque[k];
-  }
-  // The drag's work on the velocities it acts on (the pour and the relaxation only).
-  if (gamma > 0.0) {
     for (int64_t k = slice.begin; k < slice.end; ++k) {
       const double mass = 1.0 / inv_mass[k];
-      drag_dissipated[k] = gamma * mass * (vx[k] * vx[k] + vy[k] * vy[k]) * dt;
+      fy[k] = fy[k] - mass * gravity;
+      // Both grains of a pair feel the same-signed torque r F_s (see ComputePairForces).
+      torque[k] = radius[k] * torque[k];
+    }
+    return;
+  }
+#pragma omp simd
+  for (int64_t k = slice.begin; k < slice.end; ++k) {
+    const double mass = 1.0 / kin[k].inv_mass;
+    fx[k] = fx[k] - gamma * mass * kin[k].vx;
+    fy[k] = fy[k] - mass * (gravity + gamma * kin[k].vy);
+    torque[k] = kin[k].radius * torque[k];
+  }
+  // The drag's work on the velocities it acts on (the pour and the relaxation only).
+  {
+    for (int64_t k = slice.begin; k < slice.end; ++k) {
+      const double mass = 1.0 / kin[k].inv_mass;
+      const double vx = kin[k].vx, vy = kin[k].vy;
+      drag_dissipated[k] = gamma * mass * (vx * vx + vy * vy) * dt;
     }
   }
 }
@@ -189,12 +220,13 @@ namespace {
 // moves with velocity (bvx, bvy); n points from the grain's centre to the contact.
 // Same law as a grain pair with the other body's radius and mass taken to infinity.
 void BoundaryContact(const ContactLawParams& law, double stiffness_for_damping, double beta,
-                     double dt, Grains& g, int32_t k, double nx, double ny, double overlap,
-                     double bvx, double bvy, BoundaryList& list, size_t c) {
-  const double dvx = bvx - g.vx[k], dvy = bvy - g.vy[k];
+                     double dt, const GrainKinematics& q, Grains& g, int32_t k, double nx,
+                     double ny, double overlap, double bvx, double bvy, BoundaryList& list,
+                     size_t c) {
+  const double dvx = bvx - q.vx, dvy = bvy - q.vy;
   const double approach = -(dvx * nx + dvy * ny);
-  const double slip = (-dvx * ny + dvy * nx) - g.omega[k] * g.radius[k];
-  const double damping = NormalDamping(beta, g.Mass(k), stiffness_for_damping);
+  const double slip = (-dvx * ny + dvy * nx) - q.omega * q.radius;
+  const double damping = NormalDamping(beta, 1.0 / q.inv_mass, stiffness_for_damping);
   const double before = list.xi[c];
   double s;
   const double fn = LinearContactForce(law, damping, overlap, approach, slip, dt, list.xi[c], s);
@@ -202,7 +234,7 @@ void BoundaryContact(const ContactLawParams& law, double stiffness_for_damping, 
   list.fy[c] = -fn * ny + s * nx;
   g.fx[k] += list.fx[c];
   g.fy[k] += list.fy[c];
-  g.torque[k] += g.radius[k] * s;
+  g.torque[k] += q.radius * s;
   const StepDissipation d =
       ContactDissipation(law, damping, overlap, approach, slip, dt, before, list.xi[c], s);
   list.dissipated[c] = d;
@@ -226,6 +258,7 @@ std::pair<size_t, size_t> EntriesOf(const BoundaryList& list, Range slice) {
 
 void AddBoundaryForces(const Model& model, State& state, Range slice, const Plate& plate) {
   Grains& g = state.grains;
+  const GrainKinematics* kin = state.kinematics.data();
   const ContactModel& contact = model.contact;
   const ContactLawParams wall_law =
       MakeContactLaw(contact.kn, contact.ks, state.friction, contact.tangential_damping);
@@ -233,25 +266,26 @@ void AddBoundaryForces(const Model& model, State& state, Range slice, const Plat
   const auto [wall_begin, wall_end] = EntriesOf(walls, slice);
   for (size_t c = wall_begin; c < wall_end; ++c) {
     const int32_t k = walls.grain[c];
+    const GrainKinematics& q = kin[k];
     double nx = 0.0, ny = 0.0, overlap = 0.0;
     switch (walls.wall[c]) {
       case kWallLeft:
         nx = -1.0;
-        overlap = g.radius[k] - g.x[k];
+        overlap = q.radius - q.x;
         break;
       case kWallRight:
         nx = 1.0;
-        overlap = g.radius[k] - (model.width - g.x[k]);
+        overlap = q.radius - (model.width - q.x);
         break;
       case kWallBottom:
         ny = -1.0;
-        overlap = g.radius[k] - g.y[k];
+        overlap = q.radius - q.y;
         break;
     }
-    BoundaryContact(wall_law, contact.kn, contact.beta, model.dt, g, k, nx, ny, overlap, 0.0, 0.0,
-                    walls, c);
-    walls.cx[c] = g.x[k] + g.radius[k] * nx;
-    walls.cy[c] = g.y[k] + g.radius[k] * ny;
+    BoundaryContact(wall_law, contact.kn, contact.beta, model.dt, q, g, k, nx, ny, overlap, 0.0,
+                    0.0, walls, c);
+    walls.cx[c] = q.x + q.radius * nx;
+    walls.cy[c] = q.y + q.radius * ny;
   }
 
   if (!plate.present) return;
@@ -262,10 +296,11 @@ void AddBoundaryForces(const Model& model, State& state, Range slice, const Plat
   const auto [plate_begin, plate_end] = EntriesOf(list, slice);
   for (size_t c = plate_begin; c < plate_end; ++c) {
     const int32_t k = list.grain[c];
+    const GrainKinematics& q = kin[k];
     double cx, cy;
     bool at_edge = false;
-    const double dist = pose.DistanceToCentreLine(g.x[k], g.y[k], cx, cy, &at_edge);
-    const double overlap = g.radius[k] + pose.half_thickness - dist;
+    const double dist = pose.DistanceToCentreLine(q.x, q.y, cx, cy, &at_edge);
+    const double overlap = q.radius + pose.half_thickness - dist;
     list.cx[c] = cx;
     list.cy[c] = cy;
     list.at_edge[c] = at_edge;
@@ -282,15 +317,15 @@ void AddBoundaryForces(const Model& model, State& state, Range slice, const Plat
     // contacts give: tan A from the faces, something else from the edges.
     double nx, ny;
     if (at_edge) {
-      nx = (cx - g.x[k]) / dist;
-      ny = (cy - g.y[k]) / dist;
+      nx = (cx - q.x) / dist;
+      ny = (cy - q.y) / dist;
     } else {
       const double face_nx = pose.normal_x(), face_ny = pose.normal_y();
-      const double side = (g.x[k] - cx) * face_nx + (g.y[k] - cy) * face_ny >= 0.0 ? 1.0 : -1.0;
+      const double side = (q.x - cx) * face_nx + (q.y - cy) * face_ny >= 0.0 ? 1.0 : -1.0;
       nx = -side * face_nx;
       ny = -side * face_ny;
     }
-    BoundaryContact(plate_law, model.plate.kn, contact.beta, model.dt, g, k, nx, ny, overlap,
+    BoundaryContact(plate_law, model.plate.kn, contact.beta, model.dt, q, g, k, nx, ny, overlap,
                     plate.vx, 0.0, list, c);
   }
 }

@@ -13,10 +13,14 @@
 
 namespace furrow {
 
-// Copies positions and velocities into State::kinematics for the pair loop: all grains
-// (sizing it), or those of `slice` (sized already).
+// Copies the grains' positions, velocities, radii and inverse masses into
+// State::kinematics, where a step reads and moves them: all grains (sizing it), or those of
+// `slice` (sized already).
 void SyncKinematics(State& state);
 void SyncKinematics(State& state, Range slice);
+// Copies the positions and velocities the steps moved in State::kinematics back to Grains.
+void StoreKinematics(State& state);
+void StoreKinematics(State& state, Range slice);
 
 // Sizes what the force stages write per block, after the lists change (BuildNeighborLists
 // calls it).

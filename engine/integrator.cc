@@ -7,40 +7,44 @@
 
 namespace furrow {
 
-double KickDrift(const Model& model, State& state, Range slice) {
-  Grains& g = state.grains;
+namespace {
+
+// `kicks` half kicks with the step's forces, then, when `drift`, a drift. The kick that ends
+// a step and the one that starts the next use the same forces: KickKickDrift does both in
+// one pass, the same arithmetic as two. Returns the largest squared displacement since the
+// lists were built (0 without a drift).
+template <int kicks, bool drift>
+double KicksThen(const Model& model, State& state, Range slice) {
+  const Grains& g = state.grains;
   const double half = 0.5 * model.dt, dt = model.dt;
-  double* __restrict x = g.x.data();
-  double* __restrict y = g.y.data();
-  double* __restrict vx = g.vx.data();
-  double* __restrict vy = g.vy.data();
-  double* __restrict w = g.omega.data();
   const double* __restrict fx = g.fx.data();
   const double* __restrict fy = g.fy.data();
   const double* __restrict t = g.torque.data();
-  const double* __restrict im = g.inv_mass.data();
-  const double* __restrict ii = g.inv_inertia.data();
-  // Each thread updates its own slice, then packs the same slice: no barrier between.
-  // Two passes because the compiler vectorises neither the packed copy nor an update
-  // that does it too (SyncKinematics transposes by hand: the integrate stage 1.3x faster).
-  // Plain variables, not a structured binding: clang 14 cannot refer to one inside an
-  // OpenMP loop (the fuzz target is built with clang, scripts/fuzz).
-  const int64_t begin = slice.begin, end = slice.end;
+  GrainKinematics* __restrict kin = state.kinematics.data();
   const double* __restrict xb = state.x_build.data();
   const double* __restrict yb = state.y_build.data();
   double max_d2 = 0.0;
-#pragma omp simd reduction(max : max_d2)
-  for (int64_t k = begin; k < end; ++k) {
-    vx[k] += half * fx[k] * im[k];
-    vy[k] += half * fy[k] * im[k];
-    w[k] += half * t[k] * ii[k];
-    x[k] += dt * vx[k];
-    y[k] += dt * vy[k];
-    const double dx = x[k] - xb[k], dy = y[k] - yb[k];
-    max_d2 = std::max(max_d2, dx * dx + dy * dy);
+  for (int64_t k = slice.begin; k < slice.end; ++k) {
+    GrainKinematics& q = kin[k];
+    for (int kick = 0; kick < kicks; ++kick) {
+      q.vx += half * fx[k] * q.inv_mass;
+      q.vy += half * fy[k] * q.inv_mass;
+      q.omega += half * t[k] * q.inv_inertia;
+    }
+    if constexpr (drift) {
+      q.x += dt * q.vx;
+      q.y += dt * q.vy;
+      const double dx = q.x - xb[k], dy = q.y - yb[k];
+      max_d2 = std::max(max_d2, dx * dx + dy * dy);
+    }
   }
-  SyncKinematics(state, slice);
   return max_d2;
+}
+
+}  // namespace
+
+double KickDrift(const Model& model, State& state, Range slice) {
+  return KicksThen<1, true>(model, state, slice);
 }
 
 double KickDrift(const Model& model, State& state) {
@@ -48,22 +52,11 @@ double KickDrift(const Model& model, State& state) {
 }
 
 void Kick(const Model& model, State& state, Range slice) {
-  Grains& g = state.grains;
-  const double half = 0.5 * model.dt;
-  double* __restrict vx = g.vx.data();
-  double* __restrict vy = g.vy.data();
-  double* __restrict w = g.omega.data();
-  const double* __restrict fx = g.fx.data();
-  const double* __restrict fy = g.fy.data();
-  const double* __restrict t = g.torque.data();
-  const double* __restrict im = g.inv_mass.data();
-  const double* __restrict ii = g.inv_inertia.data();
-#pragma omp simd
-  for (int64_t k = slice.begin; k < slice.end; ++k) {
-    vx[k] += half * fx[k] * im[k];
-    vy[k] += half * fy[k] * im[k];
-    w[k] += half * t[k] * ii[k];
-  }
+  KicksThen<1, false>(model, state, slice);
+}
+
+double KickKickDrift(const Model& model, State& state, Range slice) {
+  return KicksThen<2, true>(model, state, slice);
 }
 
 void AdvancePlate(const Model& model, Plate& plate) {

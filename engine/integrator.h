@@ -1,7 +1,7 @@
 // Velocity Verlet, split around the force computation:
-//   KickDrift: v += dt/2 a(t); x += dt v          (then forces at t + dt; also refreshes
-//              State::kinematics, what the pair loop reads)
+//   KickDrift: v += dt/2 a(t); x += dt v          (then forces at t + dt)
 //   Kick:      v += dt/2 a(t + dt)
+// on the grains' motion in State::kinematics (engine/state.h).
 // Symplectic and second order; rotation is integrated the same way.
 #pragma once
 
@@ -17,6 +17,8 @@ namespace furrow {
 double KickDrift(const Model& model, State& state, Range slice);
 double KickDrift(const Model& model, State& state);
 void Kick(const Model& model, State& state, Range slice);
+// Kick, then the next step's KickDrift, in one pass over the grains.
+double KickKickDrift(const Model& model, State& state, Range slice);
 // Moves the plate along its imposed velocity by one step.
 void AdvancePlate(const Model& model, Plate& plate);
 

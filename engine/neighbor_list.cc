@@ -160,7 +160,7 @@ void BuildPairs(const Model& model, State& state) {
     const size_t m = build.offsets.back();
     PairList& pairs = state.pairs;
     for (auto* v : {&pairs.i, &pairs.j}) v->resize(m);
-    for (auto* v : {&pairs.radius_sum, &pairs.damping, &pairs.xi}) v->resize(m);
+    for (auto* v : {&pairs.damping, &pairs.xi}) v->resize(m);
   }
   {
     const PairList& piece = build.pieces[thread];
@@ -169,10 +169,9 @@ void BuildPairs(const Model& model, State& state) {
     std::copy(piece.i.begin(), piece.i.end(), pairs.i.begin() + at);
     std::copy(piece.j.begin(), piece.j.end(), pairs.j.begin() + at);
     std::copy(piece.xi.begin(), piece.xi.end(), pairs.xi.begin() + at);
-    // The per-pair constants.
+    // The per-pair constant.
     for (size_t q = at; q < at + piece.size(); ++q) {
       const int32_t a = pairs.i[q], b = pairs.j[q];
-      pairs.radius_sum[q] = g.radius[a] + g.radius[b];
       pairs.damping[q] = NormalDamping(
           model.contact.beta, PairDampingMass(g.Mass(a), g.Mass(b), model.contact.average_mass),
           model.contact.kn);

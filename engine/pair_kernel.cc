@@ -32,7 +32,7 @@ namespace {
 // surface speeds of the spins summed, a.omega a.r + b.omega b.r (one fma, as below).
 struct RelativeBlock {
   alignas(64) double dx[kPairBlock], dy[kPairBlock], dvx[kPairBlock], dvy[kPairBlock],
-      spin[kPairBlock];
+      spin[kPairBlock], radius_sum[kPairBlock];
 };
 
 // kGiven: the relative motion is in `given` (filled by a path's own loader), else the
@@ -50,7 +50,6 @@ template <bool kGiven>
   const int32_t* __restrict pi = args.pi + begin;
   const int32_t* __restrict pj = args.pj + begin;
   const GrainKinematics* __restrict kin = args.kinematics;
-  const double* __restrict rs = args.radius_sum + begin;
   const double* __restrict cn = args.damping + begin;
   double* __restrict hist = args.xi + begin;
   double* __restrict ox = args.fx;
@@ -58,21 +57,23 @@ template <bool kGiven>
   double* __restrict os = args.fs;
 #pragma omp simd
   for (int q = 0; q < count; ++q) {
-    double dx, dy, dvx, dvy, spin;
+    double dx, dy, dvx, dvy, spin, radius_sum;
     if constexpr (kGiven) {
       dx = given->dx[q], dy = given->dy[q], dvx = given->dvx[q], dvy = given->dvy[q];
       spin = given->spin[q];
+      radius_sum = given->radius_sum[q];
     } else {
       const GrainKinematics& a = kin[pi[q]];
       const GrainKinematics& b = kin[pj[q]];
       dx = b.x - a.x, dy = b.y - a.y, dvx = b.vx - a.vx, dvy = b.vy - a.vy;
       spin = std::fma(a.omega, a.radius, b.omega * b.radius);
+      radius_sum = a.radius + b.radius;
     }
     const double dist = std::sqrt(std::fma(dx, dx, dy * dy));
     // Normal n from a to b, tangent t = n rotated by +90 degrees.
     const double inv = 1.0 / dist;
     const double nx = dx * inv, ny = dy * inv;
-    const double overlap = rs[q] - dist;
+    const double overlap = radius_sum - dist;
     const double approach = -std::fma(dvx, nx, dvy * ny);
     // Surface velocity of b relative to a at the contact point, along t.
     const double slip = std::fma(-dvx, ny, dvy * nx) - spin;
@@ -165,6 +166,7 @@ void PairBlockSse2(const ContactLawParams& law, double dt, int64_t begin, int64_
     _mm512_store_pd(out.dvx + q, _mm512_sub_pd(b[2], a[2]));
     _mm512_store_pd(out.dvy + q, _mm512_sub_pd(b[3], a[3]));
     _mm512_store_pd(out.spin + q, _mm512_fmadd_pd(a[4], a[5], _mm512_mul_pd(b[4], b[5])));
+    _mm512_store_pd(out.radius_sum + q, _mm512_add_pd(a[5], b[5]));
   }
   for (; q < count; ++q) {
     const GrainKinematics& a = kin[pi[q]];
@@ -172,6 +174,7 @@ void PairBlockSse2(const ContactLawParams& law, double dt, int64_t begin, int64_
     out.dx[q] = b.x - a.x, out.dy[q] = b.y - a.y, out.dvx[q] = b.vx - a.vx;
     out.dvy[q] = b.vy - a.vy;
     out.spin[q] = std::fma(a.omega, a.radius, b.omega * b.radius);
+    out.radius_sum[q] = a.radius + b.radius;
   }
 }
 

@@ -36,7 +36,6 @@ struct PairBlockArgs {
   const int32_t* pi;
   const int32_t* pj;
   const GrainKinematics* kinematics;
-  const double* radius_sum;
   const double* damping;
   double* xi;  // updated
   double* fx;  // written: force on i from j

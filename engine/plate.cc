@@ -103,7 +103,7 @@ void RemoveGrains(State& state, const std::vector<bool>& remove) {
     pairs.i[p] = new_index[pairs.i[p]];
     pairs.j[p] = new_index[pairs.j[p]];
   }
-  for (auto* v : {&pairs.radius_sum, &pairs.damping, &pairs.xi, &pairs.fx, &pairs.fy, &pairs.fs}) {
+  for (auto* v : {&pairs.damping, &pairs.xi, &pairs.fx, &pairs.fy, &pairs.fs}) {
     Compact(*v, drop);
   }
   Compact(pairs.i, drop);
@@ -143,7 +143,7 @@ void ReorderGrains(State& state, const std::vector<int32_t>& order) {
   });
   Permute(pairs.i, by_pair);
   Permute(pairs.j, by_pair);
-  for (auto* v : {&pairs.radius_sum, &pairs.damping, &pairs.xi, &pairs.fx, &pairs.fy, &pairs.fs}) {
+  for (auto* v : {&pairs.damping, &pairs.xi, &pairs.fx, &pairs.fy, &pairs.fs}) {
     Permute(*v, by_pair);
   }
   RemapBoundary(state.walls, new_index);

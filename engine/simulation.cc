@@ -190,8 +190,15 @@ double Simulation::FinishGrains(Range grains, const PairForceSlots& slots, const
   if (clock) clock->Lap(Stage::kGather);
   AddBoundaryForces(model_, state_, grains, plate);
   if (clock) clock->Lap(Stage::kBoundaries);
-  Kick(model_, state_, grains);
-  const double max_d2 = drift ? KickDrift(model_, state_, grains) : 0.0;
+  double max_d2 = 0.0;
+  if (drift) {
+    max_d2 = KickKickDrift(model_, state_, grains);
+  } else {
+    // A step that does not drift the next one ends here for these grains: whatever comes
+    // next (a watchdog look, the Advance's end) reads Grains.
+    Kick(model_, state_, grains);
+    StoreKinematics(state_, grains);
+  }
   if (clock) clock->Lap(Stage::kIntegrate);
   return max_d2;
 }
@@ -243,6 +250,9 @@ void Simulation::Advance(int64_t steps) {
   // and every pair's arithmetic is its own, and sums run over fixed blocks: the same numbers
   // whatever the thread count and the cuts.
   const int threads = omp_get_max_threads();
+  // The steps move the grains in State::kinematics, one line a grain (engine/state.h); they
+  // start from Grains, which the caller may have changed.
+  SyncKinematics(state_);
   thread_max_.assign(size_t(threads), 0.0);
   for (auto* v : {&sweep_seconds_, &after_seconds_}) v->assign(size_t(threads), 0.0);
   left_.assign(size_t(2 * threads), Range{});
@@ -309,6 +319,8 @@ void Simulation::Advance(int64_t steps) {
         lap(Stage::kIntegrate);
       }
       if (rebuild) {
+        // The search reads Grains' positions: each thread stores its slice's.
+        StoreKinematics(state_, slice);
         // After the serial end of the step before: it reads the lists' force buffers.
 #pragma omp barrier
         BuildNeighborLists(model_, state_);
@@ -411,6 +423,7 @@ void Simulation::Advance(int64_t steps) {
       state_.plate.displacement = plate.displacement;
       lap(Stage::kIntegrate);
       if (NeedsRebuild(model_, plate, std::sqrt(max_d2))) {
+        StoreKinematics(state_);
         BuildNeighborLists(model_, state_);
         plate.x_at_build = plate.pose.lower_x;
       }
@@ -557,7 +570,7 @@ Snapshot Simulation::TakeSnapshot(bool with_contacts) const {
     const int32_t a = pairs.i[p], b = pairs.j[p];
     const double dx = g.x[b] - g.x[a], dy = g.y[b] - g.y[a];
     const double dist = std::sqrt(dx * dx + dy * dy);
-    if (dist >= pairs.radius_sum[p]) continue;
+    if (dist >= g.radius[a] + g.radius[b]) continue;
     const double ra = g.radius[a] / dist;
     s.contacts.push_back({a, b, pairs.fx[p], pairs.fy[p], g.x[a] + ra * dx, g.y[a] + ra * dy});
   }

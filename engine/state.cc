@@ -24,8 +24,8 @@ size_t StateBytes(const State& s) {
   bytes += Bytes(g.id) + Bytes(s.kinematics);
   auto pair_bytes = [](const PairList& p) {
     size_t b = Bytes(p.i) + Bytes(p.j) + Bytes(p.i_start) + Bytes(p.j_start) + Bytes(p.j_pair);
-    for (const auto* v : {&p.radius_sum, &p.damping, &p.xi, &p.fx, &p.fy, &p.fs,
-                          &p.block_dissipation[0], &p.block_dissipation[1]}) {
+    for (const auto* v : {&p.damping, &p.xi, &p.fx, &p.fy, &p.fs, &p.block_dissipation[0],
+                          &p.block_dissipation[1]}) {
       b += Bytes(*v);
     }
     return b;

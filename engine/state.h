@@ -32,23 +32,26 @@ struct Grains {
   double Mass(size_t i) const { return 1.0 / inv_mass[i]; }
 };
 
-// What the pair loop reads of a grain, packed in one 64-byte line so that a pair costs
-// two cache-line reads instead of twelve scattered ones. Written by the integrator.
+// A grain's motion and what moves it, packed in one 64-byte line: a pair costs two line
+// reads instead of twelve scattered ones, and a grain's step one line. Inside
+// Simulation::Advance these are the grains' positions and velocities (the integrator moves
+// them here); Grains' own copies are brought up to date at each rebuild, each watchdog
+// look and the end of the Advance (StoreKinematics, engine/forces.h).
 struct alignas(64) GrainKinematics {
-  double x, y, vx, vy, omega, radius, pad0, pad1;
+  double x, y, vx, vy, omega, radius, inv_mass, inv_inertia;
 };
 
-// Half neighbour list: each pair once, i < j by index, sorted by (i, j). Per-pair
-// constants are computed when the list is built so the force pass reads them without
-// recomputation. A rebuild carries xi over by a merge walk on (i, j); removing or
+// Half neighbour list: each pair once, i < j by index, sorted by (i, j). The damping is
+// computed when the list is built (a square root the force pass need not redo); the sum
+// of the radii the pair loop takes from the grains' lines, which it reads anyway (a stream
+// of memory fewer). A rebuild carries xi over by a merge walk on (i, j); removing or
 // reordering grains remaps i and j first (engine/plate.h), so xi stays with its grains.
 struct PairList {
   std::vector<int32_t> i, j;
-  std::vector<double> radius_sum;  // m
-  std::vector<double> damping;     // c_n = 2 beta sqrt(m* K_n), N s/m (m* reduced mass)
-  std::vector<double> xi;          // m, tangential spring elongation along the tangent
-  std::vector<double> fx, fy;      // N, force on i from j (this step)
-  std::vector<double> fs;          // N, tangential force magnitude (signed) for torques
+  std::vector<double> damping;  // c_n = 2 beta sqrt(m* K_n), N s/m (m* reduced mass)
+  std::vector<double> xi;       // m, tangential spring elongation along the tangent
+  std::vector<double> fx, fy;   // N, force on i from j (this step)
+  std::vector<double> fs;       // N, tangential force magnitude (signed) for torques
   // Per-grain gather lists: grain g is i of pairs [i_start[g], i_start[g+1]) (the list
   // is sorted by i) and j of pairs j_pair[j_start[g] .. j_start[g+1]), in pair order.
   std::vector<int32_t> i_start;
@@ -140,7 +143,7 @@ struct PairForceRing {
 
 struct State {
   Grains grains;
-  std::vector<GrainKinematics> kinematics;  // mirror of grains for the pair loop
+  std::vector<GrainKinematics> kinematics;  // the grains' motion inside an Advance
   PairList pairs;
   PairForceRing force_ring;
   BoundaryList walls;

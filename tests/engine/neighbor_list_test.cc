@@ -52,7 +52,6 @@ TEST(NeighborList, FindsEveryPairAndWallContactWithinReach) {
                 std::make_pair(s.pairs.i[p], s.pairs.j[p]));
     }
     found.insert({s.pairs.i[p], s.pairs.j[p]});
-    EXPECT_EQ(s.pairs.radius_sum[p], g.radius[s.pairs.i[p]] + g.radius[s.pairs.j[p]]);
   }
   EXPECT_EQ(found, expected);
   ASSERT_GT(expected.size(), 500u);

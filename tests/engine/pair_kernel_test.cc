@@ -19,7 +19,7 @@ namespace {
 struct RandomPairs {
   std::vector<GrainKinematics> kin;
   std::vector<int32_t> i, j;
-  std::vector<double> radius_sum, damping, xi;
+  std::vector<double> damping, xi;
 
   explicit RandomPairs(int count) {
     std::mt19937_64 rng(7);
@@ -46,7 +46,6 @@ struct RandomPairs {
       kin.push_back(a);
       j.push_back(int32_t(kin.size()));
       kin.push_back(b);
-      radius_sum.push_back(ra + rb);
       damping.push_back(0.5 + 0.3 * u(rng));
       xi.push_back(1e-4 * u(rng));
     }
@@ -62,10 +61,10 @@ Output RunPath(Isa isa, const RandomPairs& pairs, int64_t begin, int64_t end) {
   const size_t n = pairs.i.size();
   Output out{pairs.xi, std::vector<double>(n), std::vector<double>(n), std::vector<double>(n),
              std::vector<double>(3)};
-  PairBlock(isa, law, 6.2e-5, begin, end,
-            {pairs.i.data(), pairs.j.data(), pairs.kin.data(), pairs.radius_sum.data(),
-             pairs.damping.data(), out.xi.data(), out.fx.data() + begin, out.fy.data() + begin,
-             out.fs.data() + begin, out.dissipated.data()});
+  PairBlock(
+      isa, law, 6.2e-5, begin, end,
+      {pairs.i.data(), pairs.j.data(), pairs.kin.data(), pairs.damping.data(), out.xi.data(),
+       out.fx.data() + begin, out.fy.data() + begin, out.fs.data() + begin, out.dissipated.data()});
   return out;
 }
 
@@ -112,7 +111,7 @@ TEST(PairKernel, TheTestPairsExerciseTheWholeLaw) {
     const double dist = std::hypot(b.x - a.x, b.y - a.y);
     const double nx = (b.x - a.x) / dist, ny = (b.y - a.y) / dist;
     const double fn = -(out.fx[p] * nx + out.fy[p] * ny);  // the force on a is -F_n n + F_s t
-    if (dist < pairs.radius_sum[p]) {
+    if (dist < a.radius + b.radius) {
       ++touching;
       at_cap += fn > 0.0 && std::abs(out.fs[p]) >= 0.46 * fn * (1.0 - 1e-12);
     } else {

@@ -132,6 +132,45 @@ TEST(Simulation, StepsInGroupsWithARingOfForcesGiveTheSameNumbers) {
 }
 #endif
 
+// Inside an Advance the grains move in State::kinematics; Grains gets their motion back
+// at its end (and at rebuilds and watchdog looks), and what a caller writes into Grains
+// between two Advances is what the next one moves.
+TEST(Simulation, GrainsHoldTheMotionBetweenAdvancesAndTheNextStartsFromThem) {
+  Scene scene = testing::SmallBedScene();
+  const Model model = CompileModel(scene);
+  const PreparedBed bed = PrepareBed(model);
+  for (int threads : {1, 2}) {
+#ifdef _OPENMP
+    omp_set_num_threads(threads);
+#endif
+    Simulation sim(model, bed.grains, bed.history);
+    sim.StartPlate();
+    sim.Advance(37);  // not a whole number of watchdog intervals (16)
+    ASSERT_FALSE(sim.instability());
+    const State& s = sim.state();
+    ASSERT_GT(s.rebuilds, 1);
+    for (size_t k = 0; k < s.grains.size(); ++k) {
+      const GrainKinematics& q = s.kinematics[k];
+      ASSERT_EQ(s.grains.x[k], q.x) << k;
+      ASSERT_EQ(s.grains.y[k], q.y) << k;
+      ASSERT_EQ(s.grains.vx[k], q.vx) << k;
+      ASSERT_EQ(s.grains.vy[k], q.vy) << k;
+      ASSERT_EQ(s.grains.omega[k], q.omega) << k;
+    }
+  }
+#ifdef _OPENMP
+  omp_set_num_threads(1);
+#endif
+  // A lone grain without gravity: one step moves it by dt v exactly, v as the caller set it.
+  Simulation lone(testing::Weightless(scene), testing::MakeDisks({{0.1, 0.05, 0.005}}));
+  lone.Advance(3);
+  lone.mutable_state().grains.vx[0] = 0.25;
+  const double x0 = lone.state().grains.x[0];
+  lone.Advance(1);
+  EXPECT_EQ(lone.state().grains.x[0], x0 + model.dt * 0.25);
+  EXPECT_EQ(lone.state().grains.vx[0], 0.25);
+}
+
 TEST(Simulation, TheNeighbourSkinChangesNoGrainsMotion) {
   // A pair in the list that does not touch adds an exact 0 to its grains' forces, and the
   // pairs are summed in grain order whatever the list holds: a wider skin only lists more

@@ -31,7 +31,7 @@ void ComputePairForces(const Model& model, State& state, int buffer) {
 }
 
 void ComputePairForces(const Model& model, State& state, int buffer, Range blocks,
-                       const PairForceSlots& slots) {
+                       const PairForceSlots& slots, bool fetch_ahead) {
   PairList& pairs = state.pairs;
   double* dissipated = pairs.block_dissipation[buffer].data();
   const ContactLawParams law = MakeContactLaw(model.contact.kn, model.contact.ks, state.friction,
@@ -57,7 +57,7 @@ void ComputePairForces(const Model& model, State& state, int buffer, Range block
     // hardware fetches them ahead; the lines of the j, up to a column of the bed ahead of
     // the i, it did not: at a million grains the pair stage 11.9 -> 9.4 ns a grain-step
     // (medians of five runs; asking for the pair arrays too was slower).
-    if (block + 1 < all_blocks) {
+    if (fetch_ahead && block + 1 < all_blocks) {
       const int64_t first = pairs.i[size_t(end)];
       const int64_t last = std::min(int64_t(pairs.max_j_before[size_t(block + 2)]), grains - 1);
       for (int64_t k = first; k <= last; ++k) __builtin_prefetch(kin + k);

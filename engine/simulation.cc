@@ -1,6 +1,7 @@
 #include "engine/simulation.h"
 
 #include <omp.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -143,6 +144,15 @@ void Simulation::Step() { Advance(1); }
 
 namespace {
 
+// A core's L2 cache, bytes (1 MB when the system does not say).
+size_t L2Bytes() {
+  static const size_t bytes = [] {
+    const long reported = sysconf(_SC_LEVEL2_CACHE_SIZE);
+    return reported > 0 ? size_t(reported) : size_t(1) << 20;
+  }();
+  return bytes;
+}
+
 // Pair blocks a group of the one-thread step takes (Simulation::Advance): 2,048 pairs, some
 // 500 grains, a quarter of a megabyte of their state.
 constexpr int64_t kGroupBlocks = 8;
@@ -219,7 +229,7 @@ Simulation::Finished Simulation::StepInGroups(Range blocks, Range grains, int bu
   bool first = true;
   for (int64_t b = blocks.begin; b < blocks.end; b += kGroupBlocks) {
     const int64_t b_end = std::min(blocks.end, b + kGroupBlocks);
-    ComputePairForces(model_, state_, buffer, {b, b_end}, slots);
+    ComputePairForces(model_, state_, buffer, {b, b_end}, slots, fetch_ahead_);
     if (clock) clock->Lap(Stage::kPairForces);
     const int64_t ready =
         b_end < all_blocks ? std::min<int64_t>(grains.end, pair_i[b_end * kPairBlock]) : grains.end;
@@ -253,6 +263,10 @@ void Simulation::Advance(int64_t steps) {
   // The steps move the grains in State::kinematics, one line a grain (engine/state.h); they
   // start from Grains, which the caller may have changed.
   SyncKinematics(state_);
+  // Asking for the pair blocks' grain lines ahead pays once they do not all fit in a core's
+  // L2: it cost the pair stage 0.4 ns a grain-step at 1e3 and 1e4 grains (their lines in the
+  // L2 or L3), and saved 2.5 ns at a million (benches with and without, interleaved).
+  fetch_ahead_ = state_.kinematics.size() * sizeof(GrainKinematics) > L2Bytes();
   thread_max_.assign(size_t(threads), 0.0);
   for (auto* v : {&sweep_seconds_, &after_seconds_}) v->assign(size_t(threads), 0.0);
   left_.assign(size_t(2 * threads), Range{});

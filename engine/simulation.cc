@@ -191,23 +191,21 @@ struct Simulation::StageClock {
 };
 
 // Grains [begin, end) whose pairs are all done: their forces, the walls', the kick that
-// ends the step and, when `drift`, the next step's kick and drift (its largest displacement
-// squared, else 0).
+// ends the step, then as `end` says (the next drift's largest displacement squared, else 0).
 double Simulation::FinishGrains(Range grains, const PairForceSlots& slots, const Plate& plate,
-                                bool drift, StageClock* clock) {
+                                StepEnd end, StageClock* clock) {
   if (grains.begin >= grains.end) return 0.0;
   GatherForces(model_, state_, grains, slots);
   if (clock) clock->Lap(Stage::kGather);
   AddBoundaryForces(model_, state_, grains, plate);
   if (clock) clock->Lap(Stage::kBoundaries);
   double max_d2 = 0.0;
-  if (drift) {
+  if (!end.store) {
     max_d2 = KickKickDrift(model_, state_, grains);
   } else {
-    // A step that does not drift the next one ends here for these grains: whatever comes
-    // next (a watchdog look, the Advance's end) reads Grains.
     Kick(model_, state_, grains);
     StoreKinematics(state_, grains);
+    if (end.drift) max_d2 = KickDrift(model_, state_, grains);
   }
   if (clock) clock->Lap(Stage::kIntegrate);
   return max_d2;
@@ -221,7 +219,7 @@ double Simulation::FinishGrains(Range grains, const PairForceSlots& slots, const
 // and the next drift's largest displacement squared.
 Simulation::Finished Simulation::StepInGroups(Range blocks, Range grains, int buffer,
                                               const PairForceSlots& slots, const Plate& plate,
-                                              bool drift, StageClock* clock,
+                                              StepEnd end, StageClock* clock,
                                               const std::atomic<int64_t>* gate, int64_t gate_step) {
   const int64_t all_blocks = PairBlockCount(state_);
   const int32_t* pair_i = state_.pairs.i.data();
@@ -238,8 +236,7 @@ Simulation::Finished Simulation::StepInGroups(Range blocks, Range grains, int bu
       while (gate->load(std::memory_order_acquire) < gate_step) std::this_thread::yield();
     }
     first = false;
-    done.max_d2 =
-        std::max(done.max_d2, FinishGrains({done.end, ready}, slots, plate, drift, clock));
+    done.max_d2 = std::max(done.max_d2, FinishGrains({done.end, ready}, slots, plate, end, clock));
     done.end = ready;
   }
   return done;
@@ -308,11 +305,12 @@ void Simulation::Advance(int64_t steps) {
     // one, where none is done before the barrier.
     WorkSplit rest_split = rest_split_;
     rest_split.Size(team);
-    bool work_timed = false, drifted = false;
+    bool work_timed = false;
     for (int64_t s = 0; s < steps; ++s) {
       const bool check = (first_step + s + 1) % kCheckInterval == 0;
       AdvancePlate(model_, plate);
-      if (!drifted) thread_max_[me] = KickDrift(model_, state_, slice);
+      // Every later step's kick and drift the step before has done.
+      if (s == 0) thread_max_[me] = KickDrift(model_, state_, slice);
       after_seconds_[me] = std::chrono::duration<double>(Clock::now() - mark).count();
       step_barrier.Wait();
       mark = Clock::now();
@@ -341,7 +339,8 @@ void Simulation::Advance(int64_t steps) {
         plate.x_at_build = plate.pose.lower_x;
       }
       if (master) lap(Stage::kNeighbors);
-      drifted = !check && s + 1 < steps;
+      const bool last = s + 1 == steps;
+      const StepEnd end{check || last, !last};
       // This thread's pair blocks: from the first whose pairs all have their i in its
       // slice to the next thread's first. Its grains whose pairs all lie in them (above
       // the largest j of the blocks before, and i of none after) it finishes while it
@@ -365,7 +364,7 @@ void Simulation::Advance(int64_t steps) {
       // grain (it is short, and they have a group of pairs to do first).
       const Finished swept = StepInGroups(
           {b_begin, b_end}, {interior, slice.end}, int((first_step + s + 1) & 1), OwnSlots(state_),
-          plate, drifted, master ? &clock : nullptr, master ? nullptr : &serial_end_done, s);
+          plate, end, master ? &clock : nullptr, master ? nullptr : &serial_end_done, s);
       sweep_seconds_[me] = std::chrono::duration<double>(Clock::now() - mark).count();
       left_[size_t(2 * me)] = {slice.begin, interior};
       left_[size_t(2 * me + 1)] = {swept.end, slice.end};
@@ -390,9 +389,9 @@ void Simulation::Advance(int64_t steps) {
         if (from >= to) continue;
         next_max = std::max(
             next_max, FinishGrains({range.begin + from, range.begin + to}, OwnSlots(state_), plate,
-                                   drifted, master ? &clock : nullptr));
+                                   end, master ? &clock : nullptr));
       }
-      if (drifted) thread_max_[me] = next_max;
+      if (end.drift) thread_max_[me] = next_max;
       if (master) lap(Stage::kIntegrate);
       if (master) unfinished = true;
       if (!check) continue;
@@ -420,19 +419,19 @@ void Simulation::Advance(int64_t steps) {
   // below the next pair's i: the list is sorted by i, and j > i) gather, meet the walls, take
   // their kick and the next step's kick and drift, while their grains and pairs are still in
   // the cache; no later pair of the step reads them (its i and j are larger). One pass over
-  // the state a step instead of five: at a million grains each pass waited on memory. The
-  // next drift waits for the step's end when something reads the state between the two (the
-  // watchdog's look, the end of the Advance). Each grain's arithmetic is the same, in the
-  // same order: the same numbers.
+  // the state a step instead of five: at a million grains each pass waited on memory. Before
+  // a watchdog look and at the Advance's end the grains store the step's end in Grains
+  // first, which is what the look and the caller read (StepEnd). Each grain's arithmetic is
+  // the same, in the same order: the same numbers.
   const auto run_in_groups = [&] {
     Plate plate = state_.plate;
     const int64_t n = int64_t(state_.grains.size());
-    bool drifted = false;  // the step's kick and drift done by the step before
     double max_d2 = 0.0;
     for (int64_t s = 0; s < steps; ++s) {
       const bool check = (first_step + s + 1) % kCheckInterval == 0;
       AdvancePlate(model_, plate);
-      if (!drifted) max_d2 = KickDrift(model_, state_);
+      // Every later step's kick and drift the step before has done.
+      if (s == 0) max_d2 = KickDrift(model_, state_);
       state_.plate.pose = plate.pose;
       state_.plate.displacement = plate.displacement;
       lap(Stage::kIntegrate);
@@ -442,12 +441,12 @@ void Simulation::Advance(int64_t steps) {
         plate.x_at_build = plate.pose.lower_x;
       }
       lap(Stage::kNeighbors);
-      drifted = !check && s + 1 < steps;
-      const PairForceSlots slots = drifted ? RingSlots(state_) : OwnSlots(state_);
-      const Finished swept =
-          StepInGroups({0, PairBlockCount(state_)}, {0, n}, int((first_step + s + 1) & 1), slots,
-                       plate, drifted, &clock);
-      max_d2 = std::max(swept.max_d2, FinishGrains({swept.end, n}, slots, plate, drifted, &clock));
+      const bool last = s + 1 == steps;
+      const StepEnd end{check || last, !last};
+      const PairForceSlots slots = end.store ? OwnSlots(state_) : RingSlots(state_);
+      const Finished swept = StepInGroups({0, PairBlockCount(state_)}, {0, n},
+                                          int((first_step + s + 1) & 1), slots, plate, end, &clock);
+      max_d2 = std::max(swept.max_d2, FinishGrains({swept.end, n}, slots, plate, end, &clock));
       if (!check) {
         FinishStep();
         continue;

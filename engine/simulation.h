@@ -98,10 +98,17 @@ class Simulation {
     int64_t end = 0;      // grains finished up to here
     double max_d2 = 0.0;  // m^2, the next drift's largest displacement squared
   };
-  double FinishGrains(Range grains, const PairForceSlots& slots, const Plate& plate, bool drift,
+  // What finishing a grain does after the kick that ends its step: `store` its motion in
+  // Grains (a watchdog look or the Advance's end reads them there), and `drift` it into the
+  // next step (that step's kick and drift; at a look Grains keeps the step's end).
+  struct StepEnd {
+    bool store = false;
+    bool drift = false;
+  };
+  double FinishGrains(Range grains, const PairForceSlots& slots, const Plate& plate, StepEnd end,
                       StageClock* clock);
   Finished StepInGroups(Range blocks, Range grains, int buffer, const PairForceSlots& slots,
-                        const Plate& plate, bool drift, StageClock* clock,
+                        const Plate& plate, StepEnd end, StageClock* clock,
                         const std::atomic<int64_t>* gate = nullptr, int64_t gate_step = 0);
 
   Model model_;

@@ -48,21 +48,20 @@ void ComputePairForces(const Model& model, State& state, int buffer, Range block
                            nullptr,
                            nullptr};
   const int64_t all_blocks = PairBlockCount(state);
-  const GrainKinematics* kin = state.kinematics.data();
   const int64_t grains = int64_t(state.kinematics.size());
   for (int64_t block = blocks.begin; block < blocks.end; ++block) {
     const int64_t begin = block * kPairBlock, end = std::min(m, begin + kPairBlock);
+    PairBlockArgs block_args = args;
     // The grains' lines the next block reads, from its first i to its largest j, asked of
     // the memory while this block computes. The list's own arrays run in order, and the
     // hardware fetches them ahead; the lines of the j, up to a column of the bed ahead of
     // the i, it did not: at a million grains the pair stage 11.9 -> 9.4 ns a grain-step
-    // (medians of five runs; asking for the pair arrays too was slower).
+    // (medians of five runs; asking for the pair arrays too was slower, and so was asking
+    // two or three blocks ahead).
     if (fetch_ahead && block + 1 < all_blocks) {
-      const int64_t first = pairs.i[size_t(end)];
-      const int64_t last = std::min(int64_t(pairs.max_j_before[size_t(block + 2)]), grains - 1);
-      for (int64_t k = first; k <= last; ++k) __builtin_prefetch(kin + k);
+      block_args.fetch_first = pairs.i[size_t(end)];
+      block_args.fetch_last = std::min(int64_t(pairs.max_j_before[size_t(block + 2)]), grains - 1);
     }
-    PairBlockArgs block_args = args;
     block_args.fx = slots.fx + (begin & slots.mask);
     block_args.fy = slots.fy + (begin & slots.mask);
     block_args.fs = slots.fs + (begin & slots.mask);

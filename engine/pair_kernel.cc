@@ -1,5 +1,6 @@
 #include "engine/pair_kernel.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -97,8 +98,17 @@ template <bool kGiven>
   args.dissipated[2] = LaneSum(dsl, size_t(count));
 }
 
+// The next block's grain lines, all asked for at once (the paths whose loop loads the grains
+// itself; the AVX-512 path spreads them over its line loads).
+void FetchNextLines(const PairBlockArgs& args) {
+  for (int64_t k = args.fetch_first; k <= args.fetch_last; ++k) {
+    __builtin_prefetch(args.kinematics + k);
+  }
+}
+
 void PairBlockSse2(const ContactLawParams& law, double dt, int64_t begin, int64_t end,
                    const PairBlockArgs& args) {
+  FetchNextLines(args);
   PairBlockBody<false>(law, dt, begin, end, args);
 }
 
@@ -109,6 +119,7 @@ void PairBlockSse2(const ContactLawParams& law, double dt, int64_t begin, int64_
 [[gnu::target(FURROW_V3_ISA)]] void PairBlockAvx2(const ContactLawParams& law, double dt,
                                                   int64_t begin, int64_t end,
                                                   const PairBlockArgs& args) {
+  FetchNextLines(args);
   PairBlockBody<false>(law, dt, begin, end, args);
 }
 
@@ -145,15 +156,24 @@ void PairBlockSse2(const ContactLawParams& law, double dt, int64_t begin, int64_
 }
 
 // The relative motion of `count` pairs, eight at a time by whole lines, the rest one by
-// one: the same operations as PairBlockBody's own loads, so the same numbers.
+// one: the same operations as PairBlockBody's own loads, so the same numbers. Every eight
+// pairs it asks for a share of the lines [fetch, fetch_last]: spread so, the requests kept
+// the pair stage at a million grains at 7.5-8.1 ns a grain-step, against 8.9-9.9 all at the
+// block's start (three interleaved pairs of benches).
 [[gnu::target(FURROW_V4_ISA)]] void LoadRelativeAvx512(const int32_t* __restrict pi,
                                                        const int32_t* __restrict pj,
                                                        const GrainKinematics* __restrict kin,
-                                                       int count, RelativeBlock& out) {
+                                                       int count, RelativeBlock& out, int64_t fetch,
+                                                       int64_t fetch_last) {
   static_assert(sizeof(GrainKinematics) == 64 && alignof(GrainKinematics) == 64);
   const double* base = &kin[0].x;
+  const int64_t rounds = std::max(1, count / 8);
+  const int64_t per_round = (fetch_last - fetch + rounds) / rounds;
   int q = 0;
   for (; q + 8 <= count; q += 8) {
+    for (int64_t e = 0; e < per_round && fetch <= fetch_last; ++e, ++fetch) {
+      _mm_prefetch(reinterpret_cast<const char*>(kin + fetch), _MM_HINT_T0);
+    }
     __m512d ra[8], rb[8], a[6], b[6];
     for (int k = 0; k < 8; ++k) {
       ra[k] = _mm512_load_pd(base + 8 * int64_t(pi[q + k]));
@@ -167,6 +187,9 @@ void PairBlockSse2(const ContactLawParams& law, double dt, int64_t begin, int64_
     _mm512_store_pd(out.dvy + q, _mm512_sub_pd(b[3], a[3]));
     _mm512_store_pd(out.spin + q, _mm512_fmadd_pd(a[4], a[5], _mm512_mul_pd(b[4], b[5])));
     _mm512_store_pd(out.radius_sum + q, _mm512_add_pd(a[5], b[5]));
+  }
+  for (; fetch <= fetch_last; ++fetch) {
+    _mm_prefetch(reinterpret_cast<const char*>(kin + fetch), _MM_HINT_T0);
   }
   for (; q < count; ++q) {
     const GrainKinematics& a = kin[pi[q]];
@@ -186,7 +209,8 @@ void PairBlockSse2(const ContactLawParams& law, double dt, int64_t begin, int64_
 [[gnu::target(FURROW_V4_ISA ",prefer-vector-width=512")]] void PairBlockAvx512(
     const ContactLawParams& law, double dt, int64_t begin, int64_t end, const PairBlockArgs& args) {
   RelativeBlock relative;
-  LoadRelativeAvx512(args.pi + begin, args.pj + begin, args.kinematics, int(end - begin), relative);
+  LoadRelativeAvx512(args.pi + begin, args.pj + begin, args.kinematics, int(end - begin), relative,
+                     args.fetch_first, args.fetch_last);
   PairBlockBody<true>(law, dt, begin, end, args, &relative);
 }
 #endif

@@ -42,6 +42,9 @@ struct PairBlockArgs {
   double* fy;
   double* fs;          // written: signed tangential force
   double* dissipated;  // written: the block's normal, tangential and sliding dissipation, J
+  // Grains whose lines the next block reads, asked of the memory while this one runs (none
+  // when fetch_first > fetch_last).
+  int64_t fetch_first = 0, fetch_last = -1;
 };
 
 // One block of at most kPairBlock pairs, on the given path.

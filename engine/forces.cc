@@ -53,14 +53,14 @@ void ComputePairForces(const Model& model, State& state, int buffer, Range block
     const int64_t begin = block * kPairBlock, end = std::min(m, begin + kPairBlock);
     PairBlockArgs block_args = args;
     // The grains' lines the next block reads, from its first i to its largest j, asked of
-    // the memory while this block computes. The list's own arrays run in order, and the
-    // hardware fetches them ahead; the lines of the j, up to a column of the bed ahead of
-    // the i, it did not: at a million grains the pair stage 11.9 -> 9.4 ns a grain-step
-    // (medians of five runs; asking for the pair arrays too was slower, and so was asking
-    // two or three blocks ahead).
+    // the memory while this block computes: the lines of the j, up to a column of the bed
+    // ahead of the i, the hardware did not fetch ahead (at a million grains the pair stage
+    // 11.9 -> 9.4 ns a grain-step, all asked for at the block's start; asking two or three
+    // blocks ahead was slower). How the kernel spreads the requests: engine/pair_kernel.cc.
     if (fetch_ahead && block + 1 < all_blocks) {
       block_args.fetch_first = pairs.i[size_t(end)];
       block_args.fetch_last = std::min(int64_t(pairs.max_j_before[size_t(block + 2)]), grains - 1);
+      block_args.list_size = m;
     }
     block_args.fx = slots.fx + (begin & slots.mask);
     block_args.fy = slots.fy + (begin & slots.mask);

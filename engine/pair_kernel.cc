@@ -155,24 +155,41 @@ void PairBlockSse2(const ContactLawParams& law, double dt, int64_t begin, int64_
   c[3] = _mm512_shuffle_f64x2(u[3], u[7], _MM_SHUFFLE(1, 0, 1, 0));
 }
 
-// The relative motion of `count` pairs, eight at a time by whole lines, the rest one by
-// one: the same operations as PairBlockBody's own loads, so the same numbers. Every eight
-// pairs it asks for a share of the lines [fetch, fetch_last]: spread so, the requests kept
-// the pair stage at a million grains at 7.5-8.1 ns a grain-step, against 8.9-9.9 all at the
-// block's start (three interleaved pairs of benches).
-[[gnu::target(FURROW_V4_ISA)]] void LoadRelativeAvx512(const int32_t* __restrict pi,
-                                                       const int32_t* __restrict pj,
-                                                       const GrainKinematics* __restrict kin,
-                                                       int count, RelativeBlock& out, int64_t fetch,
-                                                       int64_t fetch_last) {
+// The list's own arrays, asked for this many pairs ahead (two blocks) on the AVX-512 path.
+constexpr int64_t kListAhead = 2 * kPairBlock;
+
+// The relative motion of pairs [begin, begin + count), eight at a time by whole lines, the
+// rest one by one: the same operations as PairBlockBody's own loads, so the same numbers.
+// Every eight pairs it also asks the memory for a share of the next block's grain lines
+// (args.fetch_first .. fetch_last) and, when there are such lines, for the list's arrays
+// kListAhead pairs on. Spread so, at a million grains, the pair stage took 7.0-7.3 ns a
+// grain-step; with the lines all asked for at the block's start 8.9-9.9, and with the
+// list's arrays asked for too, all at once, slower still (interleaved benches).
+[[gnu::target(FURROW_V4_ISA)]] void LoadRelativeAvx512(const PairBlockArgs& args, int64_t begin,
+                                                       int count, RelativeBlock& out) {
   static_assert(sizeof(GrainKinematics) == 64 && alignof(GrainKinematics) == 64);
+  const int32_t* __restrict pi = args.pi + begin;
+  const int32_t* __restrict pj = args.pj + begin;
+  const GrainKinematics* __restrict kin = args.kinematics;
   const double* base = &kin[0].x;
+  int64_t fetch = args.fetch_first;
+  const int64_t fetch_last = args.fetch_last;
   const int64_t rounds = std::max(1, count / 8);
   const int64_t per_round = (fetch_last - fetch + rounds) / rounds;
+  // Pairs of the list from this block's start on: how far ahead its arrays may be asked for.
+  const int64_t list_left = fetch <= fetch_last ? args.list_size - begin : 0;
+  const auto ask = [](const void* p) { _mm_prefetch(static_cast<const char*>(p), _MM_HINT_T0); };
   int q = 0;
   for (; q + 8 <= count; q += 8) {
-    for (int64_t e = 0; e < per_round && fetch <= fetch_last; ++e, ++fetch) {
-      _mm_prefetch(reinterpret_cast<const char*>(kin + fetch), _MM_HINT_T0);
+    for (int64_t e = 0; e < per_round && fetch <= fetch_last; ++e, ++fetch) ask(kin + fetch);
+    if (q + kListAhead < list_left) {
+      const int64_t ahead = begin + q + kListAhead;
+      if (q % 16 == 0) {  // 16 indices a line
+        ask(args.pi + ahead);
+        ask(args.pj + ahead);
+      }
+      ask(args.damping + ahead);
+      ask(args.xi + ahead);
     }
     __m512d ra[8], rb[8], a[6], b[6];
     for (int k = 0; k < 8; ++k) {
@@ -188,9 +205,7 @@ void PairBlockSse2(const ContactLawParams& law, double dt, int64_t begin, int64_
     _mm512_store_pd(out.spin + q, _mm512_fmadd_pd(a[4], a[5], _mm512_mul_pd(b[4], b[5])));
     _mm512_store_pd(out.radius_sum + q, _mm512_add_pd(a[5], b[5]));
   }
-  for (; fetch <= fetch_last; ++fetch) {
-    _mm_prefetch(reinterpret_cast<const char*>(kin + fetch), _MM_HINT_T0);
-  }
+  for (; fetch <= fetch_last; ++fetch) ask(kin + fetch);
   for (; q < count; ++q) {
     const GrainKinematics& a = kin[pi[q]];
     const GrainKinematics& b = kin[pj[q]];
@@ -209,8 +224,7 @@ void PairBlockSse2(const ContactLawParams& law, double dt, int64_t begin, int64_
 [[gnu::target(FURROW_V4_ISA ",prefer-vector-width=512")]] void PairBlockAvx512(
     const ContactLawParams& law, double dt, int64_t begin, int64_t end, const PairBlockArgs& args) {
   RelativeBlock relative;
-  LoadRelativeAvx512(args.pi + begin, args.pj + begin, args.kinematics, int(end - begin), relative,
-                     args.fetch_first, args.fetch_last);
+  LoadRelativeAvx512(args, begin, int(end - begin), relative);
   PairBlockBody<true>(law, dt, begin, end, args, &relative);
 }
 #endif

@@ -43,8 +43,10 @@ struct PairBlockArgs {
   double* fs;          // written: signed tangential force
   double* dissipated;  // written: the block's normal, tangential and sliding dissipation, J
   // Grains whose lines the next block reads, asked of the memory while this one runs (none
-  // when fetch_first > fetch_last).
+  // when fetch_first > fetch_last), and the pairs in the whole list (how far ahead its
+  // arrays may be asked for).
   int64_t fetch_first = 0, fetch_last = -1;
+  int64_t list_size = 0;
 };
 
 // One block of at most kPairBlock pairs, on the given path.

@@ -170,12 +170,10 @@ void FinishGrainForces(const Model& model, State& state, Range slice) {
     torque[k] = kin[k].radius * torque[k];
   }
   // The drag's work on the velocities it acts on (the pour and the relaxation only).
-  {
-    for (int64_t k = slice.begin; k < slice.end; ++k) {
-      const double mass = 1.0 / kin[k].inv_mass;
-      const double vx = kin[k].vx, vy = kin[k].vy;
-      drag_dissipated[k] = gamma * mass * (vx * vx + vy * vy) * dt;
-    }
+  for (int64_t k = slice.begin; k < slice.end; ++k) {
+    const double mass = 1.0 / kin[k].inv_mass;
+    const double vx = kin[k].vx, vy = kin[k].vy;
+    drag_dissipated[k] = gamma * mass * (vx * vx + vy * vy) * dt;
   }
 }
 

@@ -29,8 +29,9 @@ namespace {
 // at a time (LoadRelativeAvx512), where the compiler loaded and inserted every field alone
 // (the pair stage 0.214 -> 0.185 s per 20,000 bench steps, the same numbers).
 
-// What a pair needs of its two grains: b - a in position and velocity, and the two
-// surface speeds of the spins summed, a.omega a.r + b.omega b.r (one fma, as below).
+// What a pair needs of its two grains: b - a in position and velocity, the two surface
+// speeds of the spins summed, a.omega a.r + b.omega b.r (one fma, as below), and the radii
+// summed.
 struct RelativeBlock {
   alignas(64) double dx[kPairBlock], dy[kPairBlock], dvx[kPairBlock], dvy[kPairBlock],
       spin[kPairBlock], radius_sum[kPairBlock];

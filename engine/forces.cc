@@ -31,7 +31,7 @@ void ComputePairForces(const Model& model, State& state, int buffer) {
 }
 
 void ComputePairForces(const Model& model, State& state, int buffer, Range blocks,
-                       const PairForceSlots& slots, bool fetch_ahead) {
+                       const PairForceSlots& slots) {
   PairList& pairs = state.pairs;
   double* dissipated = pairs.block_dissipation[buffer].data();
   const ContactLawParams law = MakeContactLaw(model.contact.kn, model.contact.ks, state.friction,
@@ -57,7 +57,7 @@ void ComputePairForces(const Model& model, State& state, int buffer, Range block
     // ahead of the i, the hardware did not fetch ahead (at a million grains the pair stage
     // 11.9 -> 9.4 ns a grain-step, all asked for at the block's start; asking two or three
     // blocks ahead was slower). How the kernel spreads the requests: engine/pair_kernel.cc.
-    if (fetch_ahead && block + 1 < all_blocks) {
+    if (state.fetch_ahead && block + 1 < all_blocks) {
       block_args.fetch_first = pairs.i[size_t(end)];
       block_args.fetch_last = std::min(int64_t(pairs.max_j_before[size_t(block + 2)]), grains - 1);
       block_args.list_size = m;
@@ -192,7 +192,18 @@ void GatherPairForces(State& state, Range slice, const PairForceSlots& slots) {
   const double* pfy = slots.fy;
   const double* pfs = slots.fs;
   const int64_t mask = slots.mask;
+  // On a bed beyond the caches, the constants the force finish reads next (1/m, r), asked
+  // for kFetchAheadGrains ahead, a line every eight grains: at a million grains the gather
+  // stage 3.9 -> 3.5 ns a grain-step. (The same for the gather's own lists, and for the
+  // forces it writes, was slower or no faster.)
+  const double* inv_mass = g.inv_mass.data();
+  const double* radius = g.radius.data();
+  const int64_t fetch_below = state.fetch_ahead ? int64_t(g.size()) - kFetchAheadGrains : 0;
   for (int64_t k = slice.begin; k < slice.end; ++k) {
+    if (k < fetch_below && k % 8 == 0) {
+      __builtin_prefetch(inv_mass + k + kFetchAheadGrains);
+      __builtin_prefetch(radius + k + kFetchAheadGrains);
+    }
     // In pair order: the pairs k is j of have the smaller i, so they come first.
     double fx = 0.0, fy = 0.0, fs = 0.0;
     for (int32_t e = j_start[k]; e < j_start[k + 1]; ++e) {

@@ -32,14 +32,13 @@ void PrepareForceBuffers(State& state);
 // while the next step writes the other). All blocks, or those of `blocks` (a thread's part
 // inside the step's region: the caller waits for all parts before anything reads the
 // pairs' forces, Simulation::Advance).
-// Forces go to the pairs' own slots (OwnSlots), or where `slots` says. With `fetch_ahead`,
-// each block asks the memory for the grains' lines the next block reads (worth it only
-// when they do not stay in the caches: Simulation::Advance decides).
+// Forces go to the pairs' own slots (OwnSlots), or where `slots` says. With
+// State::fetch_ahead, each block asks the memory for the grains' lines the next block reads.
 int64_t PairBlockCount(const State& state);
 PairForceSlots OwnSlots(State& state);
 void ComputePairForces(const Model& model, State& state, int buffer = 0);
 void ComputePairForces(const Model& model, State& state, int buffer, Range blocks,
-                       const PairForceSlots& slots, bool fetch_ahead = false);
+                       const PairForceSlots& slots);
 
 // Sets each grain's force and torque: gravity plus its pairs' forces (the grains of
 // `slice`, or all of them).

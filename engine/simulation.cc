@@ -227,7 +227,7 @@ Simulation::Finished Simulation::StepInGroups(Range blocks, Range grains, int bu
   bool first = true;
   for (int64_t b = blocks.begin; b < blocks.end; b += kGroupBlocks) {
     const int64_t b_end = std::min(blocks.end, b + kGroupBlocks);
-    ComputePairForces(model_, state_, buffer, {b, b_end}, slots, fetch_ahead_);
+    ComputePairForces(model_, state_, buffer, {b, b_end}, slots);
     if (clock) clock->Lap(Stage::kPairForces);
     const int64_t ready =
         b_end < all_blocks ? std::min<int64_t>(grains.end, pair_i[b_end * kPairBlock]) : grains.end;
@@ -260,10 +260,10 @@ void Simulation::Advance(int64_t steps) {
   // The steps move the grains in State::kinematics, one line a grain (engine/state.h); they
   // start from Grains, which the caller may have changed.
   SyncKinematics(state_);
-  // Asking for the pair blocks' grain lines ahead pays once they do not all fit in a core's
-  // L2: it cost the pair stage 0.4 ns a grain-step at 1e3 and 1e4 grains (their lines in the
-  // L2 or L3), and saved 2.5 ns at a million (benches with and without, interleaved).
-  fetch_ahead_ = state_.kinematics.size() * sizeof(GrainKinematics) > L2Bytes();
+  // Asking the memory ahead pays once the grains' lines do not all fit in a core's L2: for
+  // the pair blocks it cost the pair stage 0.4 ns a grain-step at 1e3 and 1e4 grains (their
+  // lines in the L2 or L3), and saved 2.5 ns at a million (interleaved benches).
+  state_.fetch_ahead = state_.kinematics.size() * sizeof(GrainKinematics) > L2Bytes();
   thread_max_.assign(size_t(threads), 0.0);
   for (auto* v : {&sweep_seconds_, &after_seconds_}) v->assign(size_t(threads), 0.0);
   left_.assign(size_t(2 * threads), Range{});

@@ -129,7 +129,6 @@ class Simulation {
     Diagnostics diagnosis;
   };
   std::optional<Look> looked_;  // the watchdog's last look, while the state is that step's
-  bool fetch_ahead_ = false;    // the pair loop asks for its next block's grains (Advance)
 };
 
 }  // namespace furrow

@@ -160,7 +160,14 @@ struct State {
   std::vector<double> drag_dissipated;   // J, per grain this step (when there is a drag)
   int64_t rebuilds = 0;
   ListBuild list_build;
+  // The grains' lines do not fit in a core's L2 (Simulation::Advance decides): the step's
+  // loops ask the memory ahead for what they read next, which the hardware did not fetch
+  // by itself (engine/forces.cc, engine/integrator.cc).
+  bool fetch_ahead = false;
 };
+
+// How far ahead, in grains, the per-grain loops ask for their arrays when fetch_ahead.
+inline constexpr int64_t kFetchAheadGrains = 512;
 
 // Bytes the state holds (its arrays' capacities): the memory of a run, nearly all of it.
 size_t StateBytes(const State& state);

@@ -33,6 +33,16 @@ bool NeedsRebuild(const Model& model, const Plate& plate, double max_d) {
 
 namespace {
 
+// A list's array sized for n entries, with an eighth more room when it must grow: a list
+// grows by a few per cent between rebuilds, and std::vector's own growth (twice the old
+// room) had left the pair arrays at up to twice the list after a dozen rebuilds of a
+// million grains (443 -> 510 bytes a grain).
+template <typename T>
+void Size(std::vector<T>& v, size_t n) {
+  if (n > v.capacity()) v.reserve(n + n / 8);
+  v.resize(n);
+}
+
 std::unordered_map<uint64_t, double> HistoryByKey(const Grains& g, const BoundaryList& list) {
   std::unordered_map<uint64_t, double> history;
   for (size_t k = 0; k < list.grain.size(); ++k) {
@@ -85,6 +95,14 @@ void FindPairs(const Model& model, const Grains& g, const CellGrid& grid, const 
   piece.xi.clear();
   size_t cursor =
       size_t(std::lower_bound(old.i.begin(), old.i.end(), int32_t(slice.begin)) - old.i.begin());
+  // Room for the old list's pairs of the slice and an eighth more (see Size).
+  const size_t old_end =
+      size_t(std::lower_bound(old.i.begin(), old.i.end(), int32_t(slice.end)) - old.i.begin());
+  const size_t room = old_end - cursor + (old_end - cursor) / 8 + 64;
+  for (auto* v : {&piece.i, &piece.j}) {
+    if (v->capacity() < room) v->reserve(room);
+  }
+  if (piece.xi.capacity() < room) piece.xi.reserve(room);
   std::vector<int32_t> candidates;
   for (int64_t k = slice.begin; k < slice.end; ++k) {
     const int32_t a = int32_t(k);
@@ -159,8 +177,8 @@ void BuildPairs(const Model& model, State& state) {
     }
     const size_t m = build.offsets.back();
     PairList& pairs = state.pairs;
-    for (auto* v : {&pairs.i, &pairs.j}) v->resize(m);
-    for (auto* v : {&pairs.damping, &pairs.xi}) v->resize(m);
+    for (auto* v : {&pairs.i, &pairs.j}) Size(*v, m);
+    for (auto* v : {&pairs.damping, &pairs.xi}) Size(*v, m);
   }
   {
     const PairList& piece = build.pieces[thread];
@@ -197,7 +215,7 @@ void IndexPairs(State& state) {
     pairs.i_start[k] += pairs.i_start[k - 1];
     pairs.j_start[k] += pairs.j_start[k - 1];
   }
-  pairs.j_pair.resize(m);
+  Size(pairs.j_pair, m);
   std::vector<int32_t> fill(pairs.j_start.begin(), pairs.j_start.end() - 1);
   for (size_t p = 0; p < m; ++p) pairs.j_pair[fill[pairs.j[p]]++] = int32_t(p);
   IndexPairGroups(pairs);

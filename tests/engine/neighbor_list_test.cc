@@ -88,6 +88,35 @@ TEST(NeighborList, FindsEveryPairAndWallContactWithinReach) {
   EXPECT_EQ(walls_found, walls_expected);
 }
 
+// A list that grows a little at every rebuild (here a skin 10 % wider each time) keeps its
+// arrays within an eighth of its size and some slack: std::vector's own growth doubles them.
+TEST(NeighborList, AGrowingListKeepsItsArraysNearItsSize) {
+  const Model base = CompileModel(testing::SmallBedScene());
+  const PreparedBed bed = PrepareBed(base);
+  Simulation sim(base, bed.grains, bed.history);
+  State& state = sim.mutable_state();
+  Model model = base;
+  const size_t first = state.pairs.size();
+  for (int k = 0; k < 20; ++k) {
+    model.skin *= 1.1;
+    BuildNeighborLists(model, state);
+  }
+  const PairList& pairs = state.pairs;
+  ASSERT_GT(pairs.size(), first + first / 4);  // the list grew, rebuild by rebuild
+  const auto near_size = [&](size_t capacity) {
+    return double(capacity) <= 1.125 * double(pairs.size()) + 64.0;
+  };
+  EXPECT_TRUE(near_size(pairs.i.capacity())) << pairs.i.capacity() << " for " << pairs.size();
+  EXPECT_TRUE(near_size(pairs.j.capacity()));
+  EXPECT_TRUE(near_size(pairs.damping.capacity()));
+  EXPECT_TRUE(near_size(pairs.xi.capacity()));
+  EXPECT_TRUE(near_size(pairs.j_pair.capacity()));
+  size_t pieces = 0;
+  for (const PairList& piece : state.list_build.pieces) pieces += piece.i.capacity();
+  EXPECT_LE(double(pieces),
+            1.125 * double(pairs.size()) + 64.0 * double(state.list_build.pieces.size()));
+}
+
 TEST(NeighborList, ContactsFromBeyondTheSkinAreFoundInTime) {
   // Two disks 5 cm apart (28 skins) closing at 2 m/s, and a vertical plate driven at
   // 0.1 m/s into a disk 12 cm ahead: the lists must be rebuilt before either contact

@@ -225,9 +225,6 @@ void SaveCheckpoint(const std::string& path, const Simulation& sim) {
                         &g.inv_mass, &g.inv_inertia, &g.x_ref, &g.y_ref}) {
     w.PutVector(*v);
   }
-  std::vector<double> kin(s.kinematics.size() * 8);
-  if (!kin.empty()) std::memcpy(kin.data(), s.kinematics.data(), kin.size() * sizeof(double));
-  w.PutVector(kin);
 
   const PairList& p = s.pairs;
   w.PutVector(p.i);
@@ -334,10 +331,6 @@ Simulation LoadCheckpoint(const std::string& path, const Model& model) {
                   &g.inv_mass, &g.inv_inertia, &g.x_ref, &g.y_ref}) {
     *v = r.GetVector<double>("a grain array");
   }
-  const std::vector<double> kin = r.GetVector<double>("kinematics");
-  if (kin.size() % 8 != 0) fail("kinematics is not a whole number of grains");
-  s.kinematics.resize(kin.size() / 8);
-  if (!kin.empty()) std::memcpy(s.kinematics.data(), kin.data(), kin.size() * sizeof(double));
 
   PairList& p = s.pairs;
   p.i = r.GetVector<int32_t>("pairs.i");

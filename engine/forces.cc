@@ -152,7 +152,7 @@ void FinishGrainForces(const Model& model, State& state, Range slice) {
   const double* __restrict radius = g.radius.data();
   const double gravity = model.gravity, gamma = state.background_damping, dt = model.dt;
   if (gamma == 0.0) {
-    // No drag (every run): the grains' constants, not their velocities.
+    // No drag (every run): no velocities to read.
 #pragma omp simd
     for (int64_t k = slice.begin; k < slice.end; ++k) {
       const double mass = 1.0 / inv_mass[k];
@@ -164,14 +164,14 @@ void FinishGrainForces(const Model& model, State& state, Range slice) {
   }
 #pragma omp simd
   for (int64_t k = slice.begin; k < slice.end; ++k) {
-    const double mass = 1.0 / kin[k].inv_mass;
+    const double mass = 1.0 / inv_mass[k];
     fx[k] = fx[k] - gamma * mass * kin[k].vx;
     fy[k] = fy[k] - mass * (gravity + gamma * kin[k].vy);
-    torque[k] = kin[k].radius * torque[k];
+    torque[k] = radius[k] * torque[k];
   }
   // The drag's work on the velocities it acts on (the pour and the relaxation only).
   for (int64_t k = slice.begin; k < slice.end; ++k) {
-    const double mass = 1.0 / kin[k].inv_mass;
+    const double mass = 1.0 / inv_mass[k];
     const double vx = kin[k].vx, vy = kin[k].vy;
     drag_dissipated[k] = gamma * mass * (vx * vx + vy * vy) * dt;
   }
@@ -200,10 +200,7 @@ void GatherPairForces(State& state, Range slice, const PairForceSlots& slots) {
   const double* radius = g.radius.data();
   const int64_t fetch_below = state.fetch_ahead ? int64_t(g.size()) - kFetchAheadGrains : 0;
   for (int64_t k = slice.begin; k < slice.end; ++k) {
-    if (k < fetch_below && k % 8 == 0) {
-      __builtin_prefetch(inv_mass + k + kFetchAheadGrains);
-      __builtin_prefetch(radius + k + kFetchAheadGrains);
-    }
+    FetchAhead(k, fetch_below, inv_mass, radius);
     // In pair order: the pairs k is j of have the smaller i, so they come first.
     double fx = 0.0, fy = 0.0, fs = 0.0;
     for (int32_t e = j_start[k]; e < j_start[k + 1]; ++e) {

@@ -30,10 +30,7 @@ double KicksThen(const Model& model, State& state, Range slice) {
   const int64_t fetch_below =
       drift && state.fetch_ahead ? int64_t(state.x_build.size()) - kFetchAheadGrains : 0;
   for (int64_t k = slice.begin; k < slice.end; ++k) {
-    if (k < fetch_below && k % 8 == 0) {
-      __builtin_prefetch(xb + k + kFetchAheadGrains);
-      __builtin_prefetch(yb + k + kFetchAheadGrains);
-    }
+    FetchAhead(k, fetch_below, xb, yb);
     GrainKinematics& q = kin[k];
     for (int kick = 0; kick < kicks; ++kick) {
       q.vx += half * fx[k] * q.inv_mass;

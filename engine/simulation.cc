@@ -540,6 +540,8 @@ void Simulation::Reorder(const std::vector<int32_t>& order) {
 void Simulation::RestoreState(State state) {
   looked_.reset();
   state_ = std::move(state);
+  // The grains' lines follow from Grains (a checkpoint does not hold them).
+  SyncKinematics(state_);
   IndexPairGroups(state_.pairs);
   instability_.reset();
   watchdog_.Arm(state_, Diagnose());

@@ -169,6 +169,15 @@ struct State {
 // How far ahead, in grains, the per-grain loops ask for their arrays when fetch_ahead.
 inline constexpr int64_t kFetchAheadGrains = 512;
 
+// In a loop over grains k of arrays a and b: below `below` (n - kFetchAheadGrains when
+// fetch_ahead, else 0), asks for their lines kFetchAheadGrains on, once a line (8 doubles).
+inline void FetchAhead(int64_t k, int64_t below, const double* a, const double* b) {
+  if (k < below && k % 8 == 0) {
+    __builtin_prefetch(a + k + kFetchAheadGrains);
+    __builtin_prefetch(b + k + kFetchAheadGrains);
+  }
+}
+
 // Bytes the state holds (its arrays' capacities): the memory of a run, nearly all of it.
 size_t StateBytes(const State& state);
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "engine/neighbor_list.h"
 
@@ -23,6 +24,16 @@ void AddSpring(Diagnostics& d, double kn, double ks, double overlap, double xi, 
 
 void AddGrains(const Model& model, const Grains& g, int64_t begin, int64_t end, Diagnostics& d) {
   for (int64_t k = begin; k < end; ++k) {
+    const double reach = 2.0 * g.radius[k];
+    const double past = std::max({-g.x[k] - reach, g.x[k] - reach - model.width, -g.y[k] - reach});
+    if (past > d.past_walls) {
+      d.past_walls = past;
+      d.past_walls_grain = int32_t(k);
+    }
+    if (g.y[k] > d.highest) {
+      d.highest = g.y[k];
+      d.highest_grain = int32_t(k);
+    }
     const double m = g.Mass(k);
     const double v2 = g.vx[k] * g.vx[k] + g.vy[k] * g.vy[k];
     const double inertia = 1.0 / g.inv_inertia[k];
@@ -89,38 +100,53 @@ void Combine(Diagnostics& total, const Diagnostics& part) {
     total.finite = false;
     total.first_bad_grain = part.first_bad_grain;
   }
+  if (part.past_walls > total.past_walls) {
+    total.past_walls = part.past_walls;
+    total.past_walls_grain = part.past_walls_grain;
+  }
+  if (part.highest > total.highest) {
+    total.highest = part.highest;
+    total.highest_grain = part.highest_grain;
+  }
 }
 
 }  // namespace
 
-Diagnostics Diagnose(const Model& model, const State& state) {
+int64_t DiagnoseBlockCount(const State& state) {
+  const int64_t n = int64_t(state.grains.size()), m = int64_t(state.pairs.size());
+  return (n + kDiagnoseBlock - 1) / kDiagnoseBlock + (m + kDiagnoseBlock - 1) / kDiagnoseBlock;
+}
+
+Diagnostics DiagnoseBlock(const Model& model, const State& state, int64_t block) {
   const int64_t n = int64_t(state.grains.size()), m = int64_t(state.pairs.size());
   const int64_t grain_blocks = (n + kDiagnoseBlock - 1) / kDiagnoseBlock;
-  const int64_t blocks = grain_blocks + (m + kDiagnoseBlock - 1) / kDiagnoseBlock;
-  // One thread's vector, shared by all (copyprivate hands out its address); the
-  // barrier at the end keeps it alive until every thread has read it.
-  std::vector<Diagnostics> storage;
-  std::vector<Diagnostics>* parts = &storage;
-#pragma omp single copyprivate(parts)
-  parts->assign(size_t(blocks), Diagnostics{});
-#pragma omp for schedule(static)
-  for (int64_t b = 0; b < blocks; ++b) {
-    Diagnostics& d = (*parts)[size_t(b)];
-    if (b < grain_blocks) {
-      AddGrains(model, state.grains, b * kDiagnoseBlock, std::min(n, (b + 1) * kDiagnoseBlock), d);
-    } else {
-      const int64_t first = (b - grain_blocks) * kDiagnoseBlock;
-      AddPairs(model, state, first, std::min(m, first + kDiagnoseBlock), d);
-    }
+  Diagnostics d;
+  if (block < grain_blocks) {
+    const int64_t first = block * kDiagnoseBlock;
+    AddGrains(model, state.grains, first, std::min(n, first + kDiagnoseBlock), d);
+  } else {
+    const int64_t first = (block - grain_blocks) * kDiagnoseBlock;
+    AddPairs(model, state, first, std::min(m, first + kDiagnoseBlock), d);
   }
+  return d;
+}
+
+Diagnostics DiagnoseTotal(const Model& model, const State& state,
+                          std::span<const Diagnostics> parts) {
   Diagnostics total;
-  for (const Diagnostics& part : *parts) Combine(total, part);
+  for (const Diagnostics& part : parts) Combine(total, part);
   Diagnostics boundaries;
   AddBoundaries(model, state, boundaries);
   Combine(total, boundaries);
   total.elastic_energy = total.elastic_normal + total.elastic_tangential;
-#pragma omp barrier
   return total;
+}
+
+Diagnostics Diagnose(const Model& model, const State& state) {
+  const int64_t blocks = DiagnoseBlockCount(state);
+  std::vector<Diagnostics> parts(static_cast<size_t>(blocks));
+  for (int64_t b = 0; b < blocks; ++b) parts[size_t(b)] = DiagnoseBlock(model, state, b);
+  return DiagnoseTotal(model, state, parts);
 }
 
 EnergyMark MarkEnergy(const Diagnostics& d, const State& state) {

@@ -5,6 +5,8 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
+#include <span>
 
 #include "engine/model.h"
 #include "engine/state.h"
@@ -21,11 +23,25 @@ struct Diagnostics {
   int64_t contacts = 0;             // touching grain-grain, grain-wall and grain-plate
   bool finite = true;               // no NaN or infinity in positions or velocities
   int32_t first_bad_grain = -1;     // a grain with non-finite state
+  // Where the grains reach, for the watchdog's "left the box" (part of this pass, not one of
+  // its own): the largest distance a centre lies below the floor or beyond a side wall by
+  // more than two radii (> 0: a grain is out), and the highest centre; each with the first
+  // grain that has it.
+  double past_walls = -std::numeric_limits<double>::infinity();  // m
+  int32_t past_walls_grain = -1;
+  double highest = -std::numeric_limits<double>::infinity();  // m
+  int32_t highest_grain = -1;
 };
 
-// Work-shared: inside a parallel region every thread calls it and gets the whole
-// answer; outside one, the calling thread does it all. The same numbers either way.
 Diagnostics Diagnose(const Model& model, const State& state);
+
+// The same pass in fixed blocks (the grains', then the pairs'), for threads that share it
+// out (Simulation::Advance): DiagnoseBlock for each of the DiagnoseBlockCount blocks, then
+// DiagnoseTotal of the parts in block order. The same numbers whoever does which block.
+int64_t DiagnoseBlockCount(const State& state);
+Diagnostics DiagnoseBlock(const Model& model, const State& state, int64_t block);
+Diagnostics DiagnoseTotal(const Model& model, const State& state,
+                          std::span<const Diagnostics> parts);
 
 // The grains' energy and the ledger at one instant, to measure the budget from.
 struct EnergyMark {

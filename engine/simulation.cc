@@ -270,8 +270,8 @@ void Simulation::Advance(int64_t steps) {
   looked_.reset();
   const int64_t first_step = state_.step;
   bool unfinished = false;  // a step whose serial end is still to do (master only)
-  // The two barriers every step meets (engine/spin_barrier.h); the rarer ones, around a
-  // rebuild and a watchdog look, are OpenMP's.
+  // The barriers of every step and of a watchdog look (engine/spin_barrier.h); a rebuild's
+  // is OpenMP's.
   SpinBarrier step_barrier;
   // The last step (of this Advance, from 0) whose serial end of the step before is done.
   std::atomic<int64_t> serial_end_done{-1};
@@ -314,6 +314,7 @@ void Simulation::Advance(int64_t steps) {
       after_seconds_[me] = std::chrono::duration<double>(Clock::now() - mark).count();
       step_barrier.Wait();
       mark = Clock::now();
+      if (instability_) break;  // the verdict of the look that ended the step before
       if (work_timed) {
         grain_split.Update(sweep.data());
         slice = grain_split.Of(me, n, kLine);
@@ -395,18 +396,22 @@ void Simulation::Advance(int64_t steps) {
       if (master) lap(Stage::kIntegrate);
       if (master) unfinished = true;
       if (!check) continue;
-      // The watchdog reads the whole state: every thread takes part in the look
-      // (Diagnose starts by waiting for them all), then waits for its verdict, and all
-      // stop or all go on.
-      const Diagnostics diagnosis = furrow::Diagnose(model_, state_);
+      // The watchdog reads the whole state: once every grain is finished, each thread takes
+      // its share of the look's blocks; the master sums them and gives the verdict, which the
+      // others read after the next step's first barrier (all stop or all go on).
+      if (master) look_parts_.resize(size_t(DiagnoseBlockCount(state_)));
+      step_barrier.Wait();
+      const Range share = ThreadSlice(int64_t(look_parts_.size()));
+      for (int64_t b = share.begin; b < share.end; ++b)
+        look_parts_[size_t(b)] = DiagnoseBlock(model_, state_, b);
+      step_barrier.Wait();
       if (master) {
+        const Diagnostics diagnosis = DiagnoseTotal(model_, state_, look_parts_);
         FinishStep(&diagnosis);
         looked_ = Look{state_.step, diagnosis};
         unfinished = false;
         lap(Stage::kCheck);
       }
-#pragma omp barrier
-      if (instability_) break;
     }
     if (master && team > 1) {
       grain_split_ = grain_split;

@@ -124,6 +124,7 @@ class Simulation {
   WorkSplit grain_split_, rest_split_;
   std::vector<double> sweep_seconds_, after_seconds_;
   std::vector<Range> left_;
+  std::vector<Diagnostics> look_parts_;  // a watchdog look's blocks, when threads share them
   struct Look {
     int64_t step = 0;
     Diagnostics diagnosis;

@@ -28,7 +28,6 @@ Watchdog::Watchdog(const Model& model)
       overlap_stops_(model.watchdog.overlap_stops),
       energy_tolerance_(model.watchdog.energy_tolerance),
       dt_over_tc_(model.dt / model.critical_dt),
-      width_(model.width),
       height_(model.height) {}
 
 void Watchdog::Arm(const State& state, const Diagnostics& d) {
@@ -83,12 +82,13 @@ std::optional<Instability> Watchdog::Check(const State& state, const Diagnostics
                            d.max_overlap_ratio, max_overlap_),
                     kStiffer);
   }
-  for (size_t k = 0; k < g.size(); ++k) {
-    const double r = g.radius[k];
-    if (g.x[k] < -2.0 * r || g.x[k] > width_ + 2.0 * r || g.y[k] < -2.0 * r || g.y[k] > y_limit_) {
-      return unstable(Format("grain %u left the box at (%.4g, %.4g) m", g.id[k], g.x[k], g.y[k]),
-                      TimeStepAdvice() + ", or raise contact.stiffness");
-    }
+  const int32_t out = d.past_walls > 0.0     ? d.past_walls_grain
+                      : d.highest > y_limit_ ? d.highest_grain
+                                             : -1;
+  if (out >= 0) {
+    return unstable(
+        Format("grain %u left the box at (%.4g, %.4g) m", g.id[out], g.x[out], g.y[out]),
+        TimeStepAdvice() + ", or raise contact.stiffness");
   }
   const double energy = d.kinetic_energy + d.potential_energy + d.elastic_energy;
   const double work = state.energy.plate_work - reference_work_;

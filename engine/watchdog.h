@@ -60,7 +60,7 @@ class Watchdog {
   OverlapPeak peak_;
   double energy_tolerance_;
   double dt_over_tc_;
-  double width_, height_, y_limit_ = 0.0;
+  double height_, y_limit_ = 0.0;
   double reference_energy_ = 0.0;  // J, KE + PE + elastic when armed
   double reference_work_ = 0.0;    // J, plate work when armed
   double energy_scale_ = 0.0;      // J

@@ -2,12 +2,17 @@
 // setting to change.
 #include "engine/watchdog.h"
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "engine/bed.h"
 #include "engine/model.h"
@@ -158,6 +163,77 @@ TEST(Watchdog, AnOverlapBeyondTheBoundUnderLoadIsRecordedAndStopsOnlyWhenAsked) 
   EXPECT_THAT(stopped->cause, HasSubstr("watchdog.max_overlap = 0.5"));
   EXPECT_THAT(stopped->advice, HasSubstr("raise contact.stiffness"));
 }
+
+// A grain more than two radii past a side wall or the floor, or above twice the bed's top,
+// has left the box. The diagnostics say where the grains reach (the watchdog has no pass of
+// its own over them): exactly, by the first grain that reaches furthest.
+TEST(Watchdog, AGrainOutOfTheBoxIsCaughtByWhereTheDiagnosticsSayTheGrainsReach) {
+  const Scene scene = testing::SmallBedScene();
+  const Model model = CompileModel(scene);
+  Simulation sim(model, PrepareBed(model).grains);
+  sim.Step();
+  Watchdog watchdog(model);
+  watchdog.Arm(sim.state(), sim.Diagnose());
+  Grains& g = sim.mutable_state().grains;
+  const double top = *std::max_element(g.y.begin(), g.y.end());
+  const size_t k = 7, other = 11;
+  const double r = g.radius[k], x = g.x[k], y = g.y[k];
+
+  g.x[k] = model.width + 1.5 * r;  // past the right wall, not by two radii
+  Diagnostics d = sim.Diagnose();
+  EXPECT_LT(d.past_walls, 0.0);
+  EXPECT_FALSE(watchdog.Check(sim.state(), d));
+
+  g.x[k] = -3.0 * r;  // a radius further than two past the left wall
+  d = sim.Diagnose();
+  EXPECT_DOUBLE_EQ(d.past_walls, r);
+  EXPECT_EQ(d.past_walls_grain, int32_t(k));
+  std::optional<Instability> why = watchdog.Check(sim.state(), d);
+  ASSERT_TRUE(why);
+  EXPECT_THAT(why->cause, HasSubstr("grain " + std::to_string(g.id[k]) + " left the box at ("));
+
+  g.x[k] = x;
+  g.y[k] = -2.0 * r - 0.25 * r;                                 // below the floor
+  g.y[other] = -2.0 * g.radius[other] - 0.5 * g.radius[other];  // further below
+  d = sim.Diagnose();
+  EXPECT_DOUBLE_EQ(d.past_walls, 0.5 * g.radius[other]);
+  EXPECT_EQ(d.past_walls_grain, int32_t(other));
+
+  g.y[k] = y;
+  g.y[other] = 2.5 * std::max(top, model.height);  // above the limit, twice the bed's top
+  d = sim.Diagnose();
+  EXPECT_EQ(d.highest, g.y[other]);
+  EXPECT_EQ(d.highest_grain, int32_t(other));
+  why = watchdog.Check(sim.state(), d);
+  ASSERT_TRUE(why);
+  EXPECT_THAT(why->cause, HasSubstr("grain " + std::to_string(g.id[other]) + " left the box"));
+}
+
+#ifdef _OPENMP
+// A look inside an Advance, where the threads share its blocks out and the master gives the
+// verdict: every thread count stops the run at the same look, with the same diagnosis.
+TEST(Watchdog, EveryThreadCountStopsAtTheSameLook) {
+  const Scene scene = testing::SmallBedScene();
+  const PreparedBed bed = PrepareBed(CompileModel(scene));
+  std::vector<std::string> causes;
+  std::vector<int64_t> steps;
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    Simulation sim(CompileModel(scene), bed.grains, bed.history);
+    sim.Advance(20);
+    ASSERT_FALSE(sim.instability());
+    sim.mutable_state().grains.y[3] = 3.0 * scene.container.height;  // out of the box
+    sim.Advance(100);
+    ASSERT_TRUE(sim.instability()) << threads;
+    EXPECT_EQ(sim.instability()->step, 2 * kCheckInterval) << threads;  // the next look
+    EXPECT_EQ(sim.state().step, 2 * kCheckInterval) << threads;         // the run stopped there
+    causes.push_back(sim.instability()->cause);
+  }
+  omp_set_num_threads(1);
+  EXPECT_THAT(causes[0], HasSubstr("left the box"));
+  EXPECT_EQ(causes[0], causes[1]);
+}
+#endif
 
 }  // namespace
 }  // namespace furrow

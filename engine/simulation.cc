@@ -214,27 +214,31 @@ double Simulation::FinishGrains(Range grains, const PairForceSlots& slots, const
 // Pair blocks `blocks` in groups of kGroupBlocks: after each group, the grains of `grains`
 // (from its start) whose pairs are all done, those below the next block's first i, are
 // finished (FinishGrains) while they are still in the cache. The pair list is sorted by i
-// and j > i, so no later pair reads a finished grain. With a `gate`, the first grain waits
-// until it reaches `gate_step`. Returns where the finished grains end (at most grains.end)
-// and the next drift's largest displacement squared.
+// and j > i, so no later pair reads a finished grain. With `sync`, the first grain waits for
+// the serial end of the step before, and the others are told when the pairs are done.
+// Returns where the finished grains end (at most grains.end) and the next drift's largest
+// displacement squared.
 Simulation::Finished Simulation::StepInGroups(Range blocks, Range grains, int buffer,
                                               const PairForceSlots& slots, const Plate& plate,
                                               StepEnd end, StageClock* clock,
-                                              const std::atomic<int64_t>* gate, int64_t gate_step) {
+                                              const SweepSync& sync) {
   const int64_t all_blocks = PairBlockCount(state_);
   const int32_t* pair_i = state_.pairs.i.data();
+  const auto pairs_done = [&] {
+    if (sync.pairs_done) sync.pairs_done->store(sync.step, std::memory_order_release);
+  };
+  if (blocks.begin >= blocks.end) pairs_done();
   Finished done{grains.begin, 0.0};
   bool first = true;
   for (int64_t b = blocks.begin; b < blocks.end; b += kGroupBlocks) {
     const int64_t b_end = std::min(blocks.end, b + kGroupBlocks);
     ComputePairForces(model_, state_, buffer, {b, b_end}, slots);
+    if (b_end == blocks.end) pairs_done();
     if (clock) clock->Lap(Stage::kPairForces);
     const int64_t ready =
         b_end < all_blocks ? std::min<int64_t>(grains.end, pair_i[b_end * kPairBlock]) : grains.end;
     if (ready <= done.end) continue;
-    if (first && gate) {
-      while (gate->load(std::memory_order_acquire) < gate_step) std::this_thread::yield();
-    }
+    if (first && sync.serial_end) AwaitAtLeast(*sync.serial_end, sync.step);
     first = false;
     done.max_d2 = std::max(done.max_d2, FinishGrains({done.end, ready}, slots, plate, end, clock));
     done.end = ready;
@@ -247,15 +251,16 @@ void Simulation::Advance(int64_t steps) {
   StageClock clock{times_};
   const auto lap = [&clock](Stage stage) { clock.Lap(stage); };
 
-  // Several threads: one parallel region for all the steps, two barriers a step (a rebuild
-  // adds one, a watchdog check two). The first barrier follows the drift (the rebuild
-  // decision needs every grain's), the second every thread's pairs. Between them each thread
-  // takes the pair blocks of its slice of the grains in groups and finishes the grains whose
-  // pairs all lie there (StepInGroups); after the second, the threads share out the grains
-  // left. The serial end of a step (the plate's reaction, the ledger, the clock) waits for
-  // the next step's first barrier, where every thread has finished the step. Every grain's
-  // and every pair's arithmetic is its own, and sums run over fixed blocks: the same numbers
-  // whatever the thread count and the cuts.
+  // Several threads: one parallel region for all the steps, one barrier a step (a rebuild
+  // adds one, a watchdog look two), after the drift: the rebuild decision needs every
+  // grain's. Then each thread takes the pair blocks of its slice of the grains in groups and
+  // finishes the grains whose pairs all lie there while it goes (StepInGroups). Its first
+  // grains are also j of the blocks of the threads before it: it finishes them last, once
+  // those threads have said that their pairs are done (no thread's pairs read another's
+  // grains but these). The serial end of a step (the plate's reaction, the ledger, the clock)
+  // waits for the next step's barrier, where every thread has finished the step. Every
+  // grain's and every pair's arithmetic is its own, and sums run over fixed blocks: the same
+  // numbers whatever the thread count and the cuts.
   const int threads = omp_get_max_threads();
   // The steps move the grains in State::kinematics, one line a grain (engine/state.h); they
   // start from Grains, which the caller may have changed.
@@ -264,9 +269,6 @@ void Simulation::Advance(int64_t steps) {
   // the pair blocks it cost the pair stage 0.4 ns a grain-step at 1e3 and 1e4 grains (their
   // lines in the L2 or L3), and saved 2.5 ns at a million (interleaved benches).
   state_.fetch_ahead = state_.kinematics.size() * sizeof(GrainKinematics) > L2Bytes();
-  thread_max_.assign(size_t(threads), 0.0);
-  for (auto* v : {&sweep_seconds_, &after_seconds_}) v->assign(size_t(threads), 0.0);
-  left_.assign(size_t(2 * threads), Range{});
   looked_.reset();
   const int64_t first_step = state_.step;
   bool unfinished = false;  // a step whose serial end is still to do (master only)
@@ -275,6 +277,14 @@ void Simulation::Advance(int64_t steps) {
   SpinBarrier step_barrier;
   // The last step (of this Advance, from 0) whose serial end of the step before is done.
   std::atomic<int64_t> serial_end_done{-1};
+  // What each thread tells the others, a line of its own that it alone writes. A step reads
+  // what the step before wrote, by the step's parity: a thread a step ahead writes the other.
+  struct alignas(64) ThreadPost {
+    std::atomic<int64_t> pairs_done{-1};  // the last step whose pair blocks it has done
+    double max_d2[2] = {0.0, 0.0};        // m^2, its grains' largest drift into the step
+    double seconds[2] = {0.0, 0.0};       // its work in the step before the step
+  };
+  std::vector<ThreadPost> posts(static_cast<size_t>(threads));
   const auto run_steps = [&] {
     const int me = omp_get_thread_num();
     const bool master = me == 0;
@@ -291,37 +301,42 @@ void Simulation::Advance(int64_t steps) {
     // Each thread moves its own copy of the plate (the same arithmetic, the same
     // numbers), so that no thread reads the plate while the master updates the shared one.
     Plate plate = state_.plate;
+    ThreadPost& post = posts[size_t(me)];
     if (master) step_barrier.SetThreads(team);
 #pragma omp barrier
-    // A thread's work in a step runs from the first barrier to the second (its pairs and
-    // the grains it finishes meanwhile) and from there to the next step's first (the rest of
-    // its grains); a rebuild's or a watchdog look's barriers spoil that time, and so does
-    // the region's start.
+    // A thread's work in a step runs from the barrier to the next step's, less its waits for
+    // the others; a rebuild's or a watchdog look's barriers spoil that time, and so does the
+    // region's start.
     auto mark = Clock::now();
-    // This thread's copy of every thread's time in the step's two phases.
-    std::vector<double> sweep(size_t(team), 0.0), rest(size_t(team), 0.0);
-    // The grains left for after the pair barrier are shared out by a cut of their own: a slice
-    // holds most of its thread's grains' work on an ordered bed, and all of it on an unordered
-    // one, where none is done before the barrier.
-    WorkSplit rest_split = rest_split_;
-    rest_split.Size(team);
+    double waited = 0.0;  // s, of this step's time since the mark
+    const auto await = [&](const std::atomic<int64_t>& value, int64_t at_least) {
+      if (value.load(std::memory_order_acquire) >= at_least) return;
+      const auto from = Clock::now();
+      AwaitAtLeast(value, at_least);
+      waited += std::chrono::duration<double>(Clock::now() - from).count();
+    };
+    std::vector<double> work(size_t(team), 0.0);  // every thread's, read from the posts
     bool work_timed = false;
     for (int64_t s = 0; s < steps; ++s) {
       const bool check = (first_step + s + 1) % kCheckInterval == 0;
+      const int now = int(s & 1), next = int((s + 1) & 1);  // the posts' parities
       AdvancePlate(model_, plate);
       // Every later step's kick and drift the step before has done.
-      if (s == 0) thread_max_[me] = KickDrift(model_, state_, slice);
-      after_seconds_[me] = std::chrono::duration<double>(Clock::now() - mark).count();
+      if (s == 0) post.max_d2[now] = KickDrift(model_, state_, slice);
+      post.seconds[now] = std::chrono::duration<double>(Clock::now() - mark).count() - waited;
       step_barrier.Wait();
       mark = Clock::now();
+      waited = 0.0;
       if (instability_) break;  // the verdict of the look that ended the step before
-      if (work_timed) {
-        grain_split.Update(sweep.data());
-        slice = grain_split.Of(me, n, kLine);
-        std::copy(after_seconds_.begin(), after_seconds_.begin() + team, rest.begin());
-        rest_split.Update(rest.data());
+      double max_d2 = 0.0;
+      for (int t = 0; t < team; ++t) {
+        max_d2 = std::max(max_d2, posts[size_t(t)].max_d2[now]);
+        work[size_t(t)] = posts[size_t(t)].seconds[now];
       }
-      const double max_d2 = *std::max_element(thread_max_.begin(), thread_max_.end());
+      if (work_timed) {
+        grain_split.Update(work.data());
+        slice = grain_split.Of(me, n, kLine);
+      }
       const bool rebuild = NeedsRebuild(model_, plate, std::sqrt(max_d2));  // same everywhere
       if (master) {
         if (unfinished) FinishStep();  // the step before, now that every thread is done
@@ -340,12 +355,14 @@ void Simulation::Advance(int64_t steps) {
         plate.x_at_build = plate.pose.lower_x;
       }
       if (master) lap(Stage::kNeighbors);
+      work_timed = !rebuild && !check;
       const bool last = s + 1 == steps;
       const StepEnd end{check || last, !last};
       // This thread's pair blocks: from the first whose pairs all have their i in its
       // slice to the next thread's first. Its grains whose pairs all lie in them (above
       // the largest j of the blocks before, and i of none after) it finishes while it
-      // goes; the rest wait for every thread's pairs, at the barrier.
+      // goes; those below (its head) and any beyond its blocks once the threads before it
+      // are done with their pairs.
       const PairList& pairs = state_.pairs;
       const int64_t blocks = PairBlockCount(state_);
       const auto first_block = [&](int t) -> int64_t {
@@ -363,42 +380,25 @@ void Simulation::Advance(int64_t steps) {
       // The serial end of the step before reads the boundary lists and the drag's work,
       // which finishing a grain writes: the other threads wait for it before their first
       // grain (it is short, and they have a group of pairs to do first).
-      const Finished swept = StepInGroups(
-          {b_begin, b_end}, {interior, slice.end}, int((first_step + s + 1) & 1), OwnSlots(state_),
-          plate, end, master ? &clock : nullptr, master ? nullptr : &serial_end_done, s);
-      sweep_seconds_[me] = std::chrono::duration<double>(Clock::now() - mark).count();
-      left_[size_t(2 * me)] = {slice.begin, interior};
-      left_[size_t(2 * me + 1)] = {swept.end, slice.end};
-      step_barrier.Wait();
-      mark = Clock::now();
-      // Read here, between the barrier after which no thread writes them and the next step's
-      // first barrier, before which none does.
-      std::copy(sweep_seconds_.begin(), sweep_seconds_.begin() + team, sweep.begin());
-      work_timed = !rebuild && !check;
-      // Every thread's grains left, in grain order, as one sequence; this thread takes its cut.
-      int64_t left_count = 0;
-      for (int k = 0; k < 2 * team; ++k)
-        left_count += left_[size_t(k)].end - left_[size_t(k)].begin;
-      const Range mine = rest_split.Of(me, left_count, kLine);
+      StageClock* const stages = master ? &clock : nullptr;
+      const SweepSync sync{master ? nullptr : &serial_end_done, &post.pairs_done, s};
+      const Finished swept =
+          StepInGroups({b_begin, b_end}, {interior, slice.end}, int((first_step + s + 1) & 1),
+                       OwnSlots(state_), plate, end, stages, sync);
       double next_max = swept.max_d2;
-      int64_t at = 0;  // position in the sequence of the range's first grain
-      for (int k = 0; k < 2 * team; ++k) {
-        const Range range = left_[size_t(k)];
-        const int64_t from = std::max(mine.begin - at, int64_t(0));
-        const int64_t to = std::min(mine.end - at, range.end - range.begin);
-        at += range.end - range.begin;
-        if (from >= to) continue;
-        next_max = std::max(
-            next_max, FinishGrains({range.begin + from, range.begin + to}, OwnSlots(state_), plate,
-                                   end, master ? &clock : nullptr));
+      if (interior > slice.begin || swept.end < slice.end) {
+        if (!master) await(serial_end_done, s);
+        for (int t = 0; t < me; ++t) await(posts[size_t(t)].pairs_done, s);
+        for (const Range left : {Range{slice.begin, interior}, Range{swept.end, slice.end}}) {
+          next_max = std::max(next_max, FinishGrains(left, OwnSlots(state_), plate, end, stages));
+        }
       }
-      if (end.drift) thread_max_[me] = next_max;
-      if (master) lap(Stage::kIntegrate);
+      if (end.drift) post.max_d2[next] = next_max;
       if (master) unfinished = true;
       if (!check) continue;
       // The watchdog reads the whole state: once every grain is finished, each thread takes
       // its share of the look's blocks; the master sums them and gives the verdict, which the
-      // others read after the next step's first barrier (all stop or all go on).
+      // others read after the next step's barrier (all stop or all go on).
       if (master) look_parts_.resize(size_t(DiagnoseBlockCount(state_)));
       step_barrier.Wait();
       const Range share = ThreadSlice(int64_t(look_parts_.size()));
@@ -413,10 +413,7 @@ void Simulation::Advance(int64_t steps) {
         lap(Stage::kCheck);
       }
     }
-    if (master && team > 1) {
-      grain_split_ = grain_split;
-      rest_split_ = rest_split;
-    }
+    if (master && team > 1) grain_split_ = grain_split;
   };
   // One thread, outside any parallel region (in a team of one, every barrier is still a
   // futex wake-up, a system call: 1 to 2 us each on these machines), takes each step in
@@ -449,8 +446,9 @@ void Simulation::Advance(int64_t steps) {
       const bool last = s + 1 == steps;
       const StepEnd end{check || last, !last};
       const PairForceSlots slots = end.store ? OwnSlots(state_) : RingSlots(state_);
-      const Finished swept = StepInGroups({0, PairBlockCount(state_)}, {0, n},
-                                          int((first_step + s + 1) & 1), slots, plate, end, &clock);
+      const Finished swept =
+          StepInGroups({0, PairBlockCount(state_)}, {0, n}, int((first_step + s + 1) & 1), slots,
+                       plate, end, &clock, SweepSync{});
       max_d2 = std::max(swept.max_d2, FinishGrains({swept.end, n}, slots, plate, end, &clock));
       if (!check) {
         FinishStep();

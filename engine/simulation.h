@@ -107,23 +107,26 @@ class Simulation {
   };
   double FinishGrains(Range grains, const PairForceSlots& slots, const Plate& plate, StepEnd end,
                       StageClock* clock);
+  // How one thread's sweep of a step meets the others': its first grain waits until
+  // `serial_end` (the master's count of serial ends done) reaches `step`, and it stores `step`
+  // in `pairs_done` once its pair blocks are done. Empty: one thread.
+  struct SweepSync {
+    const std::atomic<int64_t>* serial_end = nullptr;
+    std::atomic<int64_t>* pairs_done = nullptr;
+    int64_t step = 0;
+  };
   Finished StepInGroups(Range blocks, Range grains, int buffer, const PairForceSlots& slots,
-                        const Plate& plate, StepEnd end, StageClock* clock,
-                        const std::atomic<int64_t>* gate = nullptr, int64_t gate_step = 0);
+                        const Plate& plate, StepEnd end, StageClock* clock, const SweepSync& sync);
 
   Model model_;
   State state_;
   Watchdog watchdog_;
   std::optional<Instability> instability_;
   StageTimes times_;
-  double free_surface_ = 0.0;       // m, the undisturbed surface the plate was placed from
-  std::vector<double> thread_max_;  // m^2, each thread's largest displacement this step
-  // How the grains (and with them the pair blocks) are cut among the threads, and the grains
-  // left after the pair barrier, kept from one Advance to the next; each thread's seconds in
-  // the last step before the pair barrier and after it, and the grains it left.
-  WorkSplit grain_split_, rest_split_;
-  std::vector<double> sweep_seconds_, after_seconds_;
-  std::vector<Range> left_;
+  double free_surface_ = 0.0;  // m, the undisturbed surface the plate was placed from
+  // How the grains (and with them the pair blocks) are cut among the threads, kept from one
+  // Advance to the next.
+  WorkSplit grain_split_;
   std::vector<Diagnostics> look_parts_;  // a watchdog look's blocks, when threads share them
   struct Look {
     int64_t step = 0;

@@ -1,5 +1,5 @@
-// A barrier for the threads of one parallel region that waits by spinning, then by
-// yielding. The step meets at two barriers; libgomp's `omp barrier` ends each with a futex
+// How the threads of one parallel region wait for each other: by spinning, then by
+// yielding. A step meets at one barrier; libgomp's `omp barrier` ends each with a futex
 // wake-up, a system call whether anyone sleeps or not, and on these virtual machines that
 // took more time than the work of a small step (measured: `furrow bench` on two threads).
 // Yielding after a few tens of microseconds keeps a thread that waits for a descheduled
@@ -17,10 +17,28 @@
 
 namespace furrow {
 
+inline constexpr int kSpins = 4096;  // pauses before the first yield (~10-50 us)
+
+// One pause of a wait: the first kSpins spin, the later ones yield the core.
+inline void Pause(int& spins) {
+  if (spins < kSpins) {
+    ++spins;
+#if defined(__x86_64__)
+    _mm_pause();
+#endif
+  } else {
+    std::this_thread::yield();
+  }
+}
+
+// Returns once `value` (a count that only grows) has reached `at_least`; what the thread that
+// stored it wrote before is then visible.
+inline void AwaitAtLeast(const std::atomic<int64_t>& value, int64_t at_least) {
+  for (int spins = 0; value.load(std::memory_order_acquire) < at_least;) Pause(spins);
+}
+
 class SpinBarrier {
  public:
-  static constexpr int kSpins = 4096;  // pauses before the first yield (~10-50 us)
-
   explicit SpinBarrier(int threads = 1) : threads_(threads) {}
   // The team's size; only while no thread waits.
   void SetThreads(int threads) { threads_ = threads; }
@@ -34,16 +52,7 @@ class SpinBarrier {
       generation_.store(generation + 1, std::memory_order_release);
       return;
     }
-    for (int spins = 0; generation_.load(std::memory_order_acquire) == generation;) {
-      if (spins < kSpins) {
-        ++spins;
-#if defined(__x86_64__)
-        _mm_pause();
-#endif
-      } else {
-        std::this_thread::yield();
-      }
-    }
+    for (int spins = 0; generation_.load(std::memory_order_acquire) == generation;) Pause(spins);
   }
 
  private:

@@ -85,24 +85,21 @@ void BinGrains(const Model& model, const Grains& g, double cutoff, CellGrid& gri
   for (size_t k = 0; k < n; ++k) grid.grains[fill[cell_of[k]]++] = int32_t(k);
 }
 
-// The pairs (i, j and the spring) whose i is a grain of `slice`, in (i, j) order, with
-// the springs of the old list (sorted by (i, j); RemoveGrains and ReorderGrains keep its indices
-// those of the grains now), carried over by a merge walk.
+// The pairs whose i is a grain of `slice`, in (i, j) order, each with its place in the old
+// list (sorted by (i, j); RemoveGrains and ReorderGrains keep its indices those of the grains
+// now), found by a merge walk: there are its spring and its damping.
 void FindPairs(const Model& model, const Grains& g, const CellGrid& grid, const PairList& old,
-               Range slice, PairList& piece) {
-  piece.i.clear();
-  piece.j.clear();
-  piece.xi.clear();
+               Range slice, ListPiece& piece) {
+  for (auto* v : {&piece.i, &piece.j, &piece.origin}) v->clear();
   size_t cursor =
       size_t(std::lower_bound(old.i.begin(), old.i.end(), int32_t(slice.begin)) - old.i.begin());
   // Room for the old list's pairs of the slice and an eighth more (see Size).
   const size_t old_end =
       size_t(std::lower_bound(old.i.begin(), old.i.end(), int32_t(slice.end)) - old.i.begin());
   const size_t room = old_end - cursor + (old_end - cursor) / 8 + 64;
-  for (auto* v : {&piece.i, &piece.j}) {
+  for (auto* v : {&piece.i, &piece.j, &piece.origin}) {
     if (v->capacity() < room) v->reserve(room);
   }
-  if (piece.xi.capacity() < room) piece.xi.reserve(room);
   std::vector<int32_t> candidates;
   for (int64_t k = slice.begin; k < slice.end; ++k) {
     const int32_t a = int32_t(k);
@@ -141,7 +138,7 @@ void FindPairs(const Model& model, const Grains& g, const CellGrid& grid, const 
       const bool kept = cursor < old.size() && old.i[cursor] == a && old.j[cursor] == b;
       piece.i.push_back(a);
       piece.j.push_back(b);
-      piece.xi.push_back(kept ? old.xi[cursor] : 0.0);
+      piece.origin.push_back(kept ? int32_t(cursor) : -1);
     }
   }
 }
@@ -160,10 +157,13 @@ void BuildPairs(const Model& model, State& state) {
     BinGrains(model, g, 2.0 * model.grains.max_radius + model.skin, build.grid);
 #pragma omp section
     {
-      // The old list's pairs and springs, read while the new list is written in place.
-      build.old.i = state.pairs.i;
-      build.old.j = state.pairs.j;
-      build.old.xi = state.pairs.xi;
+      // The old list, read while the new one is written in place: the two trade arrays, and
+      // the new list is written over the one before the old (no copy: at a million grains
+      // 43 MB at every rebuild).
+      build.old.i.swap(state.pairs.i);
+      build.old.j.swap(state.pairs.j);
+      build.old.xi.swap(state.pairs.xi);
+      build.old.damping.swap(state.pairs.damping);
       build.pieces.resize(size_t(omp_get_num_threads()));
     }
   }
@@ -181,18 +181,24 @@ void BuildPairs(const Model& model, State& state) {
     for (auto* v : {&pairs.damping, &pairs.xi}) Size(*v, m);
   }
   {
-    const PairList& piece = build.pieces[thread];
+    const ListPiece& piece = build.pieces[thread];
     PairList& pairs = state.pairs;
     const size_t at = build.offsets[thread];
     std::copy(piece.i.begin(), piece.i.end(), pairs.i.begin() + at);
     std::copy(piece.j.begin(), piece.j.end(), pairs.j.begin() + at);
-    std::copy(piece.xi.begin(), piece.xi.end(), pairs.xi.begin() + at);
-    // The per-pair constant.
-    for (size_t q = at; q < at + piece.size(); ++q) {
-      const int32_t a = pairs.i[q], b = pairs.j[q];
-      pairs.damping[q] = NormalDamping(
-          model.contact.beta, PairDampingMass(g.Mass(a), g.Mass(b), model.contact.average_mass),
-          model.contact.kn);
+    // A kept pair keeps its spring and its damping; a new one has no spring, and its damping
+    // is computed (two divisions, one more and a square root: at 1e5 grains 1.2 % of the run
+    // when every pair did it at every rebuild).
+    const PairList& old = build.old;
+    for (size_t q = 0; q < piece.size(); ++q) {
+      const int32_t from = piece.origin[q];
+      pairs.xi[at + q] = from >= 0 ? old.xi[size_t(from)] : 0.0;
+      pairs.damping[at + q] =
+          from >= 0 ? old.damping[size_t(from)]
+                    : NormalDamping(model.contact.beta,
+                                    PairDampingMass(g.Mass(piece.i[q]), g.Mass(piece.j[q]),
+                                                    model.contact.average_mass),
+                                    model.contact.kn);
     }
   }
 #pragma omp barrier

@@ -32,7 +32,9 @@ size_t StateBytes(const State& s) {
   };
   bytes += pair_bytes(s.pairs) + pair_bytes(s.list_build.old);
   bytes += Bytes(s.force_ring.fx) + Bytes(s.force_ring.fy) + Bytes(s.force_ring.fs);
-  for (const PairList& piece : s.list_build.pieces) bytes += pair_bytes(piece);
+  for (const ListPiece& piece : s.list_build.pieces) {
+    bytes += Bytes(piece.i) + Bytes(piece.j) + Bytes(piece.origin);
+  }
   bytes += Bytes(s.list_build.grid.start) + Bytes(s.list_build.grid.grains);
   return bytes + Bytes(s.walls) + Bytes(s.plate_contacts);
 }

@@ -42,10 +42,12 @@ struct alignas(64) GrainKinematics {
 };
 
 // Half neighbour list: each pair once, i < j by index, sorted by (i, j). The damping is
-// computed when the list is built (a square root the force pass need not redo); the sum
+// computed when a pair enters the list (a square root the force pass need not redo) and kept
+// with it, like xi, while it stays (a grain's mass is set once, with the grain); the sum
 // of the radii the pair loop takes from the grains' lines, which it reads anyway (a stream
-// of memory fewer). A rebuild carries xi over by a merge walk on (i, j); removing or
-// reordering grains remaps i and j first (engine/plate.h), so xi stays with its grains.
+// of memory fewer). A rebuild carries xi and the damping over by a merge walk on (i, j);
+// removing or reordering grains remaps i and j first (engine/plate.h), so both stay with
+// their grains.
 struct PairList {
   std::vector<int32_t> i, j;
   std::vector<double> damping;  // c_n = 2 beta sqrt(m* K_n), N s/m (m* reduced mass)
@@ -119,10 +121,17 @@ struct CellGrid {
 // The neighbour search's working data while the threads rebuild the lists together
 // (engine/neighbor_list.cc): the grid, the old list's pairs and springs (i, j, xi), and
 // each thread's piece of the new one (i, j, xi).
+// One thread's pairs of a rebuild, in (i, j) order, each with its index in the old list (-1:
+// new), where its spring and damping are.
+struct ListPiece {
+  std::vector<int32_t> i, j, origin;
+  size_t size() const { return i.size(); }
+};
+
 struct ListBuild {
   CellGrid grid;
   PairList old;
-  std::vector<PairList> pieces;
+  std::vector<ListPiece> pieces;
   std::vector<size_t> offsets;
 };
 

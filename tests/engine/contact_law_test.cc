@@ -176,7 +176,9 @@ Impact DropOn(bool on_floor, double ratio, double e, double dt) {
     g.inv_mass[1] /= ratio;
     g.inv_inertia[1] /= ratio;
   }
-  // Rebuild so that the pair's damping uses the new reduced mass.
+  // A new list, so that the pair's damping uses the new reduced mass (a rebuild keeps the
+  // damping of the pairs it had: a grain's mass is set once, with the grain).
+  sim.mutable_state().pairs = PairList{};
   BuildNeighborLists(sim.model(), sim.mutable_state());
   Impact impact;
   bool touched = false;

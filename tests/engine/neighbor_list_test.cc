@@ -112,7 +112,7 @@ TEST(NeighborList, AGrowingListKeepsItsArraysNearItsSize) {
   EXPECT_TRUE(near_size(pairs.xi.capacity()));
   EXPECT_TRUE(near_size(pairs.j_pair.capacity()));
   size_t pieces = 0;
-  for (const PairList& piece : state.list_build.pieces) pieces += piece.i.capacity();
+  for (const ListPiece& piece : state.list_build.pieces) pieces += piece.i.capacity();
   EXPECT_LE(double(pieces),
             1.125 * double(pairs.size()) + 64.0 * double(state.list_build.pieces.size()));
 }

@@ -246,5 +246,30 @@ TEST(NeighborList, TangentialHistorySurvivesRebuilds) {
   EXPECT_GT(spread(f), 10.0 * spread(g));
 }
 
+// A rebuild keeps a pair's damping with it, as it keeps its spring, and computes it for the
+// pairs new to the list: after a plow with dozens of rebuilds, and the grains under the plate
+// removed, every pair's damping is still 2 beta sqrt(m* K_n) of its two grains, exactly.
+TEST(NeighborList, EveryPairKeepsTheDampingOfItsTwoGrains) {
+  const Scene scene = testing::SmallBedScene();
+  const Model model = CompileModel(scene);
+  const PreparedBed bed = PrepareBed(model);
+  Simulation sim(model, bed.grains, bed.history);
+  sim.InsertPlate(bed.free_surface);
+  sim.StartPlate();
+  const int64_t before = sim.state().rebuilds;
+  sim.Advance(3000);
+  ASSERT_FALSE(sim.instability());
+  const State& s = sim.state();
+  ASSERT_GE(s.rebuilds - before, 20);
+  const Grains& g = s.grains;
+  for (size_t p = 0; p < s.pairs.size(); ++p) {
+    const double ma = 1.0 / g.inv_mass[size_t(s.pairs.i[p])];
+    const double mb = 1.0 / g.inv_mass[size_t(s.pairs.j[p])];
+    const double reduced = ma * mb / (ma + mb);
+    ASSERT_EQ(s.pairs.damping[p], 2.0 * model.contact.beta * std::sqrt(reduced * model.contact.kn))
+        << "pair " << p;
+  }
+}
+
 }  // namespace
 }  // namespace furrow

@@ -48,7 +48,7 @@ std::vector<TableSpec> BuildSchema() {
       {.name = "threads", .field = FURROW_FIELD(int, threads), .range = Between(1, kMaxThreads),
        .meaning = "OpenMP threads; results are the same for any count; a run uses at most the "
                   "machine's cores",
-       .range_reason = "the threads meet at two barriers a step: beyond a few hundred they only "
+       .range_reason = "the threads meet at a barrier every step: beyond a few hundred they only "
                        "wait for each other, and tens of thousands exhaust the threads' stacks"},
       {.name = "quality", .field = FURROW_FIELD(std::string, quality),
        .choices = {"paper", "fast", "preview"}, .default_text = "none",

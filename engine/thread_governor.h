@@ -1,5 +1,5 @@
 // How many threads the next chunk of steps gets: the run's count, or one thread when that
-// is faster. Threads that meet at two barriers a step wait for each other whenever another
+// is faster. Threads that meet every step wait for each other whenever another
 // process takes one of their cores; then two threads run at a third to a half of one
 // thread's speed (measured: `furrow bench --grains 1e4` beside a busy loop). The governor
 // times the chunks and now and then runs a few chunks on the other count, switching when

@@ -1,6 +1,6 @@
 // How one of a step's shared loops is cut among the threads: each thread's share of the
 // items, moved after every timed pass toward shares that take the threads equal times.
-// Equal cuts left each thread waiting 6-8 us a step for the other at the two step barriers
+// Equal cuts left each thread waiting 6-8 us a step for the other at the step's barriers
 // on a 10,117-grain bed (one thread's slice of the grains holds more pairs and boundary
 // contacts; the master's part of the pair loop waits for the serial end of the step before), a
 // sixth of a 100 us step; and on these virtual machines one core is at times slower than the

@@ -302,4 +302,14 @@ void BuildNeighborLists(const Model& model, State& state) {
   }
 }
 
+void BuildNeighborListsAlone(const Model& model, State& state) {
+  if (!omp_in_parallel()) {
+    BuildNeighborLists(model, state);
+    return;
+  }
+  // A region of one thread inside the caller's: the build's constructs bind to it.
+#pragma omp parallel num_threads(1)
+  BuildNeighborLists(model, state);
+}
+
 }  // namespace furrow

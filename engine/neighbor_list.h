@@ -34,4 +34,9 @@ bool NeedsRebuild(const Model& model, const Plate& plate, double max_displacemen
 // built and every thread past them); outside one, the calling thread does it all.
 void BuildNeighborLists(const Model& model, State& state);
 
+// The same for a thread that builds the lists alone, wherever it runs: inside the parallel
+// region of a caller that steps several simulations at once, one a thread, the work-shared
+// build would bind to that region's team and crash (measured).
+void BuildNeighborListsAlone(const Model& model, State& state);
+
 }  // namespace furrow

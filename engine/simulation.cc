@@ -73,7 +73,7 @@ Simulation::Simulation(const Model& model, const Snapshot& bed,
   g.y_ref = g.y;
   state_.drag_dissipated.assign(n, 0.0);
   state_.friction = model_.contact.friction;
-  BuildNeighborLists(model_, state_);
+  BuildNeighborListsAlone(model_, state_);
   RestoreHistory(history);
   Rebuild();
 }
@@ -122,7 +122,7 @@ std::vector<ContactHistory> Simulation::ContactHistories() const {
 // the next step advances them once, as every step does.
 void Simulation::Rebuild() {
   looked_.reset();
-  BuildNeighborLists(model_, state_);
+  BuildNeighborListsAlone(model_, state_);
   SyncKinematics(state_);
   const std::vector<double> pair_xi = state_.pairs.xi, wall_xi = state_.walls.xi,
                             plate_xi = state_.plate_contacts.xi;
@@ -439,7 +439,7 @@ void Simulation::Advance(int64_t steps) {
       lap(Stage::kIntegrate);
       if (NeedsRebuild(model_, plate, std::sqrt(max_d2))) {
         StoreKinematics(state_);
-        BuildNeighborLists(model_, state_);
+        BuildNeighborListsAlone(model_, state_);
         plate.x_at_build = plate.pose.lower_x;
       }
       lap(Stage::kNeighbors);
@@ -536,7 +536,7 @@ void Simulation::StartPlate() {
 void Simulation::Reorder(const std::vector<int32_t>& order) {
   looked_.reset();
   ReorderGrains(state_, order);
-  BuildNeighborLists(model_, state_);
+  BuildNeighborListsAlone(model_, state_);
   SyncKinematics(state_);
 }
 

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <memory>
 #include <numeric>
 #include <string>
 #include <vector>
@@ -61,6 +62,34 @@ TEST(Simulation, ThreadCountDoesNotChangeTheResult) {
   EXPECT_EQ(one.final_hash, two.final_hash);
   EXPECT_EQ(one.drag, three.drag);
   EXPECT_EQ(one.final_hash, three.final_hash);
+}
+#endif
+
+#ifdef _OPENMP
+// A caller may step several simulations at once, one a thread of its own parallel region:
+// each then runs alone (its rebuilds included), with the numbers it has when stepped by
+// itself. (Its rebuilds shared their work with the caller's team, and crashed.)
+TEST(Simulation, SimulationsSteppedSideBySideInTheCallersThreadsRunAlone) {
+  Scene scene = testing::SmallBedScene();
+  const Model model = CompileModel(scene);
+  omp_set_num_threads(1);
+  const PreparedBed bed = PrepareBed(model);
+  std::vector<std::unique_ptr<Simulation>> sims;
+  for (int k = 0; k < 3; ++k) {
+    sims.push_back(std::make_unique<Simulation>(model, bed.grains, bed.history));
+    sims.back()->InsertPlate(bed.free_surface);
+    sims.back()->StartPlate();
+  }
+  sims[0]->Advance(400);  // by itself
+#pragma omp parallel num_threads(2)
+  sims[size_t(1 + omp_get_thread_num())]->Advance(400);
+  ASSERT_GT(sims[0]->state().rebuilds, 3);
+  for (int k = 1; k < 3; ++k) {
+    ASSERT_FALSE(sims[size_t(k)]->instability());
+    EXPECT_EQ(sims[size_t(k)]->state().rebuilds, sims[0]->state().rebuilds);
+    EXPECT_EQ(sims[size_t(k)]->state().grains.x, sims[0]->state().grains.x);
+    EXPECT_EQ(sims[size_t(k)]->drag(), sims[0]->drag());
+  }
 }
 #endif
 

@@ -16,6 +16,7 @@
 #include "engine/fnv1a.h"
 #include "engine/forces.h"
 #include "engine/model.h"
+#include "engine/neighbor_list.h"
 #include "engine/state.h"
 
 namespace furrow {
@@ -373,6 +374,8 @@ Simulation LoadCheckpoint(const std::string& path, const Model& model) {
   s.walls.dissipated.assign(s.walls.grain.size(), StepDissipation{});
   s.walls.at_edge.assign(s.walls.grain.size(), 0);
   s.plate_contacts.dissipated.assign(s.plate_contacts.grain.size(), StepDissipation{});
+  for (BoundaryList* list : {&s.walls, &s.plate_contacts})
+    SetBoundaryDamping(model, s.grains, *list);
   PrepareForceBuffers(s);
   sim.RestoreState(std::move(s));
   return sim;

@@ -237,14 +237,13 @@ namespace {
 // Contact c of a boundary list: grain k against a flat or curved boundary whose surface
 // moves with velocity (bvx, bvy); n points from the grain's centre to the contact.
 // Same law as a grain pair with the other body's radius and mass taken to infinity.
-void BoundaryContact(const ContactLawParams& law, double stiffness_for_damping, double beta,
-                     double dt, const GrainKinematics& q, Grains& g, int32_t k, double nx,
-                     double ny, double overlap, double bvx, double bvy, BoundaryList& list,
-                     size_t c) {
+void BoundaryContact(const ContactLawParams& law, double dt, const GrainKinematics& q, Grains& g,
+                     int32_t k, double nx, double ny, double overlap, double bvx, double bvy,
+                     BoundaryList& list, size_t c) {
   const double dvx = bvx - q.vx, dvy = bvy - q.vy;
   const double approach = -(dvx * nx + dvy * ny);
   const double slip = (-dvx * ny + dvy * nx) - q.omega * q.radius;
-  const double damping = NormalDamping(beta, 1.0 / q.inv_mass, stiffness_for_damping);
+  const double damping = list.damping[c];
   const double before = list.xi[c];
   double s;
   const double fn = LinearContactForce(law, damping, overlap, approach, slip, dt, list.xi[c], s);
@@ -300,8 +299,7 @@ void AddBoundaryForces(const Model& model, State& state, Range slice, const Plat
         overlap = q.radius - q.y;
         break;
     }
-    BoundaryContact(wall_law, contact.kn, contact.beta, model.dt, q, g, k, nx, ny, overlap, 0.0,
-                    0.0, walls, c);
+    BoundaryContact(wall_law, model.dt, q, g, k, nx, ny, overlap, 0.0, 0.0, walls, c);
     walls.cx[c] = q.x + q.radius * nx;
     walls.cy[c] = q.y + q.radius * ny;
   }
@@ -343,8 +341,7 @@ void AddBoundaryForces(const Model& model, State& state, Range slice, const Plat
       nx = -side * face_nx;
       ny = -side * face_ny;
     }
-    BoundaryContact(plate_law, model.plate.kn, contact.beta, model.dt, q, g, k, nx, ny, overlap,
-                    plate.vx, 0.0, list, c);
+    BoundaryContact(plate_law, model.dt, q, g, k, nx, ny, overlap, plate.vx, 0.0, list, c);
   }
 }
 

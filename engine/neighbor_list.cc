@@ -252,6 +252,7 @@ void BuildWallList(const Model& model, State& state) {
     if (g.y[k] < reach) add(k, kWallBottom);
   }
   ResizeForces(list);
+  SetBoundaryDamping(model, g, list);
 }
 
 void BuildPlateList(const Model& model, State& state) {
@@ -273,6 +274,7 @@ void BuildPlateList(const Model& model, State& state) {
     }
   }
   ResizeForces(list);
+  SetBoundaryDamping(model, g, list);
 }
 
 }  // namespace
@@ -299,6 +301,15 @@ void BuildNeighborLists(const Model& model, State& state) {
       state.plate.x_at_build = state.plate.pose.lower_x;
       ++state.rebuilds;
     }
+  }
+}
+
+void SetBoundaryDamping(const Model& model, const Grains& g, BoundaryList& list) {
+  list.damping.resize(list.grain.size());
+  for (size_t c = 0; c < list.grain.size(); ++c) {
+    const double kn = list.wall[c] == kPlate ? model.plate.kn : model.contact.kn;
+    list.damping[c] =
+        NormalDamping(model.contact.beta, 1.0 / g.inv_mass[size_t(list.grain[c])], kn);
   }
 }
 

@@ -34,6 +34,12 @@ bool NeedsRebuild(const Model& model, const Plate& plate, double max_displacemen
 // built and every thread past them); outside one, the calling thread does it all.
 void BuildNeighborLists(const Model& model, State& state);
 
+// Each entry's normal damping: the grain against a body of infinite mass, with the wall's
+// K_n or the plate's (a constant of the list, as a pair's is of the pair list: a square root
+// and a division less for every contact at every step, the walls' stage 0.96 -> 0.75 ns a
+// grain-step at a thousand grains, 0.51 -> 0.39 at ten thousand).
+void SetBoundaryDamping(const Model& model, const Grains& g, BoundaryList& list);
+
 // The same for a thread that builds the lists alone, wherever it runs: inside the parallel
 // region of a caller that steps several simulations at once, one a thread, the work-shared
 // build would bind to that region's team and crash (measured).

@@ -55,7 +55,9 @@ void CompactBoundary(BoundaryList& list, const std::vector<int32_t>& new_index) 
   }
   Compact(list.grain, drop);
   Compact(list.wall, drop);
-  for (auto* v : {&list.xi, &list.fx, &list.fy, &list.cx, &list.cy}) Compact(*v, drop);
+  for (auto* v : {&list.xi, &list.damping, &list.fx, &list.fy, &list.cx, &list.cy}) {
+    Compact(*v, drop);
+  }
   Compact(list.dissipated, drop);
   Compact(list.at_edge, drop);
 }
@@ -70,7 +72,9 @@ void RemapBoundary(BoundaryList& list, const std::vector<int32_t>& new_index) {
                    [&](int32_t a, int32_t b) { return list.grain[a] < list.grain[b]; });
   Permute(list.grain, order);
   Permute(list.wall, order);
-  for (auto* v : {&list.xi, &list.fx, &list.fy, &list.cx, &list.cy}) Permute(*v, order);
+  for (auto* v : {&list.xi, &list.damping, &list.fx, &list.fy, &list.cx, &list.cy}) {
+    Permute(*v, order);
+  }
   Permute(list.dissipated, order);
   Permute(list.at_edge, order);
 }

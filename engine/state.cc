@@ -8,8 +8,8 @@ size_t Bytes(const std::vector<T>& v) {
   return v.capacity() * sizeof(T);
 }
 size_t Bytes(const BoundaryList& l) {
-  return Bytes(l.grain) + Bytes(l.wall) + Bytes(l.xi) + Bytes(l.fx) + Bytes(l.fy) + Bytes(l.cx) +
-         Bytes(l.cy) + Bytes(l.dissipated) + Bytes(l.at_edge);
+  return Bytes(l.grain) + Bytes(l.wall) + Bytes(l.xi) + Bytes(l.damping) + Bytes(l.fx) +
+         Bytes(l.fy) + Bytes(l.cx) + Bytes(l.cy) + Bytes(l.dissipated) + Bytes(l.at_edge);
 }
 }  // namespace
 

@@ -76,10 +76,12 @@ struct PairList {
 // Grains close to one of the container walls or to the plate.
 struct BoundaryList {
   std::vector<int32_t> grain;
-  std::vector<int32_t> wall;                // BoundaryId (engine/boundary.h): a wall, or kPlate
-  std::vector<double> xi;                   // m, tangential history
-  std::vector<double> fx, fy;               // N, force on the grain this step (0 when apart)
-  std::vector<double> cx, cy;               // m, contact point this step
+  std::vector<int32_t> wall;    // BoundaryId (engine/boundary.h): a wall, or kPlate
+  std::vector<double> xi;       // m, tangential history
+  std::vector<double> damping;  // N s/m, c_n = 2 beta sqrt(m K_n) of the grain against it
+                                // (set with the list: SetBoundaryDamping)
+  std::vector<double> fx, fy;   // N, force on the grain this step (0 when apart)
+  std::vector<double> cx, cy;   // m, contact point this step
   std::vector<StepDissipation> dissipated;  // J, this step
   std::vector<uint8_t> at_edge;  // the plate list: the grain faces a rounded edge (1) or the
                                  // flat face (0) this step

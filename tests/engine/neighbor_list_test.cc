@@ -248,8 +248,9 @@ TEST(NeighborList, TangentialHistorySurvivesRebuilds) {
 
 // A rebuild keeps a pair's damping with it, as it keeps its spring, and computes it for the
 // pairs new to the list: after a plow with dozens of rebuilds, and the grains under the plate
-// removed, every pair's damping is still 2 beta sqrt(m* K_n) of its two grains, exactly.
-TEST(NeighborList, EveryPairKeepsTheDampingOfItsTwoGrains) {
+// removed, every pair's damping is still 2 beta sqrt(m* K_n) of its two grains, exactly; and
+// every wall's and plate's contact has its grain's.
+TEST(NeighborList, EveryContactHasTheDampingOfItsBodies) {
   const Scene scene = testing::SmallBedScene();
   const Model model = CompileModel(scene);
   const PreparedBed bed = PrepareBed(model);
@@ -268,6 +269,17 @@ TEST(NeighborList, EveryPairKeepsTheDampingOfItsTwoGrains) {
     const double reduced = ma * mb / (ma + mb);
     ASSERT_EQ(s.pairs.damping[p], 2.0 * model.contact.beta * std::sqrt(reduced * model.contact.kn))
         << "pair " << p;
+  }
+  // A wall's and the plate's contacts: the grain's own mass, the wall's or the plate's K_n.
+  ASSERT_GT(s.walls.grain.size(), 0u);
+  ASSERT_GT(s.plate_contacts.grain.size(), 0u);
+  for (const BoundaryList* list : {&s.walls, &s.plate_contacts}) {
+    ASSERT_EQ(list->damping.size(), list->grain.size());
+    for (size_t c = 0; c < list->grain.size(); ++c) {
+      const double m = 1.0 / g.inv_mass[size_t(list->grain[c])];
+      const double kn = list == &s.walls ? model.contact.kn : model.plate.kn;
+      ASSERT_EQ(list->damping[c], 2.0 * model.contact.beta * std::sqrt(m * kn)) << "entry " << c;
+    }
   }
 }
 

@@ -81,6 +81,16 @@ double PeakResidentBytes() {
   return double(usage.ru_maxrss) * 1024.0;
 }
 
+// What the two-thread column depends on most here: how far apart the host has put the cores
+// (app/machine.h). Measured first, before OpenMP's threads exist (they spin a while after each
+// region, and the measuring thread would share a core with one).
+void PrintCoreRoundTrip() {
+  std::printf(
+      "(a cache line from core to core and back: %.0f ns now; two threads shared a "
+      "step well at 70-110 ns, less well at 330-430 ns)\n\n",
+      CoreRoundTripNanoseconds());
+}
+
 // `--grains N,...`: one row per bed size, on one thread and on all, with the time of
 // each stage per grain-step. Timed steps follow the size (about 1e8 grain-steps a row,
 // at least 100 steps, within the scene's plate.travel), unless --steps says. The plate relaxes 200
@@ -165,6 +175,7 @@ int BenchCommand(const BenchOptions& options) {
     std::fprintf(stderr, "furrow: note: %d threads asked for, %d cores here: up to %d\n",
                  options.max_threads, cores, cores);
   }
+  if (max_threads > 1) PrintCoreRoundTrip();
   if (!options.grains.empty()) return ScalingTable(scene, options, max_threads);
   std::vector<BenchResult> results;
   for (int threads = 1; threads <= max_threads; threads *= 2) {

@@ -84,11 +84,12 @@ double PeakResidentBytes() {
 // What the two-thread column depends on most here: how far apart the host has put the cores
 // (app/machine.h). Measured first, before OpenMP's threads exist (they spin a while after each
 // region, and the measuring thread would share a core with one).
-void PrintCoreRoundTrip() {
+void PrintCoreRoundTrip(double nanoseconds) {
+  if (nanoseconds <= 0.0) return;
   std::printf(
-      "(a cache line from core to core and back: %.0f ns now; two threads shared a "
-      "step well at 70-110 ns, less well at 330-430 ns)\n\n",
-      CoreRoundTripNanoseconds());
+      "(a cache line from core to core and back: %.0f ns at the start; two threads shared a "
+      "step well at 70-110 ns, less well at 330-430 ns)\n",
+      nanoseconds);
 }
 
 // `--grains N,...`: one row per bed size, on one thread and on all, with the time of
@@ -96,7 +97,8 @@ void PrintCoreRoundTrip() {
 // at least 100 steps, within the scene's plate.travel), unless --steps says. The plate relaxes 200
 // steps, not the run's plate.relax_steps: the bench measures speed, and a big bed at rest costs
 // minutes.
-int ScalingTable(const Scene& scene, const BenchOptions& options, int max_threads) {
+int ScalingTable(const Scene& scene, const BenchOptions& options, int max_threads,
+                 double round_trip) {
   std::printf(
       "furrow bench: %s, plow phase, beds of copies of its settled bed side by side "
       "(pair kernel: %s)\n\n",
@@ -137,6 +139,7 @@ int ScalingTable(const Scene& scene, const BenchOptions& options, int max_thread
       "\n(%d threads; speedup = all threads / one thread; B/grain = the simulation's "
       "arrays per grain)\n",
       max_threads);
+  PrintCoreRoundTrip(round_trip);
   return kExitOk;
 }
 
@@ -175,8 +178,8 @@ int BenchCommand(const BenchOptions& options) {
     std::fprintf(stderr, "furrow: note: %d threads asked for, %d cores here: up to %d\n",
                  options.max_threads, cores, cores);
   }
-  if (max_threads > 1) PrintCoreRoundTrip();
-  if (!options.grains.empty()) return ScalingTable(scene, options, max_threads);
+  const double round_trip = max_threads > 1 ? CoreRoundTripNanoseconds() : 0.0;
+  if (!options.grains.empty()) return ScalingTable(scene, options, max_threads, round_trip);
   std::vector<BenchResult> results;
   for (int threads = 1; threads <= max_threads; threads *= 2) {
     results.push_back(Measure(model, CachedBedSource(scene), threads, options.steps));
@@ -186,6 +189,7 @@ int BenchCommand(const BenchOptions& options) {
           "%d steps\n",
           model.name.c_str(), (long long)results[0].grains, Degrees(model.plate.shape.angle),
           model.plate.speed, options.steps);
+      PrintCoreRoundTrip(round_trip);
     }
   }
   if (results.back().threads != max_threads) {

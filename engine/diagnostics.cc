@@ -117,10 +117,10 @@ int64_t DiagnoseBlockCount(const State& state) {
   return (n + kDiagnoseBlock - 1) / kDiagnoseBlock + (m + kDiagnoseBlock - 1) / kDiagnoseBlock;
 }
 
-Diagnostics DiagnoseBlock(const Model& model, const State& state, int64_t block) {
+void DiagnoseBlock(const Model& model, const State& state, int64_t block, Diagnostics& d) {
   const int64_t n = int64_t(state.grains.size()), m = int64_t(state.pairs.size());
   const int64_t grain_blocks = (n + kDiagnoseBlock - 1) / kDiagnoseBlock;
-  Diagnostics d;
+  d = Diagnostics{};
   if (block < grain_blocks) {
     const int64_t first = block * kDiagnoseBlock;
     AddGrains(model, state.grains, first, std::min(n, first + kDiagnoseBlock), d);
@@ -128,7 +128,6 @@ Diagnostics DiagnoseBlock(const Model& model, const State& state, int64_t block)
     const int64_t first = (block - grain_blocks) * kDiagnoseBlock;
     AddPairs(model, state, first, std::min(m, first + kDiagnoseBlock), d);
   }
-  return d;
 }
 
 Diagnostics DiagnoseTotal(const Model& model, const State& state,
@@ -145,7 +144,7 @@ Diagnostics DiagnoseTotal(const Model& model, const State& state,
 Diagnostics Diagnose(const Model& model, const State& state) {
   const int64_t blocks = DiagnoseBlockCount(state);
   std::vector<Diagnostics> parts(static_cast<size_t>(blocks));
-  for (int64_t b = 0; b < blocks; ++b) parts[size_t(b)] = DiagnoseBlock(model, state, b);
+  for (int64_t b = 0; b < blocks; ++b) DiagnoseBlock(model, state, b, parts[size_t(b)]);
   return DiagnoseTotal(model, state, parts);
 }
 

@@ -39,7 +39,10 @@ Diagnostics Diagnose(const Model& model, const State& state);
 // out (Simulation::Advance): DiagnoseBlock for each of the DiagnoseBlockCount blocks, then
 // DiagnoseTotal of the parts in block order. The same numbers whoever does which block.
 int64_t DiagnoseBlockCount(const State& state);
-Diagnostics DiagnoseBlock(const Model& model, const State& state, int64_t block);
+// Into `part` (an element of the caller's array, as the sums were when they were first
+// measured: summed in registers instead, the compiler fuses their multiply-adds and the
+// energies change in their last bits).
+void DiagnoseBlock(const Model& model, const State& state, int64_t block, Diagnostics& part);
 Diagnostics DiagnoseTotal(const Model& model, const State& state,
                           std::span<const Diagnostics> parts);
 

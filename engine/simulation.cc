@@ -403,7 +403,7 @@ void Simulation::Advance(int64_t steps) {
       step_barrier.Wait();
       const Range share = ThreadSlice(int64_t(look_parts_.size()));
       for (int64_t b = share.begin; b < share.end; ++b)
-        look_parts_[size_t(b)] = DiagnoseBlock(model_, state_, b);
+        DiagnoseBlock(model_, state_, b, look_parts_[size_t(b)]);
       step_barrier.Wait();
       if (master) {
         const Diagnostics diagnosis = DiagnoseTotal(model_, state_, look_parts_);

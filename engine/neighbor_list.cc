@@ -227,8 +227,11 @@ void IndexPairs(State& state) {
   IndexPairGroups(pairs);
 }
 
+// Every per-entry array the size of the list (the damping is set after: SetBoundaryDamping).
 void ResizeForces(BoundaryList& list) {
-  for (auto* v : {&list.fx, &list.fy, &list.cx, &list.cy}) v->assign(list.grain.size(), 0.0);
+  for (auto* v : {&list.damping, &list.fx, &list.fy, &list.cx, &list.cy}) {
+    v->assign(list.grain.size(), 0.0);
+  }
   list.dissipated.assign(list.grain.size(), StepDissipation{});
   list.at_edge.assign(list.grain.size(), 0);
 }

@@ -227,11 +227,10 @@ void IndexPairs(State& state) {
   IndexPairGroups(pairs);
 }
 
-// Every per-entry array the size of the list (the damping is set after: SetBoundaryDamping).
-void ResizeForces(BoundaryList& list) {
-  for (auto* v : {&list.damping, &list.fx, &list.fy, &list.cx, &list.cy}) {
-    v->assign(list.grain.size(), 0.0);
-  }
+// Every per-entry array the size of the list, the damping set.
+void SizeEntries(const Model& model, const Grains& g, BoundaryList& list) {
+  SetBoundaryDamping(model, g, list);
+  for (auto* v : {&list.fx, &list.fy, &list.cx, &list.cy}) v->assign(list.grain.size(), 0.0);
   list.dissipated.assign(list.grain.size(), StepDissipation{});
   list.at_edge.assign(list.grain.size(), 0);
 }
@@ -254,8 +253,7 @@ void BuildWallList(const Model& model, State& state) {
     if (model.width - g.x[k] < reach) add(k, kWallRight);
     if (g.y[k] < reach) add(k, kWallBottom);
   }
-  ResizeForces(list);
-  SetBoundaryDamping(model, g, list);
+  SizeEntries(model, g, list);
 }
 
 void BuildPlateList(const Model& model, State& state) {
@@ -265,7 +263,7 @@ void BuildPlateList(const Model& model, State& state) {
   list.grain.clear();
   list.wall.clear();
   list.xi.clear();
-  ResizeForces(list);
+  SizeEntries(model, g, list);
   if (!state.plate.present) return;
   for (size_t k = 0; k < g.size(); ++k) {
     double cx, cy;
@@ -276,8 +274,7 @@ void BuildPlateList(const Model& model, State& state) {
       list.xi.push_back(Lookup(history, PairKey(g.id[k], BoundaryKeyId(kPlate))));
     }
   }
-  ResizeForces(list);
-  SetBoundaryDamping(model, g, list);
+  SizeEntries(model, g, list);
 }
 
 }  // namespace

@@ -35,16 +35,15 @@ void Watchdog::Arm(const State& state, const Diagnostics& d) {
   reference_work_ = state.energy.plate_work;
   // Energy of lifting every grain by one mean radius: a scale that is never zero.
   const Grains& g = state.grains;
-  double mass = 0.0, top = 0.0, mean_r = 0.0;
+  double mass = 0.0, mean_r = 0.0;
   for (size_t k = 0; k < g.size(); ++k) {
     mass += g.Mass(k);
-    top = std::max(top, g.y[k]);
     mean_r += g.radius[k];
   }
   mean_r /= std::max<size_t>(g.size(), 1);
   energy_scale_ = d.kinetic_energy + d.elastic_energy + mass * kGravity * mean_r;
   // Grains may fly above the box's top (it has no lid), but not twice as high.
-  y_limit_ = 2.0 * std::max(top, height_);
+  y_limit_ = 2.0 * std::max({0.0, d.highest, height_});
 }
 
 std::string Watchdog::TimeStepAdvice() const {

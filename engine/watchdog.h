@@ -41,7 +41,8 @@ class Watchdog {
   explicit Watchdog(const Model& model);
 
   // Takes the current energy as the reference: energy may only fall below it plus the
-  // work the plate does from now on.
+  // work the plate does from now on. `diagnostics` are the state's (Diagnose), whose highest
+  // grain also sets how high a grain may fly.
   void Arm(const State& state, const Diagnostics& diagnostics);
 
   // Also keeps the largest overlap it is shown (peak()).

@@ -124,8 +124,10 @@ struct CellGrid {
 // (engine/neighbor_list.cc): the grid, the old list's pairs and springs (i, j, xi), and
 // each thread's piece of the new one (i, j, xi).
 // One thread's pairs of a rebuild, in (i, j) order, each with its index in the old list (-1:
-// new), where its spring and damping are.
-struct ListPiece {
+// new), where its spring and damping are. A line of its own: side by side, the threads' pieces
+// shared the line of their vectors' ends, which every pair found moves (in the host's slow
+// spells the two threads' search of a 1e4-grain bed took as long as one thread's).
+struct alignas(64) ListPiece {
   std::vector<int32_t> i, j, origin;
   size_t size() const { return i.size(); }
 };

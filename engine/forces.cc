@@ -31,7 +31,7 @@ void ComputePairForces(const Model& model, State& state, int buffer) {
 }
 
 void ComputePairForces(const Model& model, State& state, int buffer, Range blocks,
-                       const PairForceSlots& slots) {
+                       const PairForceSlots& slots, int64_t fetch_from) {
   PairList& pairs = state.pairs;
   double* dissipated = pairs.block_dissipation[buffer].data();
   const ContactLawParams law = MakeContactLaw(model.contact.kn, model.contact.ks, state.friction,
@@ -57,7 +57,8 @@ void ComputePairForces(const Model& model, State& state, int buffer, Range block
     // ahead of the i, the hardware did not fetch ahead (at a million grains the pair stage
     // 11.9 -> 9.4 ns a grain-step, all asked for at the block's start; asking two or three
     // blocks ahead was slower). How the kernel spreads the requests: engine/pair_kernel.cc.
-    if (state.fetch_ahead && block + 1 < all_blocks) {
+    if (block + 1 < all_blocks &&
+        (state.fetch_ahead || pairs.max_j_before[size_t(block + 2)] >= fetch_from)) {
       block_args.fetch_first = pairs.i[size_t(end)];
       block_args.fetch_last = std::min(int64_t(pairs.max_j_before[size_t(block + 2)]), grains - 1);
       block_args.list_size = m;
@@ -134,40 +135,41 @@ void StoreKinematics(State& state, Range slice) {
 }
 
 void GatherForces(const Model& model, State& state) {
-  GatherForces(model, state, {0, int64_t(state.grains.size())}, OwnSlots(state));
+  GatherForces(model, state, {0, int64_t(state.grains.size())}, OwnSlots(state),
+               OwnForces(state.grains));
 }
 
 namespace {
 
-// Gravity, the background drag and the torque arm on the pair sums already in g.fx, g.fy
-// and g.torque (the sum of F_s).
-void FinishGrainForces(const Model& model, State& state, Range slice) {
-  Grains& g = state.grains;
-  double* __restrict fx = g.fx.data();
-  double* __restrict fy = g.fy.data();
-  double* __restrict torque = g.torque.data();
+// Gravity, the background drag and the torque arm on the pair sums already in the grains'
+// forces (the torque holds the sum of F_s).
+void FinishGrainForces(const Model& model, State& state, Range slice, const GrainForces& out) {
+  const Grains& g = state.grains;
+  double* __restrict fx = out.fx;
+  double* __restrict fy = out.fy;
+  double* __restrict torque = out.torque;
+  const int64_t o = out.first;
   double* __restrict drag_dissipated = state.drag_dissipated.data();
   const GrainKinematics* __restrict kin = state.kinematics.data();
   const double* __restrict inv_mass = g.inv_mass.data();
   const double* __restrict radius = g.radius.data();
   const double gravity = model.gravity, gamma = state.background_damping, dt = model.dt;
   if (gamma == 0.0) {
-    // No drag (every run): no velocities to read.
 #pragma omp simd
     for (int64_t k = slice.begin; k < slice.end; ++k) {
       const double mass = 1.0 / inv_mass[k];
-      fy[k] = fy[k] - mass * gravity;
+      fy[k - o] = fy[k - o] - mass * gravity;
       // Both grains of a pair feel the same-signed torque r F_s (see ComputePairForces).
-      torque[k] = radius[k] * torque[k];
+      torque[k - o] = radius[k] * torque[k - o];
     }
     return;
   }
 #pragma omp simd
   for (int64_t k = slice.begin; k < slice.end; ++k) {
     const double mass = 1.0 / inv_mass[k];
-    fx[k] = fx[k] - gamma * mass * kin[k].vx;
-    fy[k] = fy[k] - mass * (gravity + gamma * kin[k].vy);
-    torque[k] = radius[k] * torque[k];
+    fx[k - o] = fx[k - o] - gamma * mass * kin[k].vx;
+    fy[k - o] = fy[k - o] - mass * (gravity + gamma * kin[k].vy);
+    torque[k - o] = radius[k] * torque[k - o];
   }
   // The drag's work on the velocities it acts on (the pour and the relaxation only).
   for (int64_t k = slice.begin; k < slice.end; ++k) {
@@ -182,8 +184,8 @@ void FinishGrainForces(const Model& model, State& state, Range slice) {
 // kept this one from it: the gather stage 15 % faster apart). Adding the pairs in list
 // order to their two grains instead gives the same sums but was 1.4x slower: the stores
 // to a grain wait on each other.
-void GatherPairForces(State& state, Range slice, const PairForceSlots& slots) {
-  Grains& g = state.grains;
+void GatherPairForces(State& state, Range slice, const PairForceSlots& slots,
+                      const GrainForces& out) {
   const PairList& pairs = state.pairs;
   const int32_t* i_start = pairs.i_start.data();
   const int32_t* j_start = pairs.j_start.data();
@@ -196,9 +198,10 @@ void GatherPairForces(State& state, Range slice, const PairForceSlots& slots) {
   // for kFetchAheadGrains ahead, a line every eight grains: at a million grains the gather
   // stage 3.9 -> 3.5 ns a grain-step. (The same for the gather's own lists, and for the
   // forces it writes, was slower or no faster.)
-  const double* inv_mass = g.inv_mass.data();
-  const double* radius = g.radius.data();
-  const int64_t fetch_below = state.fetch_ahead ? int64_t(g.size()) - kFetchAheadGrains : 0;
+  const double* inv_mass = state.grains.inv_mass.data();
+  const double* radius = state.grains.radius.data();
+  const int64_t fetch_below =
+      state.fetch_ahead ? int64_t(state.grains.size()) - kFetchAheadGrains : 0;
   for (int64_t k = slice.begin; k < slice.end; ++k) {
     FetchAhead(k, fetch_below, inv_mass, radius);
     // In pair order: the pairs k is j of have the smaller i, so they come first.
@@ -215,21 +218,18 @@ void GatherPairForces(State& state, Range slice, const PairForceSlots& slots) {
       fy += pfy[p];
       fs += pfs[p];
     }
-    g.fx[k] = fx;
-    g.fy[k] = fy;
-    g.torque[k] = fs;
+    out.fx[k - out.first] = fx;
+    out.fy[k - out.first] = fy;
+    out.torque[k - out.first] = fs;
   }
 }
 
 }  // namespace
 
-void GatherForces(const Model& model, State& state, Range slice) {
-  GatherForces(model, state, slice, OwnSlots(state));
-}
-
-void GatherForces(const Model& model, State& state, Range slice, const PairForceSlots& slots) {
-  GatherPairForces(state, slice, slots);
-  FinishGrainForces(model, state, slice);
+void GatherForces(const Model& model, State& state, Range slice, const PairForceSlots& slots,
+                  const GrainForces& out) {
+  GatherPairForces(state, slice, slots, out);
+  FinishGrainForces(model, state, slice, out);
 }
 
 namespace {
@@ -237,9 +237,9 @@ namespace {
 // Contact c of a boundary list: grain k against a flat or curved boundary whose surface
 // moves with velocity (bvx, bvy); n points from the grain's centre to the contact.
 // Same law as a grain pair with the other body's radius and mass taken to infinity.
-void BoundaryContact(const ContactLawParams& law, double dt, const GrainKinematics& q, Grains& g,
-                     int32_t k, double nx, double ny, double overlap, double bvx, double bvy,
-                     BoundaryList& list, size_t c) {
+void BoundaryContact(const ContactLawParams& law, double dt, const GrainKinematics& q,
+                     const GrainForces& out, int32_t k, double nx, double ny, double overlap,
+                     double bvx, double bvy, BoundaryList& list, size_t c) {
   const double dvx = bvx - q.vx, dvy = bvy - q.vy;
   const double approach = -(dvx * nx + dvy * ny);
   const double slip = (-dvx * ny + dvy * nx) - q.omega * q.radius;
@@ -249,9 +249,9 @@ void BoundaryContact(const ContactLawParams& law, double dt, const GrainKinemati
   const double fn = LinearContactForce(law, damping, overlap, approach, slip, dt, list.xi[c], s);
   list.fx[c] = -fn * nx - s * ny;
   list.fy[c] = -fn * ny + s * nx;
-  g.fx[k] += list.fx[c];
-  g.fy[k] += list.fy[c];
-  g.torque[k] += q.radius * s;
+  out.fx[k - out.first] += list.fx[c];
+  out.fy[k - out.first] += list.fy[c];
+  out.torque[k - out.first] += q.radius * s;
   const StepDissipation d =
       ContactDissipation(law, damping, overlap, approach, slip, dt, before, list.xi[c], s);
   list.dissipated[c] = d;
@@ -260,7 +260,8 @@ void BoundaryContact(const ContactLawParams& law, double dt, const GrainKinemati
 }  // namespace
 
 void AddBoundaryForces(const Model& model, State& state) {
-  AddBoundaryForces(model, state, {0, int64_t(state.grains.size())}, state.plate);
+  AddBoundaryForces(model, state, {0, int64_t(state.grains.size())}, state.plate,
+                    OwnForces(state.grains));
   SumPlateReaction(state);
 }
 
@@ -273,8 +274,8 @@ std::pair<size_t, size_t> EntriesOf(const BoundaryList& list, Range slice) {
 }
 }  // namespace
 
-void AddBoundaryForces(const Model& model, State& state, Range slice, const Plate& plate) {
-  Grains& g = state.grains;
+void AddBoundaryForces(const Model& model, State& state, Range slice, const Plate& plate,
+                       const GrainForces& out) {
   const GrainKinematics* kin = state.kinematics.data();
   const ContactModel& contact = model.contact;
   const ContactLawParams wall_law =
@@ -299,7 +300,7 @@ void AddBoundaryForces(const Model& model, State& state, Range slice, const Plat
         overlap = q.radius - q.y;
         break;
     }
-    BoundaryContact(wall_law, model.dt, q, g, k, nx, ny, overlap, 0.0, 0.0, walls, c);
+    BoundaryContact(wall_law, model.dt, q, out, k, nx, ny, overlap, 0.0, 0.0, walls, c);
     walls.cx[c] = q.x + q.radius * nx;
     walls.cy[c] = q.y + q.radius * ny;
   }
@@ -341,7 +342,7 @@ void AddBoundaryForces(const Model& model, State& state, Range slice, const Plat
       nx = -side * face_nx;
       ny = -side * face_ny;
     }
-    BoundaryContact(plate_law, model.dt, q, g, k, nx, ny, overlap, plate.vx, 0.0, list, c);
+    BoundaryContact(plate_law, model.dt, q, out, k, nx, ny, overlap, plate.vx, 0.0, list, c);
   }
 }
 

@@ -38,17 +38,19 @@ int64_t PairBlockCount(const State& state);
 PairForceSlots OwnSlots(State& state);
 void ComputePairForces(const Model& model, State& state, int buffer = 0);
 void ComputePairForces(const Model& model, State& state, int buffer, Range blocks,
-                       const PairForceSlots& slots);
+                       const PairForceSlots& slots, int64_t fetch_from = INT64_MAX);
 
-// Sets each grain's force and torque: gravity plus its pairs' forces (the grains of
-// `slice`, or all of them).
-void GatherForces(const Model& model, State& state, Range slice);
+// Sets each grain's force and torque: gravity plus its pairs' forces, for all grains in
+// Grains, or for those of `slice` in `out`.
 void GatherForces(const Model& model, State& state);
-void GatherForces(const Model& model, State& state, Range slice, const PairForceSlots& slots);
+void GatherForces(const Model& model, State& state, Range slice, const PairForceSlots& slots,
+                  const GrainForces& out);
 
-// Adds the container walls' and the plate's contact forces to the grains of `slice`,
-// with the plate where `plate` says (a thread's own copy inside the step's region).
-void AddBoundaryForces(const Model& model, State& state, Range slice, const Plate& plate);
+// Adds the container walls' and the plate's contact forces to the grains of `slice` (their
+// forces in `out`), with the plate where `plate` says (a thread's own copy inside the
+// step's region).
+void AddBoundaryForces(const Model& model, State& state, Range slice, const Plate& plate,
+                       const GrainForces& out);
 // The plate's reaction (Plate::fx, fy) from its contacts' forces, summed in list order.
 void SumPlateReaction(State& state);
 // Both, for all grains.

@@ -14,12 +14,12 @@ namespace {
 // one pass, the same arithmetic as two. Returns the largest squared displacement since the
 // lists were built (0 without a drift).
 template <int kicks, bool drift>
-double KicksThen(const Model& model, State& state, Range slice) {
-  const Grains& g = state.grains;
+double KicksThen(const Model& model, State& state, Range slice, const GrainForces& forces) {
   const double half = 0.5 * model.dt, dt = model.dt;
-  const double* __restrict fx = g.fx.data();
-  const double* __restrict fy = g.fy.data();
-  const double* __restrict t = g.torque.data();
+  const double* __restrict fx = forces.fx;
+  const double* __restrict fy = forces.fy;
+  const double* __restrict t = forces.torque;
+  const int64_t o = forces.first;
   GrainKinematics* __restrict kin = state.kinematics.data();
   const double* __restrict xb = state.x_build.data();
   const double* __restrict yb = state.y_build.data();
@@ -33,9 +33,9 @@ double KicksThen(const Model& model, State& state, Range slice) {
     FetchAhead(k, fetch_below, xb, yb);
     GrainKinematics& q = kin[k];
     for (int kick = 0; kick < kicks; ++kick) {
-      q.vx += half * fx[k] * q.inv_mass;
-      q.vy += half * fy[k] * q.inv_mass;
-      q.omega += half * t[k] * q.inv_inertia;
+      q.vx += half * fx[k - o] * q.inv_mass;
+      q.vy += half * fy[k - o] * q.inv_mass;
+      q.omega += half * t[k - o] * q.inv_inertia;
     }
     if constexpr (drift) {
       q.x += dt * q.vx;
@@ -50,7 +50,7 @@ double KicksThen(const Model& model, State& state, Range slice) {
 }  // namespace
 
 double KickDrift(const Model& model, State& state, Range slice) {
-  return KicksThen<1, true>(model, state, slice);
+  return KicksThen<1, true>(model, state, slice, OwnForces(state.grains));
 }
 
 double KickDrift(const Model& model, State& state) {
@@ -58,11 +58,11 @@ double KickDrift(const Model& model, State& state) {
 }
 
 void Kick(const Model& model, State& state, Range slice) {
-  KicksThen<1, false>(model, state, slice);
+  KicksThen<1, false>(model, state, slice, OwnForces(state.grains));
 }
 
-double KickKickDrift(const Model& model, State& state, Range slice) {
-  return KicksThen<2, true>(model, state, slice);
+double KickKickDrift(const Model& model, State& state, Range slice, const GrainForces& forces) {
+  return KicksThen<2, true>(model, state, slice, forces);
 }
 
 void AdvancePlate(const Model& model, Plate& plate) {

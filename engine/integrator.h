@@ -11,14 +11,15 @@
 
 namespace furrow {
 
-// On the grains of `slice` (engine/parallel.h); KickDrift without one, on all of them. It
-// returns the largest squared displacement since the lists were built (m^2), for
-// NeedsRebuild.
+// On the grains of `slice` (engine/parallel.h), with their forces in Grains; KickDrift
+// without one, on all of them. It returns the largest squared displacement since the lists were
+// built (m^2), for NeedsRebuild.
 double KickDrift(const Model& model, State& state, Range slice);
 double KickDrift(const Model& model, State& state);
 void Kick(const Model& model, State& state, Range slice);
-// Kick, then the next step's KickDrift, in one pass over the grains.
-double KickKickDrift(const Model& model, State& state, Range slice);
+// Kick, then the next step's KickDrift, in one pass over the grains, with their forces in
+// `forces`.
+double KickKickDrift(const Model& model, State& state, Range slice, const GrainForces& forces);
 // Moves the plate along its imposed velocity by one step.
 void AdvancePlate(const Model& model, Plate& plate);
 

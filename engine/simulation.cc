@@ -192,22 +192,36 @@ struct Simulation::StageClock {
 
 // Grains [begin, end) whose pairs are all done: their forces, the walls', the kick that
 // ends the step, then as `end` says (the next drift's largest displacement squared, else 0).
+// Forces that no one reads after the step stay in `window`, a stretch of grains at a time.
 double Simulation::FinishGrains(Range grains, const PairForceSlots& slots, const Plate& plate,
-                                StepEnd end, StageClock* clock) {
-  if (grains.begin >= grains.end) return 0.0;
-  GatherForces(model_, state_, grains, slots);
-  if (clock) clock->Lap(Stage::kGather);
-  AddBoundaryForces(model_, state_, grains, plate);
-  if (clock) clock->Lap(Stage::kBoundaries);
+                                StepEnd end, GrainForceWindow& window, StageClock* clock) {
+  const auto lap = [clock](Stage stage) {
+    if (clock) clock->Lap(stage);
+  };
   double max_d2 = 0.0;
-  if (!end.store) {
-    max_d2 = KickKickDrift(model_, state_, grains);
-  } else {
+  if (end.store) {
+    if (grains.begin >= grains.end) return 0.0;
+    const GrainForces own = OwnForces(state_.grains);
+    GatherForces(model_, state_, grains, slots, own);
+    lap(Stage::kGather);
+    AddBoundaryForces(model_, state_, grains, plate, own);
+    lap(Stage::kBoundaries);
     Kick(model_, state_, grains);
     StoreKinematics(state_, grains);
     if (end.drift) max_d2 = KickDrift(model_, state_, grains);
+    lap(Stage::kIntegrate);
+    return max_d2;
   }
-  if (clock) clock->Lap(Stage::kIntegrate);
+  for (int64_t first = grains.begin; first < grains.end; first += GrainForceWindow::kGrains) {
+    const Range part{first, std::min(grains.end, first + GrainForceWindow::kGrains)};
+    const GrainForces forces = window.At(first);
+    GatherForces(model_, state_, part, slots, forces);
+    lap(Stage::kGather);
+    AddBoundaryForces(model_, state_, part, plate, forces);
+    lap(Stage::kBoundaries);
+    max_d2 = std::max(max_d2, KickKickDrift(model_, state_, part, forces));
+    lap(Stage::kIntegrate);
+  }
   return max_d2;
 }
 
@@ -215,32 +229,28 @@ double Simulation::FinishGrains(Range grains, const PairForceSlots& slots, const
 // (from its start) whose pairs are all done, those below the next block's first i, are
 // finished (FinishGrains) while they are still in the cache. The pair list is sorted by i
 // and j > i, so no later pair reads a finished grain. With `sync`, the first grain waits for
-// the serial end of the step before, and the others are told when the pairs are done.
+// the serial end of the step before.
 // Returns where the finished grains end (at most grains.end) and the next drift's largest
 // displacement squared.
 Simulation::Finished Simulation::StepInGroups(Range blocks, Range grains, int buffer,
                                               const PairForceSlots& slots, const Plate& plate,
-                                              StepEnd end, StageClock* clock,
-                                              const SweepSync& sync) {
+                                              StepEnd end, GrainForceWindow& window,
+                                              StageClock* clock, const SweepSync& sync) {
   const int64_t all_blocks = PairBlockCount(state_);
   const int32_t* pair_i = state_.pairs.i.data();
-  const auto pairs_done = [&] {
-    if (sync.pairs_done) sync.pairs_done->store(sync.step, std::memory_order_release);
-  };
-  if (blocks.begin >= blocks.end) pairs_done();
   Finished done{grains.begin, 0.0};
   bool first = true;
   for (int64_t b = blocks.begin; b < blocks.end; b += kGroupBlocks) {
     const int64_t b_end = std::min(blocks.end, b + kGroupBlocks);
     ComputePairForces(model_, state_, buffer, {b, b_end}, slots);
-    if (b_end == blocks.end) pairs_done();
     if (clock) clock->Lap(Stage::kPairForces);
     const int64_t ready =
         b_end < all_blocks ? std::min<int64_t>(grains.end, pair_i[b_end * kPairBlock]) : grains.end;
     if (ready <= done.end) continue;
     if (first && sync.serial_end) AwaitAtLeast(*sync.serial_end, sync.step);
     first = false;
-    done.max_d2 = std::max(done.max_d2, FinishGrains({done.end, ready}, slots, plate, end, clock));
+    done.max_d2 =
+        std::max(done.max_d2, FinishGrains({done.end, ready}, slots, plate, end, window, clock));
     done.end = ready;
   }
   return done;
@@ -280,9 +290,10 @@ void Simulation::Advance(int64_t steps) {
   // What each thread tells the others, a line of its own that it alone writes. A step reads
   // what the step before wrote, by the step's parity: a thread a step ahead writes the other.
   struct alignas(64) ThreadPost {
-    std::atomic<int64_t> pairs_done{-1};  // the last step whose pair blocks it has done
-    double max_d2[2] = {0.0, 0.0};        // m^2, its grains' largest drift into the step
-    double seconds[2] = {0.0, 0.0};       // its work in the step before the step
+    // The last step whose pair blocks that reach the later threads' grains it has done.
+    std::atomic<int64_t> crossing_done{-1};
+    double max_d2[2] = {0.0, 0.0};   // m^2, its grains' largest drift into the step
+    double seconds[2] = {0.0, 0.0};  // its work in the step before the step
   };
   std::vector<ThreadPost> posts(static_cast<size_t>(threads));
   const auto run_steps = [&] {
@@ -302,6 +313,7 @@ void Simulation::Advance(int64_t steps) {
     // numbers), so that no thread reads the plate while the master updates the shared one.
     Plate plate = state_.plate;
     ThreadPost& post = posts[size_t(me)];
+    GrainForceWindow window;
     if (master) step_barrier.SetThreads(team);
 #pragma omp barrier
     // A thread's work in a step runs from the barrier to the next step's, less its waits for
@@ -359,10 +371,12 @@ void Simulation::Advance(int64_t steps) {
       const bool last = s + 1 == steps;
       const StepEnd end{check || last, !last};
       // This thread's pair blocks: from the first whose pairs all have their i in its
-      // slice to the next thread's first. Its grains whose pairs all lie in them (above
-      // the largest j of the blocks before, and i of none after) it finishes while it
-      // goes; those below (its head) and any beyond its blocks once the threads before it
-      // are done with their pairs.
+      // slice to the next thread's first. Those that reach the later threads' grains (j beyond
+      // the slice: the last few) come first, and it says so; they are what those threads wait
+      // for before they finish their first grains (their head), which they do last. Then the
+      // rest, in groups, finishing its grains whose pairs all lie in them (above the largest j
+      // of the blocks before, and below the first i of the crossing ones) while it goes; then
+      // its grains beyond those, whose pairs are all done now, and its head.
       const PairList& pairs = state_.pairs;
       const int64_t blocks = PairBlockCount(state_);
       const auto first_block = [&](int t) -> int64_t {
@@ -372,26 +386,38 @@ void Simulation::Advance(int64_t steps) {
         return (first_pair + kPairBlock - 1) / kPairBlock;
       };
       const int64_t b_begin = first_block(me), b_end = first_block(me + 1);
+      // max_j_before[b + 1] is the largest j up to block b: the first block past the slice.
+      const int64_t b_cross =
+          std::upper_bound(pairs.max_j_before.begin() + (b_begin + 1),
+                           pairs.max_j_before.begin() + (b_end + 1), int32_t(slice.end - 1)) -
+          pairs.max_j_before.begin() - 1;
       const int64_t after_j = b_begin > 0 ? pairs.max_j_before[size_t(b_begin)] + 1 : 0;
       const int64_t own_i = std::lower_bound(pairs.i_start.begin(), pairs.i_start.end(),
                                              int32_t(b_begin * kPairBlock)) -
                             pairs.i_start.begin();
       const int64_t interior = std::clamp(std::max(after_j, own_i), slice.begin, slice.end);
+      const int buffer = int((first_step + s + 1) & 1);
+      StageClock* const stages = master ? &clock : nullptr;
+      // The crossing blocks read the next thread's grain lines, which it wrote: asked for a
+      // block ahead, they come from its core while the block before computes.
+      ComputePairForces(model_, state_, buffer, {b_cross, b_end}, OwnSlots(state_), slice.end);
+      post.crossing_done.store(s, std::memory_order_release);
+      if (stages) stages->Lap(Stage::kPairForces);
       // The serial end of the step before reads the boundary lists and the drag's work,
       // which finishing a grain writes: the other threads wait for it before their first
       // grain (it is short, and they have a group of pairs to do first).
-      StageClock* const stages = master ? &clock : nullptr;
-      const SweepSync sync{master ? nullptr : &serial_end_done, &post.pairs_done, s};
-      const Finished swept =
-          StepInGroups({b_begin, b_end}, {interior, slice.end}, int((first_step + s + 1) & 1),
-                       OwnSlots(state_), plate, end, stages, sync);
+      const SweepSync sync{master ? nullptr : &serial_end_done, s};
+      const Finished swept = StepInGroups({b_begin, b_cross}, {interior, slice.end}, buffer,
+                                          OwnSlots(state_), plate, end, window, stages, sync);
       double next_max = swept.max_d2;
-      if (interior > slice.begin || swept.end < slice.end) {
-        if (!master) await(serial_end_done, s);
-        for (int t = 0; t < me; ++t) await(posts[size_t(t)].pairs_done, s);
-        for (const Range left : {Range{slice.begin, interior}, Range{swept.end, slice.end}}) {
-          next_max = std::max(next_max, FinishGrains(left, OwnSlots(state_), plate, end, stages));
-        }
+      const Range tail{swept.end, slice.end}, head{slice.begin, interior};
+      if (!master && (tail.begin < tail.end || head.begin < head.end)) await(serial_end_done, s);
+      next_max =
+          std::max(next_max, FinishGrains(tail, OwnSlots(state_), plate, end, window, stages));
+      if (head.begin < head.end) {
+        for (int t = 0; t < me; ++t) await(posts[size_t(t)].crossing_done, s);
+        next_max =
+            std::max(next_max, FinishGrains(head, OwnSlots(state_), plate, end, window, stages));
       }
       if (end.drift) post.max_d2[next] = next_max;
       if (master) unfinished = true;
@@ -428,6 +454,7 @@ void Simulation::Advance(int64_t steps) {
   const auto run_in_groups = [&] {
     Plate plate = state_.plate;
     const int64_t n = int64_t(state_.grains.size());
+    GrainForceWindow window;
     double max_d2 = 0.0;
     for (int64_t s = 0; s < steps; ++s) {
       const bool check = (first_step + s + 1) % kCheckInterval == 0;
@@ -448,8 +475,9 @@ void Simulation::Advance(int64_t steps) {
       const PairForceSlots slots = end.store ? OwnSlots(state_) : RingSlots(state_);
       const Finished swept =
           StepInGroups({0, PairBlockCount(state_)}, {0, n}, int((first_step + s + 1) & 1), slots,
-                       plate, end, &clock, SweepSync{});
-      max_d2 = std::max(swept.max_d2, FinishGrains({swept.end, n}, slots, plate, end, &clock));
+                       plate, end, window, &clock, SweepSync{});
+      max_d2 =
+          std::max(swept.max_d2, FinishGrains({swept.end, n}, slots, plate, end, window, &clock));
       if (!check) {
         FinishStep();
         continue;

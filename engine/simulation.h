@@ -106,17 +106,16 @@ class Simulation {
     bool drift = false;
   };
   double FinishGrains(Range grains, const PairForceSlots& slots, const Plate& plate, StepEnd end,
-                      StageClock* clock);
+                      GrainForceWindow& window, StageClock* clock);
   // How one thread's sweep of a step meets the others': its first grain waits until
-  // `serial_end` (the master's count of serial ends done) reaches `step`, and it stores `step`
-  // in `pairs_done` once its pair blocks are done. Empty: one thread.
+  // `serial_end` (the master's count of serial ends done) reaches `step`. Empty: one thread.
   struct SweepSync {
     const std::atomic<int64_t>* serial_end = nullptr;
-    std::atomic<int64_t>* pairs_done = nullptr;
     int64_t step = 0;
   };
   Finished StepInGroups(Range blocks, Range grains, int buffer, const PairForceSlots& slots,
-                        const Plate& plate, StepEnd end, StageClock* clock, const SweepSync& sync);
+                        const Plate& plate, StepEnd end, GrainForceWindow& window,
+                        StageClock* clock, const SweepSync& sync);
 
   Model model_;
   State state_;

@@ -149,6 +149,27 @@ struct PairForceSlots {
   int64_t mask = -1;
 };
 
+// Where the force stages put the grains' forces and the kicks read them: Grains::fx, fy and
+// torque (OwnForces), or a window of up to GrainForceWindow::kGrains grains, k at
+// [k - first], that stays in the cache: for a step's grains whose forces neither a watchdog
+// look nor the caller reads (Simulation::FinishGrains). At a million grains Grains' own arrays
+// were 48 bytes a grain-step to memory and back.
+struct GrainForces {
+  double* fx = nullptr;
+  double* fy = nullptr;
+  double* torque = nullptr;
+  int64_t first = 0;
+};
+
+inline GrainForces OwnForces(Grains& g) { return {g.fx.data(), g.fy.data(), g.torque.data(), 0}; }
+
+// The window's storage, one a thread.
+struct GrainForceWindow {
+  static constexpr int64_t kGrains = 1024;  // 24 kB: in the L1 beside the grains' lines
+  std::vector<double> fx = std::vector<double>(kGrains), fy = fx, torque = fx;
+  GrainForces At(int64_t first) { return {fx.data(), fy.data(), torque.data(), first}; }
+};
+
 // The ring's storage: a power of two of slots.
 struct PairForceRing {
   std::vector<double> fx, fy, fs;

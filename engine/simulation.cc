@@ -178,8 +178,9 @@ PairForceSlots RingSlots(State& state) {
 }  // namespace
 
 // The stage times, kept by the master thread alone: each lap adds the time since the last
-// one to a stage.
-struct Simulation::StageClock {
+// one to a stage. A line of its own: the other threads read the locals of the master's
+// Advance beside it.
+struct alignas(64) Simulation::StageClock {
   using Clock = std::chrono::steady_clock;
   StageTimes& times;
   Clock::time_point mark = Clock::now();
@@ -266,7 +267,7 @@ void Simulation::Advance(int64_t steps) {
   // grain's. Then each thread takes the pair blocks of its slice of the grains in groups and
   // finishes the grains whose pairs all lie there while it goes (StepInGroups). Its first
   // grains are also j of the blocks of the threads before it: it finishes them last, once
-  // those threads have said that their pairs are done (no thread's pairs read another's
+  // those threads have said that these blocks are done (no thread's pairs read another's
   // grains but these). The serial end of a step (the plate's reaction, the ledger, the clock)
   // waits for the next step's barrier, where every thread has finished the step. Every
   // grain's and every pair's arithmetic is its own, and sums run over fixed blocks: the same
@@ -281,12 +282,12 @@ void Simulation::Advance(int64_t steps) {
   state_.fetch_ahead = state_.kinematics.size() * sizeof(GrainKinematics) > L2Bytes();
   looked_.reset();
   const int64_t first_step = state_.step;
-  bool unfinished = false;  // a step whose serial end is still to do (master only)
+  alignas(64) bool unfinished = false;  // a step whose serial end is still to do (master only)
   // The barriers of every step and of a watchdog look (engine/spin_barrier.h); a rebuild's
   // is OpenMP's.
   SpinBarrier step_barrier;
   // The last step (of this Advance, from 0) whose serial end of the step before is done.
-  std::atomic<int64_t> serial_end_done{-1};
+  alignas(64) std::atomic<int64_t> serial_end_done{-1};
   // What each thread tells the others, a line of its own that it alone writes. A step reads
   // what the step before wrote, by the step's parity: a thread a step ahead writes the other.
   struct alignas(64) ThreadPost {

@@ -121,8 +121,10 @@ class Simulation {
   State state_;
   Watchdog watchdog_;
   std::optional<Instability> instability_;
-  StageTimes times_;
-  double free_surface_ = 0.0;  // m, the undisturbed surface the plate was placed from
+  // The master's stage clock writes it all along a step: a line of its own, apart from what
+  // the other threads read.
+  alignas(64) StageTimes times_;
+  alignas(64) double free_surface_ = 0.0;  // m, the undisturbed surface the plate was placed from
   // How the grains (and with them the pair blocks) are cut among the threads, kept from one
   // Advance to the next.
   WorkSplit grain_split_;

@@ -182,12 +182,12 @@ struct State {
   PairForceRing force_ring;
   BoundaryList walls;
   BoundaryList plate_contacts;
-  Plate plate;
-  double time = 0.0;               // s since the simulation began
+  alignas(64) Plate plate;
+  alignas(64) double time = 0.0;   // s since the simulation began
   double plate_start_time = -1.0;  // s; < 0 until the plate moves
   int64_t step = 0;
   EnergyLedger energy;
-  double friction = 0.0;            // grain-grain and grain-wall mu now (settling may lower it)
+  alignas(64) double friction = 0.0;  // grain-grain and grain-wall mu now (settling may lower it)
   double background_damping = 0.0;  // 1/s, drag -gamma m v on every grain (bed
                                     // preparation and relaxation only: see engine/bed.h)
   std::vector<double> x_build, y_build;  // positions when the lists were built

@@ -204,27 +204,29 @@ void BuildPairs(const Model& model, State& state) {
 #pragma omp barrier
 }
 
-// The lists' indexes and buffers once the pairs are in place (serial).
-void IndexPairs(State& state) {
+// The lists' indexes once the pairs are in place, in two independent parts (each serial).
+// Where each grain's pairs as i begin (the list is sorted by i), then what the step needs of
+// the blocks (IndexPairGroups).
+void IndexPairsByI(State& state) {
+  PairList& pairs = state.pairs;
+  const int64_t n = int64_t(state.grains.size());
+  pairs.i_start.assign(n + 1, 0);
+  for (const int32_t i : pairs.i) ++pairs.i_start[i + 1];
+  for (int64_t k = 1; k <= n; ++k) pairs.i_start[k] += pairs.i_start[k - 1];
+  IndexPairGroups(pairs);
+}
+
+// Gather lists: for each grain the pairs it is j of, in pair order.
+void IndexPairsByJ(State& state) {
   PairList& pairs = state.pairs;
   const size_t m = pairs.i.size();
   const int64_t n = int64_t(state.grains.size());
-  // Gather lists: for each grain the pairs it is j of, in pair order (those it is i of
-  // are a range of the list).
-  pairs.i_start.assign(n + 1, 0);
   pairs.j_start.assign(n + 1, 0);
-  for (size_t p = 0; p < m; ++p) {
-    ++pairs.i_start[pairs.i[p] + 1];
-    ++pairs.j_start[pairs.j[p] + 1];
-  }
-  for (int64_t k = 1; k <= n; ++k) {
-    pairs.i_start[k] += pairs.i_start[k - 1];
-    pairs.j_start[k] += pairs.j_start[k - 1];
-  }
+  for (const int32_t j : pairs.j) ++pairs.j_start[j + 1];
+  for (int64_t k = 1; k <= n; ++k) pairs.j_start[k] += pairs.j_start[k - 1];
   Size(pairs.j_pair, m);
   std::vector<int32_t> fill(pairs.j_start.begin(), pairs.j_start.end() - 1);
   for (size_t p = 0; p < m; ++p) pairs.j_pair[fill[pairs.j[p]]++] = int32_t(p);
-  IndexPairGroups(pairs);
 }
 
 // Every per-entry array the size of the list, the damping set.
@@ -281,11 +283,15 @@ void BuildPlateList(const Model& model, State& state) {
 
 void BuildNeighborLists(const Model& model, State& state) {
   BuildPairs(model, state);
-  // The serial rest in three independent parts, shared out among the threads.
+  // The serial rest in four independent parts, shared out among the threads (as three, the
+  // whole index one of them, two threads took 0.025 s of a ten-thousand-grain bench's 0.086 s
+  // of rebuilds over them).
 #pragma omp sections
   {
 #pragma omp section
-    IndexPairs(state);
+    IndexPairsByI(state);
+#pragma omp section
+    IndexPairsByJ(state);
 #pragma omp section
     {
       PairList& pairs = state.pairs;

@@ -161,6 +161,50 @@ TEST(Simulation, StepsInGroupsWithARingOfForcesGiveTheSameNumbers) {
 }
 #endif
 
+#ifdef _OPENMP
+// 3,000 grains far apart, the lowest row on the floor: no pairs, so a step finishes all its
+// grains at once, in windows of GrainForceWindow::kGrains (engine/state.h) where their
+// forces stay; a step at a time keeps them in Grains' own arrays. The same numbers, on one
+// thread and on two.
+TEST(Simulation, ForcesKeptInWindowsGiveTheNumbersOfGrainsOwnArrays) {
+  Scene scene;
+  const double r = 0.004;
+  const int columns = 100, rows = 30;
+  scene.container.width = columns * 3.0 * r;
+  scene.container.height = rows * 3.0 * r + 0.1;
+  std::vector<testing::Disk> disks;
+  for (int c = 0; c < columns; ++c) {
+    for (int row = 0; row < rows; ++row) {
+      // The lowest row pressed 1 % into the floor: the walls' forces go to the windows too.
+      const double y = row == 0 ? 0.99 * r : (row + 0.5) * 3.0 * r;
+      disks.push_back({(c + 0.5) * 3.0 * r, y, r, 0.01 * (c % 7 - 3), 0.0, 0.1 * (row % 5)});
+    }
+  }
+  const Model model = CompileModel(scene);
+  const Snapshot start = testing::MakeDisks(disks);
+  ASSERT_GT(int64_t(start.x.size()), 2 * GrainForceWindow::kGrains);
+  omp_set_num_threads(1);
+  Simulation windows(model, start);
+  windows.Advance(200);
+  EXPECT_EQ(windows.state().pairs.size(), 0u);
+  Simulation own(model, start);
+  for (int k = 0; k < 200; ++k) own.Advance(1);
+  omp_set_num_threads(2);
+  Simulation two(model, start);
+  two.Advance(200);
+  omp_set_num_threads(1);
+  for (const Simulation* other : {&own, &two}) {
+    EXPECT_EQ(windows.state().grains.x, other->state().grains.x);
+    EXPECT_EQ(windows.state().grains.vy, other->state().grains.vy);
+    EXPECT_EQ(windows.state().grains.omega, other->state().grains.omega);
+    EXPECT_EQ(windows.state().grains.fy, other->state().grains.fy);
+  }
+  // The floor pushed the lowest row up, and gravity pulled the others down.
+  EXPECT_GT(windows.state().grains.vy[0], 0.0);
+  EXPECT_LT(windows.state().grains.vy[1], -0.5 * 9.81 * 200 * model.dt);
+}
+#endif
+
 // Inside an Advance the grains move in State::kinematics; Grains gets their motion back
 // at its end (and at rebuilds and watchdog looks), and what a caller writes into Grains
 // between two Advances is what the next one moves.

@@ -93,10 +93,11 @@ void PrintCoreRoundTrip(double nanoseconds) {
 }
 
 // `--grains N,...`: one row per bed size, on one thread and on all, with the time of
-// each stage per grain-step. Timed steps follow the size (about 1e8 grain-steps a row,
-// at least 100 steps, within the scene's plate.travel), unless --steps says. The plate relaxes 200
-// steps, not the run's plate.relax_steps: the bench measures speed, and a big bed at rest costs
-// minutes.
+// each stage per grain-step on one thread, and under it, on several, the master thread's
+// (where two threads lose to one's half shows: its waits land in integrate). Timed steps follow the
+// size (about 1e8 grain-steps a row, at least 100 steps, within the scene's plate.travel), unless
+// --steps says. The plate relaxes 200 steps, not the run's plate.relax_steps: the bench measures
+// speed, and a big bed at rest costs minutes.
 int ScalingTable(const Scene& scene, const BenchOptions& options, int max_threads,
                  double round_trip) {
   std::printf(
@@ -132,6 +133,12 @@ int ScalingTable(const Scene& scene, const BenchOptions& options, int max_thread
     for (int st = 0; st < kStageCount; ++st) {
       std::printf(" %8.2f", 1e9 * one.stages.seconds[st] / grain_steps);
     }
+    if (max_threads > 1) {
+      std::printf("\n%62s |", "all threads, the master's clock:");
+      for (int st = 0; st < kStageCount; ++st) {
+        std::printf(" %8.2f", 1e9 * all.stages.seconds[st] / grain_steps);
+      }
+    }
     std::printf("\n");
     std::fflush(stdout);
   }
@@ -139,6 +146,11 @@ int ScalingTable(const Scene& scene, const BenchOptions& options, int max_thread
       "\n(%d threads; speedup = all threads / one thread; B/grain = the simulation's "
       "arrays per grain)\n",
       max_threads);
+  if (max_threads > 1) {
+    std::printf(
+        "(all threads' stages: the master thread's, of all grain-steps; its waits for the "
+        "others count in integrate, neighbours and check)\n");
+  }
   PrintCoreRoundTrip(round_trip);
   return kExitOk;
 }

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <thread>
 
 #include "tests/app/test_folder.h"
 
@@ -100,6 +101,14 @@ TEST_F(ExitCodes, Bench) {
   EXPECT_EQ(table.code, 0) << table.output;
   EXPECT_THAT(table.output, HasSubstr("B/grain"));
   EXPECT_THAT(table.output, ::testing::ContainsRegex("\n +[0-9]+ +3 +[0-9.]+ "));
+  EXPECT_THAT(table.output, Not(HasSubstr("the master's clock")));
+  // On two threads each row has a second: the stages on both, by the master's clock.
+  if (std::thread::hardware_concurrency() >= 2) {
+    const ShellResult two = Furrow("bench " + kTiny + " --grains 400 --threads 2", cache);
+    EXPECT_EQ(two.code, 0) << two.output;
+    EXPECT_THAT(two.output, ::testing::ContainsRegex(
+                                "all threads, the master's clock: \\|( +[0-9]+\\.[0-9]+){6}\n"));
+  }
   const ShellResult too_few = Furrow("bench " + kTiny + " --grains 10", cache);
   EXPECT_EQ(too_few.code, 2) << too_few.output;
   EXPECT_THAT(too_few.output, HasSubstr("--grains"));

@@ -248,7 +248,7 @@ Simulation::Finished Simulation::StepInGroups(Range blocks, Range grains, int bu
     const int64_t ready =
         b_end < all_blocks ? std::min<int64_t>(grains.end, pair_i[b_end * kPairBlock]) : grains.end;
     if (ready <= done.end) continue;
-    if (first && sync.serial_end) AwaitAtLeast(*sync.serial_end, sync.step);
+    if (first && sync.await) sync.await();
     first = false;
     done.max_d2 =
         std::max(done.max_d2, FinishGrains({done.end, ready}, slots, plate, end, window, clock));
@@ -407,7 +407,9 @@ void Simulation::Advance(int64_t steps) {
       // The serial end of the step before reads the boundary lists and the drag's work,
       // which finishing a grain writes: the other threads wait for it before their first
       // grain (it is short, and they have a group of pairs to do first).
-      const SweepSync sync{master ? nullptr : &serial_end_done, s};
+      const auto await_serial_end = [&] { await(serial_end_done, s); };
+      SweepSync sync;
+      if (!master) sync.await = await_serial_end;
       const Finished swept = StepInGroups({b_begin, b_cross}, {interior, slice.end}, buffer,
                                           OwnSlots(state_), plate, end, window, stages, sync);
       double next_max = swept.max_d2;

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <atomic>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -107,11 +108,11 @@ class Simulation {
   };
   double FinishGrains(Range grains, const PairForceSlots& slots, const Plate& plate, StepEnd end,
                       GrainForceWindow& window, StageClock* clock);
-  // How one thread's sweep of a step meets the others': its first grain waits until
-  // `serial_end` (the master's count of serial ends done) reaches `step`. Empty: one thread.
+  // How one thread's sweep of a step meets the others': before its first grain it calls
+  // `await`, which returns once the serial end of the step before is done, and counts the
+  // wait as waiting, not as the thread's work (engine/work_split.h). Empty: one thread.
   struct SweepSync {
-    const std::atomic<int64_t>* serial_end = nullptr;
-    int64_t step = 0;
+    std::function<void()> await;
   };
   Finished StepInGroups(Range blocks, Range grains, int buffer, const PairForceSlots& slots,
                         const Plate& plate, StepEnd end, GrainForceWindow& window,

@@ -33,7 +33,9 @@ void PrepareForceBuffers(State& state);
 // inside the step's region: the caller waits for all parts before anything reads the
 // pairs' forces, Simulation::Advance).
 // Forces go to the pairs' own slots (OwnSlots), or where `slots` says. With
-// State::fetch_ahead, each block asks the memory for the grains' lines the next block reads.
+// State::fetch_ahead, each block asks the memory for the grains' lines the next block reads;
+// without, only when the next block reads grains from `fetch_from` on (another thread's,
+// whose lines come from its core).
 int64_t PairBlockCount(const State& state);
 PairForceSlots OwnSlots(State& state);
 void ComputePairForces(const Model& model, State& state, int buffer = 0);

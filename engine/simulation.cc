@@ -200,27 +200,22 @@ double Simulation::FinishGrains(Range grains, const PairForceSlots& slots, const
     if (clock) clock->Lap(stage);
   };
   double max_d2 = 0.0;
-  if (end.store) {
-    if (grains.begin >= grains.end) return 0.0;
-    const GrainForces own = OwnForces(state_.grains);
-    GatherForces(model_, state_, grains, slots, own);
-    lap(Stage::kGather);
-    AddBoundaryForces(model_, state_, grains, plate, own);
-    lap(Stage::kBoundaries);
-    Kick(model_, state_, grains);
-    StoreKinematics(state_, grains);
-    if (end.drift) max_d2 = KickDrift(model_, state_, grains);
-    lap(Stage::kIntegrate);
-    return max_d2;
-  }
-  for (int64_t first = grains.begin; first < grains.end; first += GrainForceWindow::kGrains) {
-    const Range part{first, std::min(grains.end, first + GrainForceWindow::kGrains)};
-    const GrainForces forces = window.At(first);
+  // Stored steps in one part, in Grains' own arrays; the others a window at a time.
+  const int64_t stretch = end.store ? grains.end - grains.begin : GrainForceWindow::kGrains;
+  for (int64_t first = grains.begin; first < grains.end; first += stretch) {
+    const Range part{first, std::min(grains.end, first + stretch)};
+    const GrainForces forces = end.store ? OwnForces(state_.grains) : window.At(first);
     GatherForces(model_, state_, part, slots, forces);
     lap(Stage::kGather);
     AddBoundaryForces(model_, state_, part, plate, forces);
     lap(Stage::kBoundaries);
-    max_d2 = std::max(max_d2, KickKickDrift(model_, state_, part, forces));
+    if (end.store) {
+      Kick(model_, state_, part);
+      StoreKinematics(state_, part);
+      if (end.drift) max_d2 = KickDrift(model_, state_, part);
+    } else {
+      max_d2 = std::max(max_d2, KickKickDrift(model_, state_, part, forces));
+    }
     lap(Stage::kIntegrate);
   }
   return max_d2;
@@ -282,12 +277,14 @@ void Simulation::Advance(int64_t steps) {
   state_.fetch_ahead = state_.kinematics.size() * sizeof(GrainKinematics) > L2Bytes();
   looked_.reset();
   const int64_t first_step = state_.step;
-  alignas(64) bool unfinished = false;  // a step whose serial end is still to do (master only)
+  // Each written by the master every step, on a line of its own (the other threads read the
+  // locals around them).
+  OwnLine<bool> unfinished;  // a step whose serial end is still to do (master only)
   // The barriers of every step and of a watchdog look (engine/spin_barrier.h); a rebuild's
   // is OpenMP's.
   SpinBarrier step_barrier;
   // The last step (of this Advance, from 0) whose serial end of the step before is done.
-  alignas(64) std::atomic<int64_t> serial_end_done{-1};
+  OwnLine<std::atomic<int64_t>> serial_end_done{-1};
   // What each thread tells the others, a line of its own that it alone writes. A step reads
   // what the step before wrote, by the step's parity: a thread a step ahead writes the other.
   struct alignas(64) ThreadPost {
@@ -352,9 +349,9 @@ void Simulation::Advance(int64_t steps) {
       }
       const bool rebuild = NeedsRebuild(model_, plate, std::sqrt(max_d2));  // same everywhere
       if (master) {
-        if (unfinished) FinishStep();  // the step before, now that every thread is done
-        unfinished = false;
-        serial_end_done.store(s, std::memory_order_release);
+        if (unfinished.value) FinishStep();  // the step before, now that every thread is done
+        unfinished.value = false;
+        serial_end_done.value.store(s, std::memory_order_release);
         state_.plate.pose = plate.pose;
         state_.plate.displacement = plate.displacement;
         lap(Stage::kIntegrate);
@@ -407,14 +404,15 @@ void Simulation::Advance(int64_t steps) {
       // The serial end of the step before reads the boundary lists and the drag's work,
       // which finishing a grain writes: the other threads wait for it before their first
       // grain (it is short, and they have a group of pairs to do first).
-      const auto await_serial_end = [&] { await(serial_end_done, s); };
+      const auto await_serial_end = [&] { await(serial_end_done.value, s); };
       SweepSync sync;
       if (!master) sync.await = await_serial_end;
       const Finished swept = StepInGroups({b_begin, b_cross}, {interior, slice.end}, buffer,
                                           OwnSlots(state_), plate, end, window, stages, sync);
       double next_max = swept.max_d2;
       const Range tail{swept.end, slice.end}, head{slice.begin, interior};
-      if (!master && (tail.begin < tail.end || head.begin < head.end)) await(serial_end_done, s);
+      if (!master && (tail.begin < tail.end || head.begin < head.end))
+        await(serial_end_done.value, s);
       next_max =
           std::max(next_max, FinishGrains(tail, OwnSlots(state_), plate, end, window, stages));
       if (head.begin < head.end) {
@@ -423,7 +421,7 @@ void Simulation::Advance(int64_t steps) {
             std::max(next_max, FinishGrains(head, OwnSlots(state_), plate, end, window, stages));
       }
       if (end.drift) post.max_d2[next] = next_max;
-      if (master) unfinished = true;
+      if (master) unfinished.value = true;
       if (!check) continue;
       // The watchdog reads the whole state: once every grain is finished, each thread takes
       // its share of the look's blocks; the master sums them and gives the verdict, which the
@@ -438,7 +436,7 @@ void Simulation::Advance(int64_t steps) {
         const Diagnostics diagnosis = DiagnoseTotal(model_, state_, look_parts_);
         FinishStep(&diagnosis);
         looked_ = Look{state_.step, diagnosis};
-        unfinished = false;
+        unfinished.value = false;
         lap(Stage::kCheck);
       }
     }
@@ -498,7 +496,7 @@ void Simulation::Advance(int64_t steps) {
   } else {
     run_in_groups();
   }
-  if (unfinished) FinishStep();
+  if (unfinished.value) FinishStep();
   lap(Stage::kIntegrate);
   // The watchdog also looks at the last step, whatever step that is, so that no phase
   // and no run ends between two of its looks (it only reads the state: no number changes).

@@ -37,6 +37,13 @@ inline void AwaitAtLeast(const std::atomic<int64_t>& value, int64_t at_least) {
   for (int spins = 0; value.load(std::memory_order_acquire) < at_least;) Pause(spins);
 }
 
+// A value on a cache line of its own, whole: what one thread writes often, apart from what the
+// others read.
+template <typename T>
+struct alignas(64) OwnLine {
+  T value{};
+};
+
 class SpinBarrier {
  public:
   explicit SpinBarrier(int threads = 1) : threads_(threads) {}

@@ -34,6 +34,7 @@ struct BenchResult {
   size_t state_bytes = 0;
   double wall = 0.0, cpu = 0.0;  // s
   double grain_steps_per_second = 0.0;
+  int64_t rebuilds = 0;  // of the neighbour lists, in the timed steps
   StageTimes stages;
 };
 
@@ -58,6 +59,7 @@ BenchResult Measure(const Model& model, const BedSource& beds, int threads, int 
   sim.Advance(warmup);
   if (sim.instability()) Unstable(sim.instability()->Message());
   sim.ResetStageTimes();
+  const int64_t rebuilds_before = sim.state().rebuilds;
   const std::clock_t cpu0 = std::clock();
   const auto t0 = std::chrono::steady_clock::now();
   sim.Advance(steps);
@@ -69,6 +71,7 @@ BenchResult Measure(const Model& model, const BedSource& beds, int threads, int 
   r.cpu = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
   r.grain_steps_per_second = double(steps) * double(r.grains) / r.wall;
   r.stages = sim.stage_times();
+  r.rebuilds = sim.state().rebuilds - rebuilds_before;
   if (sim.instability()) Unstable(sim.instability()->Message());
   if (!std::isfinite(r.grain_steps_per_second)) Unstable("no time was measured");
   return r;
@@ -94,19 +97,23 @@ void PrintCoreRoundTrip(double nanoseconds) {
 
 // `--grains N,...`: one row per bed size, on one thread and on all, with the time of
 // each stage per grain-step on one thread, and under it, on several, the master thread's
-// (where two threads lose to one's half shows: its waits land in integrate). Timed steps follow the
-// size (about 1e8 grain-steps a row, at least 100 steps, within the scene's plate.travel), unless
-// --steps says. The plate relaxes 200 steps, not the run's plate.relax_steps: the bench measures
-// speed, and a big bed at rest costs minutes.
+// (where two threads lose to one's half shows: its waits land in integrate), and how often the
+// lists were rebuilt. Every size is timed from the same step of the plow, 1,000 steps after
+// the plate starts: the grains at the plate set how often the lists are rebuilt (every 60-70
+// steps there, more often in the plow's first hundreds), and that is a tenth of a step's time.
+// Timed steps follow the size (about 1e8 grain-steps a row, at least 500 steps, some eight
+// rebuilds, within the scene's plate.travel), unless --steps says. The plate relaxes 200
+// steps, not the run's plate.relax_steps: the bench measures speed, and a big bed at rest
+// costs minutes.
 int ScalingTable(const Scene& scene, const BenchOptions& options, int max_threads,
                  double round_trip) {
   std::printf(
       "furrow bench: %s, plow phase, beds of copies of its settled bed side by side "
       "(pair kernel: %s)\n\n",
       scene.name.c_str(), IsaName(KernelIsa()));
-  std::printf("%9s %6s %9s %9s %7s %8s %8s | ns per grain-step, 1 thread:%s\n", "grains", "copies",
-              "1 thread", "threads", "speedup", "B/grain", "peak MB", "");
-  std::printf("%9s %6s %9s %9s %7s %8s %8s |", "", "", "M/s", "M/s", "", "", "");
+  std::printf("%9s %6s %9s %9s %7s %8s %8s %8s | ns per grain-step, 1 thread:%s\n", "grains",
+              "copies", "1 thread", "threads", "speedup", "B/grain", "peak MB", "steps a", "");
+  std::printf("%9s %6s %9s %9s %7s %8s %8s %8s |", "", "", "M/s", "M/s", "", "", "", "rebuild");
   for (int st = 0; st < kStageCount; ++st) std::printf(" %8.8s", StageName(Stage(st)));
   std::printf("\n");
   for (int64_t target : options.grains) {
@@ -118,23 +125,30 @@ int ScalingTable(const Scene& scene, const BenchOptions& options, int max_thread
     const double n = double(bed.grains.x.size());
     // No further than the scene's travel: past it a small box's plate meets the wall.
     const double travel_steps = model.plate.travel / (model.plate.speed * model.dt);
-    const int warmup = int(std::clamp(2e7 / n, 50.0, 1000.0));
-    const int steps = options.steps_given
-                          ? options.steps
-                          : int(std::clamp(std::min(1e8 / n, travel_steps - warmup), 100.0, 1e5));
+    const int warmup = 1000;
+    const int steps =
+        options.steps_given
+            ? options.steps
+            : int(std::clamp(std::min(std::max(1e8 / n, 500.0), travel_steps - warmup), 100.0,
+                             1e5));
     const BenchResult one = Measure(model, beds, 1, steps, warmup);
     const BenchResult all =
         max_threads > 1 ? Measure(model, beds, max_threads, steps, warmup) : one;
-    std::printf("%9lld %6d %9.1f %9.1f %7.2f %8.0f %8.0f |", (long long)one.grains, bench.copies,
+    std::printf("%9lld %6d %9.1f %9.1f %7.2f %8.0f %8.0f", (long long)one.grains, bench.copies,
                 one.grain_steps_per_second / 1e6, all.grain_steps_per_second / 1e6,
                 all.grain_steps_per_second / one.grain_steps_per_second,
                 double(one.state_bytes) / double(one.grains), PeakResidentBytes() / 1e6);
+    if (one.rebuilds > 0) {
+      std::printf(" %8.0f |", double(steps) / double(one.rebuilds));
+    } else {
+      std::printf(" %8s |", "none");
+    }
     const double grain_steps = double(one.grains) * steps;
     for (int st = 0; st < kStageCount; ++st) {
       std::printf(" %8.2f", 1e9 * one.stages.seconds[st] / grain_steps);
     }
     if (max_threads > 1) {
-      std::printf("\n%62s |", "all threads, the master's clock:");
+      std::printf("\n%71s |", "all threads, the master's clock:");
       for (int st = 0; st < kStageCount; ++st) {
         std::printf(" %8.2f", 1e9 * all.stages.seconds[st] / grain_steps);
       }
@@ -144,7 +158,8 @@ int ScalingTable(const Scene& scene, const BenchOptions& options, int max_thread
   }
   std::printf(
       "\n(%d threads; speedup = all threads / one thread; B/grain = the simulation's "
-      "arrays per grain)\n",
+      "arrays per grain;\n steps a rebuild: of the neighbour lists, on one thread, from the plow's "
+      "step 1,000)\n",
       max_threads);
   if (max_threads > 1) {
     std::printf(

@@ -101,6 +101,10 @@ TEST_F(ExitCodes, Bench) {
   EXPECT_EQ(table.code, 0) << table.output;
   EXPECT_THAT(table.output, HasSubstr("B/grain"));
   EXPECT_THAT(table.output, ::testing::ContainsRegex("\n +[0-9]+ +3 +[0-9.]+ "));
+  // Grains, copies, two speeds, the speed-up, bytes, peak, and how often the lists were rebuilt.
+  EXPECT_THAT(table.output,
+              ::testing::ContainsRegex("\n +[0-9]+ +3( +[0-9.]+){5} +([0-9]+|none) \\|"));
+  EXPECT_THAT(table.output, HasSubstr("steps a rebuild"));
   EXPECT_THAT(table.output, Not(HasSubstr("the master's clock")));
   // On two threads each row has a second: the stages on both, by the master's clock.
   if (std::thread::hardware_concurrency() >= 2) {

@@ -8,6 +8,7 @@
 #endif
 
 #include "engine/contact_law.h"
+#include "engine/dissipation_chunks.h"
 #include "engine/neighbor_list.h"
 #include "engine/pair_kernel.h"
 
@@ -16,6 +17,7 @@ namespace furrow {
 void PrepareForceBuffers(State& state) {
   const size_t blocks = (state.pairs.size() + kPairBlock - 1) / kPairBlock;
   for (auto& buffer : state.pairs.block_dissipation) buffer.assign(3 * blocks, 0.0);
+  state.pairs.chunk_dissipation.assign(size_t(ChunkCount(int64_t(blocks), kBlockChunk)), {});
 }
 
 int64_t PairBlockCount(const State& state) {
@@ -265,14 +267,11 @@ void AddBoundaryForces(const Model& model, State& state) {
   SumPlateReaction(state);
 }
 
-namespace {
-// The entries of a list (sorted by grain) whose grain lies in the slice.
-std::pair<size_t, size_t> EntriesOf(const BoundaryList& list, Range slice) {
-  const auto first = std::lower_bound(list.grain.begin(), list.grain.end(), slice.begin);
-  const auto last = std::lower_bound(first, list.grain.end(), slice.end);
-  return {size_t(first - list.grain.begin()), size_t(last - list.grain.begin())};
+Range EntriesOf(const BoundaryList& list, Range grains) {
+  const auto first = std::lower_bound(list.grain.begin(), list.grain.end(), grains.begin);
+  const auto last = std::lower_bound(first, list.grain.end(), grains.end);
+  return {first - list.grain.begin(), last - list.grain.begin()};
 }
-}  // namespace
 
 void AddBoundaryForces(const Model& model, State& state, Range slice, const Plate& plate,
                        const GrainForces& out) {
@@ -281,8 +280,8 @@ void AddBoundaryForces(const Model& model, State& state, Range slice, const Plat
   const ContactLawParams wall_law =
       MakeContactLaw(contact.kn, contact.ks, state.friction, contact.tangential_damping);
   BoundaryList& walls = state.walls;
-  const auto [wall_begin, wall_end] = EntriesOf(walls, slice);
-  for (size_t c = wall_begin; c < wall_end; ++c) {
+  const Range wall_entries = EntriesOf(walls, slice);
+  for (size_t c = size_t(wall_entries.begin); c < size_t(wall_entries.end); ++c) {
     const int32_t k = walls.grain[c];
     const GrainKinematics& q = kin[k];
     double nx = 0.0, ny = 0.0, overlap = 0.0;
@@ -310,8 +309,8 @@ void AddBoundaryForces(const Model& model, State& state, Range slice, const Plat
       model.plate.kn, model.plate.ks, model.plate.friction, contact.tangential_damping);
   const PlatePose& pose = plate.pose;
   BoundaryList& list = state.plate_contacts;
-  const auto [plate_begin, plate_end] = EntriesOf(list, slice);
-  for (size_t c = plate_begin; c < plate_end; ++c) {
+  const Range plate_entries = EntriesOf(list, slice);
+  for (size_t c = size_t(plate_entries.begin); c < size_t(plate_entries.end); ++c) {
     const int32_t k = list.grain[c];
     const GrainKinematics& q = kin[k];
     double cx, cy;

@@ -53,6 +53,8 @@ void GatherForces(const Model& model, State& state, Range slice, const PairForce
 // step's region).
 void AddBoundaryForces(const Model& model, State& state, Range slice, const Plate& plate,
                        const GrainForces& out);
+// The entries of a boundary list (sorted by grain) whose grain lies in `grains`.
+Range EntriesOf(const BoundaryList& list, Range grains);
 // The plate's reaction (Plate::fx, fy) from its contacts' forces, summed in list order.
 void SumPlateReaction(State& state);
 // Both, for all grains.

@@ -5,6 +5,7 @@
 #include <unordered_map>
 
 #include "engine/contact_law.h"
+#include "engine/dissipation_chunks.h"
 #include "engine/forces.h"
 #include "engine/pair_kernel.h"
 #include "engine/parallel.h"
@@ -234,6 +235,7 @@ void SizeEntries(const Model& model, const Grains& g, BoundaryList& list) {
   SetBoundaryDamping(model, g, list);
   for (auto* v : {&list.fx, &list.fy, &list.cx, &list.cy}) v->assign(list.grain.size(), 0.0);
   list.dissipated.assign(list.grain.size(), StepDissipation{});
+  list.chunk_dissipation.assign(size_t(ChunkCount(int64_t(list.grain.size()), kWallChunk)), {});
   list.at_edge.assign(list.grain.size(), 0);
 }
 
@@ -302,12 +304,20 @@ void BuildNeighborLists(const Model& model, State& state) {
     {
       BuildWallList(model, state);
       BuildPlateList(model, state);
-      state.x_build = state.grains.x;
-      state.y_build = state.grains.y;
+      state.x_build.resize(state.grains.size());
+      state.y_build.resize(state.grains.size());
       state.plate.x_at_build = state.plate.pose.lower_x;
       ++state.rebuilds;
     }
   }
+  // Each thread its share of the build positions: one thread's copy of every grain's had
+  // made each line of the others' positions shared, and their next stores took it back.
+  const Range slice = ThreadSlice(int64_t(state.grains.size()));
+  std::copy(state.grains.x.begin() + slice.begin, state.grains.x.begin() + slice.end,
+            state.x_build.begin() + slice.begin);
+  std::copy(state.grains.y.begin() + slice.begin, state.grains.y.begin() + slice.end,
+            state.y_build.begin() + slice.begin);
+#pragma omp barrier
 }
 
 void SetBoundaryDamping(const Model& model, const Grains& g, BoundaryList& list) {

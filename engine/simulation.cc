@@ -12,6 +12,7 @@
 #include <unordered_map>
 #include <utility>
 
+#include "engine/dissipation_chunks.h"
 #include "engine/forces.h"
 #include "engine/integrator.h"
 #include "engine/lane_sum.h"
@@ -175,6 +176,30 @@ PairForceSlots RingSlots(State& state) {
   return {ring.fx.data(), ring.fy.data(), ring.fs.data(), int64_t(slots) - 1};
 }
 
+// A thread's part of a step's dissipation: the chunks (engine/dissipation_chunks.h) that
+// lie wholly in its pair blocks and in the boundary entries of its grains, summed; `summed`
+// says which they are (blocks, walls, plate).
+void SumOwnChunks(State& state, int buffer, Range blocks, Range grains, Range (&summed)[3]) {
+  const double* d = state.pairs.block_dissipation[buffer].data();
+  const int64_t all = int64_t(state.pairs.block_dissipation[buffer].size() / 3);
+  summed[0] = WholeChunks(blocks, all, kBlockChunk);
+  SumChunks(
+      summed[0], all, kBlockChunk,
+      [d](int64_t b) {
+        return StepDissipation{d[3 * b], d[3 * b + 1], d[3 * b + 2]};
+      },
+      state.pairs.chunk_dissipation.data());
+  BoundaryList* lists[2] = {&state.walls, &state.plate_contacts};
+  for (int l = 0; l < 2; ++l) {
+    BoundaryList& list = *lists[l];
+    const int64_t count = int64_t(list.dissipated.size());
+    summed[l + 1] = WholeChunks(EntriesOf(list, grains), count, kWallChunk);
+    SumChunks(
+        summed[l + 1], count, kWallChunk, [&list](int64_t c) { return list.dissipated[size_t(c)]; },
+        list.chunk_dissipation.data());
+  }
+}
+
 }  // namespace
 
 // The stage times, kept by the master thread alone: each lap adds the time since the last
@@ -292,8 +317,29 @@ void Simulation::Advance(int64_t steps) {
     std::atomic<int64_t> crossing_done{-1};
     double max_d2[2] = {0.0, 0.0};   // m^2, its grains' largest drift into the step
     double seconds[2] = {0.0, 0.0};  // its work in the step before the step
+    Range summed[2][3];              // the step before's dissipation chunks it summed
   };
   std::vector<ThreadPost> posts(static_cast<size_t>(threads));
+  // The chunk sums sized to the lists (those of a restored or trimmed state may not be).
+  state_.pairs.chunk_dissipation.resize(
+      size_t(ChunkCount(int64_t(state_.pairs.block_dissipation[0].size() / 3), kBlockChunk)));
+  for (BoundaryList* list : {&state_.walls, &state_.plate_contacts}) {
+    list->chunk_dissipation.resize(
+        size_t(ChunkCount(int64_t(list->dissipated.size()), kWallChunk)));
+  }
+  // The serial end of a step on several threads, with the chunks of its dissipation that
+  // they summed (posted by the parity of the step after it).
+  std::vector<Range> summed(3 * posts.size());
+  const auto serial_end = [&](const Diagnostics* diagnosis) {
+    const int parity = int((state_.step - first_step + 1) & 1);
+    const size_t count = posts.size();
+    for (size_t t = 0; t < count; ++t) {
+      for (size_t l = 0; l < 3; ++l) summed[l * count + t] = posts[t].summed[parity][l];
+    }
+    FinishStep(diagnosis, {{summed.data(), count},
+                           {summed.data() + count, count},
+                           {summed.data() + 2 * count, count}});
+  };
   const auto run_steps = [&] {
     const int me = omp_get_thread_num();
     const bool master = me == 0;
@@ -349,7 +395,7 @@ void Simulation::Advance(int64_t steps) {
       }
       const bool rebuild = NeedsRebuild(model_, plate, std::sqrt(max_d2));  // same everywhere
       if (master) {
-        if (unfinished.value) FinishStep();  // the step before, now that every thread is done
+        if (unfinished.value) serial_end(nullptr);  // the step before: every thread is done
         unfinished.value = false;
         serial_end_done.value.store(s, std::memory_order_release);
         state_.plate.pose = plate.pose;
@@ -420,6 +466,10 @@ void Simulation::Advance(int64_t steps) {
         next_max =
             std::max(next_max, FinishGrains(head, OwnSlots(state_), plate, end, window, stages));
       }
+      // Its part of the step's dissipation, while it is in this core's cache, once the serial
+      // end of the step before has read the sums it writes over.
+      if (!master) await(serial_end_done.value, s);
+      SumOwnChunks(state_, buffer, {b_begin, b_end}, slice, post.summed[next]);
       if (end.drift) post.max_d2[next] = next_max;
       if (master) unfinished.value = true;
       if (!check) continue;
@@ -434,7 +484,7 @@ void Simulation::Advance(int64_t steps) {
       step_barrier.Wait();
       if (master) {
         const Diagnostics diagnosis = DiagnoseTotal(model_, state_, look_parts_);
-        FinishStep(&diagnosis);
+        serial_end(&diagnosis);
         looked_ = Look{state_.step, diagnosis};
         unfinished.value = false;
         lap(Stage::kCheck);
@@ -496,7 +546,7 @@ void Simulation::Advance(int64_t steps) {
   } else {
     run_in_groups();
   }
-  if (unfinished.value) FinishStep();
+  if (unfinished.value) serial_end(nullptr);
   lap(Stage::kIntegrate);
   // The watchdog also looks at the last step, whatever step that is, so that no phase
   // and no run ends between two of its looks (it only reads the state: no number changes).
@@ -509,26 +559,33 @@ void Simulation::Advance(int64_t steps) {
 }
 
 // The serial end of a step: the plate's reaction, the energy ledger, the clock, the
-// watchdog. Sums run in a fixed order (blocks, then list entries, then grains), so the
-// ledger is the same whatever the thread count.
-void Simulation::FinishStep(const Diagnostics* diagnosis) {
+// watchdog. Sums run in a fixed order (chunks of blocks, then of list entries, then grains;
+// the threads' chunks summed by them: engine/dissipation_chunks.h), so the ledger is the
+// same whatever the thread count.
+void Simulation::FinishStep(const Diagnostics* diagnosis, const SummedChunks& summed) {
   SumPlateReaction(state_);
   EnergyLedger& e = state_.energy;
   // Work done on the grains by the plate this step: their force from it times its speed.
   e.plate_work += -state_.plate.fx * state_.plate.vx * model_.dt;
-  const std::vector<double>& blocks = state_.pairs.block_dissipation[(state_.step + 1) & 1];
-  for (size_t b = 0; b < blocks.size(); b += 3) {
-    e.normal_damping += blocks[b];
-    e.tangential_damping += blocks[b + 1];
-    e.sliding += blocks[b + 2];
-  }
+  StepDissipation ledger{e.normal_damping, e.tangential_damping, e.sliding};
+  const std::vector<double>& block_sums = state_.pairs.block_dissipation[(state_.step + 1) & 1];
+  const double* blocks = block_sums.data();
+  AddInChunks(
+      int64_t(block_sums.size() / 3), kBlockChunk,
+      [blocks](int64_t b) {
+        return StepDissipation{blocks[3 * b], blocks[3 * b + 1], blocks[3 * b + 2]};
+      },
+      state_.pairs.chunk_dissipation.data(), summed.blocks, ledger);
   for (const BoundaryList* list : {&state_.walls, &state_.plate_contacts}) {
-    for (const StepDissipation& d : list->dissipated) {
-      e.normal_damping += d.normal;
-      e.tangential_damping += d.tangential;
-      e.sliding += d.sliding;
-    }
+    const std::span<const Range> done = list == &state_.walls ? summed.walls : summed.plate;
+    AddInChunks(
+        int64_t(list->dissipated.size()), kWallChunk,
+        [list](int64_t c) { return list->dissipated[size_t(c)]; }, list->chunk_dissipation.data(),
+        done, ledger);
   }
+  e.normal_damping = ledger.normal;
+  e.tangential_damping = ledger.tangential;
+  e.sliding = ledger.sliding;
   if (state_.background_damping > 0.0)
     e.drag += LaneSum(state_.drag_dissipated.data(), state_.drag_dissipated.size());
   state_.time += model_.dt;

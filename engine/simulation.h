@@ -6,6 +6,7 @@
 #include <atomic>
 #include <functional>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "engine/bed.h"
@@ -92,7 +93,13 @@ class Simulation {
   void RestoreHistory(const std::vector<ContactHistory>& history);
   // `diagnosis`: the state's, when the step is one the watchdog looks at and the threads
   // have measured it together (null: measured here).
-  void FinishStep(const Diagnostics* diagnosis = nullptr);
+  // The chunks of a step's dissipation (engine/dissipation_chunks.h) that the threads have
+  // summed, a range of chunks per thread in thread order: of the pair blocks, the walls' and
+  // the plate's entries.
+  struct SummedChunks {
+    std::span<const Range> blocks, walls, plate;
+  };
+  void FinishStep(const Diagnostics* diagnosis = nullptr, const SummedChunks& summed = {});
   // A step's pairs in groups and its grains as they are done (engine/simulation.cc).
   struct StageClock;
   struct Finished {

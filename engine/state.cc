@@ -9,7 +9,8 @@ size_t Bytes(const std::vector<T>& v) {
 }
 size_t Bytes(const BoundaryList& l) {
   return Bytes(l.grain) + Bytes(l.wall) + Bytes(l.xi) + Bytes(l.damping) + Bytes(l.fx) +
-         Bytes(l.fy) + Bytes(l.cx) + Bytes(l.cy) + Bytes(l.dissipated) + Bytes(l.at_edge);
+         Bytes(l.fy) + Bytes(l.cx) + Bytes(l.cy) + Bytes(l.dissipated) + Bytes(l.at_edge) +
+         Bytes(l.chunk_dissipation);
 }
 }  // namespace
 
@@ -28,6 +29,7 @@ size_t StateBytes(const State& s) {
                           &p.block_dissipation[1]}) {
       b += Bytes(*v);
     }
+    b += Bytes(p.chunk_dissipation);
     return b;
   };
   bytes += pair_bytes(s.pairs) + pair_bytes(s.list_build.old);

@@ -69,6 +69,8 @@ struct PairList {
   // J, per block of the pair loop (engine/forces.h): normal, tangential, sliding; two
   // buffers, by the parity of the step that wrote them.
   std::vector<double> block_dissipation[2];
+  // A step's block dissipation a chunk of blocks at a time (engine/dissipation_chunks.h).
+  std::vector<StepDissipation> chunk_dissipation;
 
   size_t size() const { return i.size(); }
 };
@@ -82,7 +84,8 @@ struct BoundaryList {
                                 // (set with the list: SetBoundaryDamping)
   std::vector<double> fx, fy;   // N, force on the grain this step (0 when apart)
   std::vector<double> cx, cy;   // m, contact point this step
-  std::vector<StepDissipation> dissipated;  // J, this step
+  std::vector<StepDissipation> dissipated;         // J, this step
+  std::vector<StepDissipation> chunk_dissipation;  // J, this step, a chunk of entries at a time
   std::vector<uint8_t> at_edge;  // the plate list: the grain faces a rounded edge (1) or the
                                  // flat face (0) this step
 };
@@ -188,8 +191,8 @@ struct State {
   int64_t step = 0;
   EnergyLedger energy;
   alignas(64) double friction = 0.0;  // grain-grain and grain-wall mu now (settling may lower it)
-  double background_damping = 0.0;  // 1/s, drag -gamma m v on every grain (bed
-                                    // preparation and relaxation only: see engine/bed.h)
+  double background_damping = 0.0;    // 1/s, drag -gamma m v on every grain (bed
+                                      // preparation and relaxation only: see engine/bed.h)
   std::vector<double> x_build, y_build;  // positions when the lists were built
   std::vector<double> drag_dissipated;   // J, per grain this step (when there is a drag)
   int64_t rebuilds = 0;

@@ -106,6 +106,11 @@ inline uint64_t HashState(const State& s) {
   h.Add(s.plate.fx);
   h.Add(s.plate.fy);
   h.Add(s.energy.plate_work);
+  // The ledger: on several threads its dissipation is summed in chunks, some by the threads.
+  h.Add(s.energy.normal_damping);
+  h.Add(s.energy.tangential_damping);
+  h.Add(s.energy.sliding);
+  h.Add(s.energy.drag);
   h.Add(s.time);
   return h.value();
 }

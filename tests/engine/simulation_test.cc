@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/dissipation_chunks.h"
 #include "engine/model.h"
 
 #ifdef _OPENMP
@@ -202,6 +203,49 @@ TEST(Simulation, ForcesKeptInWindowsGiveTheNumbersOfGrainsOwnArrays) {
   // The floor pushed the lowest row up, and gravity pulled the others down.
   EXPECT_GT(windows.state().grains.vy[0], 0.0);
   EXPECT_LT(windows.state().grains.vy[1], -0.5 * 9.81 * 200 * model.dt);
+}
+#endif
+
+#ifdef _OPENMP
+// On several threads each sums the chunks of a step's dissipation that are wholly its own
+// (engine/dissipation_chunks.h), the serial end the rest: the ledger is the same to the bit
+// on one, two and three threads (three on two cores: the cuts swing from step to step).
+TEST(Simulation, TheLedgerIsTheSameOnOneThreadAndOnSeveral) {
+  Scene scene;
+  const double r = 0.004;
+  const int columns = 120, rows = 30;
+  scene.container.width = columns * 1.98 * r;
+  scene.container.height = rows * 1.98 * r + 0.1;
+  // A pressed lattice (1 % overlaps) shaken: some 7,000 pairs in contact, 28 pair blocks (three
+  // chunks), and 120 grains on the floor (eight chunks of wall contacts).
+  std::vector<testing::Disk> disks;
+  for (int c = 0; c < columns; ++c) {
+    for (int row = 0; row < rows; ++row) {
+      disks.push_back({(c + 0.5) * 1.98 * r, (row + 0.495) * 1.98 * r, r,
+                       0.02 * ((c * 7 + row * 3) % 11 - 5), 0.01 * ((c + row) % 5 - 2), 0.0});
+    }
+  }
+  const Model model = CompileModel(scene);
+  const Snapshot start = testing::MakeDisks(disks);
+  EnergyLedger ledger[3];
+  for (int threads = 1; threads <= 3; ++threads) {
+    omp_set_num_threads(threads);
+    Simulation sim(model, start);
+    sim.Advance(150);
+    ledger[threads - 1] = sim.state().energy;
+    if (threads == 1) {
+      ASSERT_GE(PairBlockCount(sim.state()), 3 * kBlockChunk);
+      ASSERT_GE(int64_t(sim.state().walls.grain.size()), 4 * kWallChunk);
+    }
+  }
+  omp_set_num_threads(1);
+  EXPECT_GT(ledger[0].normal_damping, 0.0);
+  EXPECT_GT(ledger[0].tangential_damping + ledger[0].sliding, 0.0);
+  for (int t = 1; t < 3; ++t) {
+    EXPECT_EQ(ledger[0].normal_damping, ledger[t].normal_damping) << t + 1 << " threads";
+    EXPECT_EQ(ledger[0].tangential_damping, ledger[t].tangential_damping) << t + 1 << " threads";
+    EXPECT_EQ(ledger[0].sliding, ledger[t].sliding) << t + 1 << " threads";
+  }
 }
 #endif
 

@@ -117,6 +117,16 @@ int64_t DiagnoseBlockCount(const State& state) {
   return (n + kDiagnoseBlock - 1) / kDiagnoseBlock + (m + kDiagnoseBlock - 1) / kDiagnoseBlock;
 }
 
+std::array<Range, 2> DiagnoseBlocksOf(const State& state, Range grains, Range pairs) {
+  const int64_t grain_blocks = (int64_t(state.grains.size()) + kDiagnoseBlock - 1) / kDiagnoseBlock;
+  const auto first_in = [](Range items) {  // the blocks whose first item is in `items`
+    return Range{(items.begin + kDiagnoseBlock - 1) / kDiagnoseBlock,
+                 (items.end + kDiagnoseBlock - 1) / kDiagnoseBlock};
+  };
+  const Range own_pairs = first_in(pairs);
+  return {first_in(grains), {grain_blocks + own_pairs.begin, grain_blocks + own_pairs.end}};
+}
+
 void DiagnoseBlock(const Model& model, const State& state, int64_t block, Diagnostics& d) {
   const int64_t n = int64_t(state.grains.size()), m = int64_t(state.pairs.size());
   const int64_t grain_blocks = (n + kDiagnoseBlock - 1) / kDiagnoseBlock;

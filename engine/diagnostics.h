@@ -4,11 +4,13 @@
 // dissipation the steps add up is in State::energy).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <span>
 
 #include "engine/model.h"
+#include "engine/parallel.h"
 #include "engine/state.h"
 
 namespace furrow {
@@ -39,6 +41,14 @@ Diagnostics Diagnose(const Model& model, const State& state);
 // out (Simulation::Advance): DiagnoseBlock for each of the DiagnoseBlockCount blocks, then
 // DiagnoseTotal of the parts in block order. The same numbers whoever does which block.
 int64_t DiagnoseBlockCount(const State& state);
+// The blocks of a thread whose grains are `grains` and whose pairs are `pairs` (parts of a
+// cut of each into consecutive parts, one a thread): those whose first grain or pair is
+// one of its own, its grain blocks and its pair blocks. Each block falls to one thread, and
+// each thread reads little of what the others wrote: with the blocks shared out in equal
+// numbers, one thread had read every other thread's grains at each look (at 1e4 grains the
+// first nine of seventeen blocks are all the grains), and their next stores took those lines
+// back.
+std::array<Range, 2> DiagnoseBlocksOf(const State& state, Range grains, Range pairs);
 // Into `part` (an element of the caller's array, as the sums were when they were first
 // measured: summed in registers instead, the compiler fuses their multiply-adds and the
 // energies change in their last bits).

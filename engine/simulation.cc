@@ -478,9 +478,12 @@ void Simulation::Advance(int64_t steps) {
       // others read after the next step's barrier (all stop or all go on).
       if (master) look_parts_.resize(size_t(DiagnoseBlockCount(state_)));
       step_barrier.Wait();
-      const Range share = ThreadSlice(int64_t(look_parts_.size()));
-      for (int64_t b = share.begin; b < share.end; ++b)
-        DiagnoseBlock(model_, state_, b, look_parts_[size_t(b)]);
+      const Range own_pairs{std::min(b_begin * kPairBlock, int64_t(pairs.size())),
+                            std::min(b_end * kPairBlock, int64_t(pairs.size()))};
+      for (const Range share : DiagnoseBlocksOf(state_, slice, own_pairs)) {
+        for (int64_t b = share.begin; b < share.end; ++b)
+          DiagnoseBlock(model_, state_, b, look_parts_[size_t(b)]);
+      }
       step_barrier.Wait();
       if (master) {
         const Diagnostics diagnosis = DiagnoseTotal(model_, state_, look_parts_);

@@ -297,7 +297,11 @@ void BuildNeighborLists(const Model& model, State& state) {
 #pragma omp section
     {
       PairList& pairs = state.pairs;
-      for (auto* v : {&pairs.fx, &pairs.fy, &pairs.fs}) v->assign(pairs.size(), 0.0);
+      // Sized as assign would (no room to spare: resize alone doubles), zeroed below.
+      for (auto* v : {&pairs.fx, &pairs.fy, &pairs.fs}) {
+        v->reserve(pairs.size());
+        v->resize(pairs.size());
+      }
       PrepareForceBuffers(state);
     }
 #pragma omp section
@@ -310,13 +314,19 @@ void BuildNeighborLists(const Model& model, State& state) {
       ++state.rebuilds;
     }
   }
-  // Each thread its share of the build positions: one thread's copy of every grain's had
-  // made each line of the others' positions shared, and their next stores took it back.
+  // Each thread its share of the build positions and of the pairs' zeroed forces: one
+  // thread's pass over every grain's or pair's had left each line of the others' in its
+  // cache, and their next stores took it back (at 1e4 grains some 4,500 lines of pair forces
+  // a rebuild, from the other core).
   const Range slice = ThreadSlice(int64_t(state.grains.size()));
   std::copy(state.grains.x.begin() + slice.begin, state.grains.x.begin() + slice.end,
             state.x_build.begin() + slice.begin);
   std::copy(state.grains.y.begin() + slice.begin, state.grains.y.begin() + slice.end,
             state.y_build.begin() + slice.begin);
+  const Range pair_slice = ThreadSlice(int64_t(state.pairs.size()));
+  for (auto* v : {&state.pairs.fx, &state.pairs.fy, &state.pairs.fs}) {
+    std::fill(v->begin() + pair_slice.begin, v->begin() + pair_slice.end, 0.0);
+  }
 #pragma omp barrier
 }
 

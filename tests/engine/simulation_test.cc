@@ -249,6 +249,41 @@ TEST(Simulation, TheLedgerIsTheSameOnOneThreadAndOnSeveral) {
 }
 #endif
 
+// A list that grows between rebuilds gets an eighth more room when it outgrows its arrays,
+// not std::vector's double (a million grains' arrays had reached 510 bytes a grain, against
+// 443, after a dozen rebuilds; resize on the pairs' force slots did it again).
+TEST(Simulation, PairArraysKeepNoMoreThanAnEighthToSpareAsTheListGrows) {
+  Scene scene;
+  const double r = 0.004;
+  const int columns = 60, rows = 20;
+  scene.container.width = columns * 2.6 * r;
+  scene.container.height = rows * 2.6 * r + 0.1;
+  // Apart at first: the pairs grow as the grains fall onto each other.
+  std::vector<testing::Disk> disks;
+  for (int c = 0; c < columns; ++c) {
+    for (int row = 0; row < rows; ++row) {
+      disks.push_back({(c + 0.5 + 0.1 * (row % 2)) * 2.6 * r, (row + 0.5) * 2.6 * r, r});
+    }
+  }
+  const Model model = CompileModel(scene);
+  Simulation sim(model, testing::MakeDisks(disks));
+  const size_t first = sim.state().pairs.size();
+  const int64_t rebuilds = sim.state().rebuilds;
+  sim.Advance(3000);
+  const PairList& pairs = sim.state().pairs;
+  ASSERT_GT(pairs.size(), first + first / 2) << "the list should have grown";
+  ASSERT_GT(sim.state().rebuilds, rebuilds + 5);
+  const size_t room = pairs.size() + pairs.size() / 8 + 64;
+  EXPECT_LE(pairs.i.capacity(), room);
+  EXPECT_LE(pairs.j.capacity(), room);
+  EXPECT_LE(pairs.xi.capacity(), room);
+  EXPECT_LE(pairs.damping.capacity(), room);
+  EXPECT_LE(pairs.j_pair.capacity(), room);
+  EXPECT_LE(pairs.fx.capacity(), room);
+  EXPECT_LE(pairs.fy.capacity(), room);
+  EXPECT_LE(pairs.fs.capacity(), room);
+}
+
 // Inside an Advance the grains move in State::kinematics; Grains gets their motion back
 // at its end (and at rebuilds and watchdog looks), and what a caller writes into Grains
 // between two Advances is what the next one moves.

@@ -273,14 +273,30 @@ Range EntriesOf(const BoundaryList& list, Range grains) {
   return {first - list.grain.begin(), last - list.grain.begin()};
 }
 
+namespace {
+// The entries of `grains` from `first`, the list's first entry of grains.begin and beyond.
+Range EntriesFrom(const BoundaryList& list, int64_t first, Range grains) {
+  int64_t end = first;
+  while (end < int64_t(list.grain.size()) && list.grain[size_t(end)] < grains.end) ++end;
+  return {first, end};
+}
+}  // namespace
+
 void AddBoundaryForces(const Model& model, State& state, Range slice, const Plate& plate,
-                       const GrainForces& out) {
+                       const GrainForces& out, BoundaryCursor* cursor) {
   const GrainKinematics* kin = state.kinematics.data();
   const ContactModel& contact = model.contact;
   const ContactLawParams wall_law =
       MakeContactLaw(contact.kn, contact.ks, state.friction, contact.tangential_damping);
   BoundaryList& walls = state.walls;
-  const Range wall_entries = EntriesOf(walls, slice);
+  BoundaryList& list = state.plate_contacts;
+  const bool follows =
+      cursor && cursor->next_grain == slice.begin && cursor->rebuilds == state.rebuilds;
+  const Range wall_entries =
+      follows ? EntriesFrom(walls, cursor->walls, slice) : EntriesOf(walls, slice);
+  const Range plate_entries =
+      follows ? EntriesFrom(list, cursor->plate, slice) : EntriesOf(list, slice);
+  if (cursor) *cursor = {slice.end, state.rebuilds, wall_entries.end, plate_entries.end};
   for (size_t c = size_t(wall_entries.begin); c < size_t(wall_entries.end); ++c) {
     const int32_t k = walls.grain[c];
     const GrainKinematics& q = kin[k];
@@ -308,8 +324,6 @@ void AddBoundaryForces(const Model& model, State& state, Range slice, const Plat
   const ContactLawParams plate_law = MakeContactLaw(
       model.plate.kn, model.plate.ks, model.plate.friction, contact.tangential_damping);
   const PlatePose& pose = plate.pose;
-  BoundaryList& list = state.plate_contacts;
-  const Range plate_entries = EntriesOf(list, slice);
   for (size_t c = size_t(plate_entries.begin); c < size_t(plate_entries.end); ++c) {
     const int32_t k = list.grain[c];
     const GrainKinematics& q = kin[k];

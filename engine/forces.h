@@ -52,7 +52,7 @@ void GatherForces(const Model& model, State& state, Range slice, const PairForce
 // forces in `out`), with the plate where `plate` says (a thread's own copy inside the
 // step's region).
 void AddBoundaryForces(const Model& model, State& state, Range slice, const Plate& plate,
-                       const GrainForces& out);
+                       const GrainForces& out, BoundaryCursor* cursor = nullptr);
 // The entries of a boundary list (sorted by grain) whose grain lies in `grains`.
 Range EntriesOf(const BoundaryList& list, Range grains);
 // The plate's reaction (Plate::fx, fy) from its contacts' forces, summed in list order.

@@ -232,7 +232,7 @@ double Simulation::FinishGrains(Range grains, const PairForceSlots& slots, const
     const GrainForces forces = end.store ? OwnForces(state_.grains) : window.At(first);
     GatherForces(model_, state_, part, slots, forces);
     lap(Stage::kGather);
-    AddBoundaryForces(model_, state_, part, plate, forces);
+    AddBoundaryForces(model_, state_, part, plate, forces, &window.boundaries);
     lap(Stage::kBoundaries);
     if (end.store) {
       Kick(model_, state_, part);

@@ -167,9 +167,19 @@ struct GrainForces {
 inline GrainForces OwnForces(Grains& g) { return {g.fx.data(), g.fy.data(), g.torque.data(), 0}; }
 
 // The window's storage, one a thread.
+// Where a thread's last pass over the boundary lists ended (AddBoundaryForces): the next,
+// if it starts at the grain after, starts there instead of searching the lists (at a
+// million grains the two searches of every group's pass were 1.3 % of a step).
+struct BoundaryCursor {
+  int64_t next_grain = -1;       // the grain after the last pass's
+  int64_t rebuilds = -1;         // State::rebuilds of the lists it points into
+  int64_t walls = 0, plate = 0;  // the lists' first entries of next_grain and beyond
+};
+
 struct GrainForceWindow {
   static constexpr int64_t kGrains = 1024;  // 24 kB: in the L1 beside the grains' lines
   std::vector<double> fx = std::vector<double>(kGrains), fy = fx, torque = fx;
+  BoundaryCursor boundaries;  // the grains' finish goes through the lists in order too
   GrainForces At(int64_t first) { return {fx.data(), fy.data(), torque.data(), first}; }
 };
 

@@ -26,6 +26,27 @@
 namespace furrow {
 namespace {
 
+// Disks on a lattice, `columns` by `rows` and `pitch` apart, of radius r, each as `place`
+// moves and sets it, in a box that just holds the columns, with 0.1 m of room above the rows.
+struct Lattice {
+  Scene scene;
+  std::vector<testing::Disk> disks;
+};
+template <typename Place>
+Lattice MakeLattice(int columns, int rows, double pitch, double r, const Place& place) {
+  Lattice lattice;
+  lattice.scene.container.width = columns * pitch;
+  lattice.scene.container.height = rows * pitch + 0.1;
+  for (int c = 0; c < columns; ++c) {
+    for (int row = 0; row < rows; ++row) {
+      testing::Disk disk{(c + 0.5) * pitch, (row + 0.5) * pitch, r};
+      place(c, row, disk);
+      lattice.disks.push_back(disk);
+    }
+  }
+  return lattice;
+}
+
 TEST(Simulation, SameSeedGivesBitIdenticalForceSeries) {
   const Scene scene = testing::SmallBedScene();
   const Model model = CompileModel(scene);
@@ -168,21 +189,15 @@ TEST(Simulation, StepsInGroupsWithARingOfForcesGiveTheSameNumbers) {
 // forces stay; a step at a time keeps them in Grains' own arrays. The same numbers, on one
 // thread and on two.
 TEST(Simulation, ForcesKeptInWindowsGiveTheNumbersOfGrainsOwnArrays) {
-  Scene scene;
   const double r = 0.004;
-  const int columns = 100, rows = 30;
-  scene.container.width = columns * 3.0 * r;
-  scene.container.height = rows * 3.0 * r + 0.1;
-  std::vector<testing::Disk> disks;
-  for (int c = 0; c < columns; ++c) {
-    for (int row = 0; row < rows; ++row) {
-      // The lowest row pressed 1 % into the floor: the walls' forces go to the windows too.
-      const double y = row == 0 ? 0.99 * r : (row + 0.5) * 3.0 * r;
-      disks.push_back({(c + 0.5) * 3.0 * r, y, r, 0.01 * (c % 7 - 3), 0.0, 0.1 * (row % 5)});
-    }
-  }
-  const Model model = CompileModel(scene);
-  const Snapshot start = testing::MakeDisks(disks);
+  const Lattice lattice = MakeLattice(100, 30, 3.0 * r, r, [r](int c, int row, testing::Disk& d) {
+    // The lowest row pressed 1 % into the floor: the walls' forces go to the windows too.
+    if (row == 0) d.y = 0.99 * r;
+    d.vx = 0.01 * (c % 7 - 3);
+    d.omega = 0.1 * (row % 5);
+  });
+  const Model model = CompileModel(lattice.scene);
+  const Snapshot start = testing::MakeDisks(lattice.disks);
   ASSERT_GT(int64_t(start.x.size()), 2 * GrainForceWindow::kGrains);
   omp_set_num_threads(1);
   Simulation windows(model, start);
@@ -211,22 +226,16 @@ TEST(Simulation, ForcesKeptInWindowsGiveTheNumbersOfGrainsOwnArrays) {
 // (engine/dissipation_chunks.h), the serial end the rest: the ledger is the same to the bit
 // on one, two and three threads (three on two cores: the cuts swing from step to step).
 TEST(Simulation, TheLedgerIsTheSameOnOneThreadAndOnSeveral) {
-  Scene scene;
-  const double r = 0.004;
-  const int columns = 120, rows = 30;
-  scene.container.width = columns * 1.98 * r;
-  scene.container.height = rows * 1.98 * r + 0.1;
   // A pressed lattice (1 % overlaps) shaken: some 7,000 pairs in contact, 28 pair blocks (three
   // chunks), and 120 grains on the floor (eight chunks of wall contacts).
-  std::vector<testing::Disk> disks;
-  for (int c = 0; c < columns; ++c) {
-    for (int row = 0; row < rows; ++row) {
-      disks.push_back({(c + 0.5) * 1.98 * r, (row + 0.495) * 1.98 * r, r,
-                       0.02 * ((c * 7 + row * 3) % 11 - 5), 0.01 * ((c + row) % 5 - 2), 0.0});
-    }
-  }
-  const Model model = CompileModel(scene);
-  const Snapshot start = testing::MakeDisks(disks);
+  const double r = 0.004, pitch = 1.98 * r;
+  const Lattice lattice = MakeLattice(120, 30, pitch, r, [pitch](int c, int row, testing::Disk& d) {
+    d.y -= 0.005 * pitch;
+    d.vx = 0.02 * ((c * 7 + row * 3) % 11 - 5);
+    d.vy = 0.01 * ((c + row) % 5 - 2);
+  });
+  const Model model = CompileModel(lattice.scene);
+  const Snapshot start = testing::MakeDisks(lattice.disks);
   EnergyLedger ledger[3];
   for (int threads = 1; threads <= 3; ++threads) {
     omp_set_num_threads(threads);
@@ -253,20 +262,13 @@ TEST(Simulation, TheLedgerIsTheSameOnOneThreadAndOnSeveral) {
 // not std::vector's double (a million grains' arrays had reached 510 bytes a grain, against
 // 443, after a dozen rebuilds; resize on the pairs' force slots did it again).
 TEST(Simulation, PairArraysKeepNoMoreThanAnEighthToSpareAsTheListGrows) {
-  Scene scene;
-  const double r = 0.004;
-  const int columns = 60, rows = 20;
-  scene.container.width = columns * 2.6 * r;
-  scene.container.height = rows * 2.6 * r + 0.1;
   // Apart at first: the pairs grow as the grains fall onto each other.
-  std::vector<testing::Disk> disks;
-  for (int c = 0; c < columns; ++c) {
-    for (int row = 0; row < rows; ++row) {
-      disks.push_back({(c + 0.5 + 0.1 * (row % 2)) * 2.6 * r, (row + 0.5) * 2.6 * r, r});
-    }
-  }
-  const Model model = CompileModel(scene);
-  Simulation sim(model, testing::MakeDisks(disks));
+  const double r = 0.004, pitch = 2.6 * r;
+  const Lattice lattice = MakeLattice(60, 20, pitch, r, [pitch](int, int row, testing::Disk& d) {
+    d.x += 0.1 * (row % 2) * pitch;
+  });
+  const Model model = CompileModel(lattice.scene);
+  Simulation sim(model, testing::MakeDisks(lattice.disks));
   const size_t first = sim.state().pairs.size();
   const int64_t rebuilds = sim.state().rebuilds;
   sim.Advance(3000);

@@ -1,5 +1,7 @@
 // furrow: DEM of an inclined plate dragged through a granular bed.
 // The command line: parses arguments and hands each subcommand to its module.
+#include <malloc.h>
+
 #include <CLI/CLI.hpp>
 #include <charconv>
 #include <cmath>
@@ -59,6 +61,11 @@ int Dispatch(int argc, char** argv);
 }  // namespace furrow
 
 int main(int argc, char** argv) {
+  // Arrays of a megabyte and more get pages of their own, given back when they are freed.
+  // glibc otherwise raises its threshold to the largest block freed so far, and a big bed's
+  // rebuilt lists and the bench's runs one after the other then left holes in the heap: a
+  // million grains' `furrow bench --grains` peaked at 0.88-0.92 GB, against 0.75 GB with this.
+  mallopt(M_MMAP_THRESHOLD, 1 << 20);
   furrow::SetChildEntry(&furrow::Dispatch);  // a study's runs start as copies of this process
   return furrow::Dispatch(argc, argv);
 }

@@ -75,14 +75,16 @@ void BinGrains(const Model& model, const Grains& g, double cutoff, CellGrid& gri
   grid.cell_w = model.width / grid.nx;
   grid.cell_h = std::max((y_hi - y_lo) / grid.ny, cutoff);
   grid.start.assign(size_t(grid.nx) * grid.ny + 1, 0);
-  std::vector<int32_t> cell_of(n);
+  std::vector<int32_t>& cell_of = grid.cell_of;
+  cell_of.resize(n);
   for (size_t k = 0; k < n; ++k) {
     cell_of[k] = grid.CellY(g.y[k]) * grid.nx + grid.CellX(g.x[k]);
     ++grid.start[cell_of[k] + 1];
   }
   for (size_t c = 1; c < grid.start.size(); ++c) grid.start[c] += grid.start[c - 1];
   grid.grains.resize(n);
-  std::vector<int32_t> fill(grid.start.begin(), grid.start.end() - 1);
+  std::vector<int32_t>& fill = grid.fill;
+  fill.assign(grid.start.begin(), grid.start.end() - 1);
   for (size_t k = 0; k < n; ++k) grid.grains[fill[cell_of[k]]++] = int32_t(k);
 }
 
@@ -226,7 +228,8 @@ void IndexPairsByJ(State& state) {
   for (const int32_t j : pairs.j) ++pairs.j_start[j + 1];
   for (int64_t k = 1; k <= n; ++k) pairs.j_start[k] += pairs.j_start[k - 1];
   Size(pairs.j_pair, m);
-  std::vector<int32_t> fill(pairs.j_start.begin(), pairs.j_start.end() - 1);
+  std::vector<int32_t>& fill = state.list_build.j_fill;
+  fill.assign(pairs.j_start.begin(), pairs.j_start.end() - 1);
   for (size_t p = 0; p < m; ++p) pairs.j_pair[fill[pairs.j[p]]++] = int32_t(p);
 }
 

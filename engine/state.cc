@@ -37,7 +37,9 @@ size_t StateBytes(const State& s) {
   for (const ListPiece& piece : s.list_build.pieces) {
     bytes += Bytes(piece.i) + Bytes(piece.j) + Bytes(piece.origin);
   }
-  bytes += Bytes(s.list_build.grid.start) + Bytes(s.list_build.grid.grains);
+  const CellGrid& grid = s.list_build.grid;
+  bytes += Bytes(grid.start) + Bytes(grid.grains) + Bytes(grid.cell_of) + Bytes(grid.fill);
+  bytes += Bytes(s.list_build.j_fill);
   return bytes + Bytes(s.walls) + Bytes(s.plate_contacts);
 }
 

@@ -116,8 +116,9 @@ struct EnergyLedger {
 struct CellGrid {
   double y_min = 0.0, cell_w = 1.0, cell_h = 1.0;
   int nx = 1, ny = 1;
-  std::vector<int32_t> start;   // nx*ny + 1
-  std::vector<int32_t> grains;  // grain indices sorted by cell, by index within a cell
+  std::vector<int32_t> start;          // nx*ny + 1
+  std::vector<int32_t> grains;         // grain indices sorted by cell, by index within a cell
+  std::vector<int32_t> cell_of, fill;  // the binning's own, kept (see ListBuild::j_fill)
 
   int CellX(double x) const { return std::clamp(int(x / cell_w), 0, nx - 1); }
   int CellY(double y) const { return std::clamp(int((y - y_min) / cell_h), 0, ny - 1); }
@@ -140,6 +141,10 @@ struct ListBuild {
   PairList old;
   std::vector<ListPiece> pieces;
   std::vector<size_t> offsets;
+  // The gather index's scratch (IndexPairsByJ), kept from rebuild to rebuild like the grid's:
+  // a big bed's arrays of megabytes, made at every rebuild, each took its pages afresh from
+  // the system (app/main.cc gives such arrays pages of their own).
+  std::vector<int32_t> j_fill;
 };
 
 // Where the pair loop writes its forces and the gather reads them: PairList::fx, fy, fs

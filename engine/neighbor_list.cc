@@ -182,6 +182,13 @@ void BuildPairs(const Model& model, State& state) {
     PairList& pairs = state.pairs;
     for (auto* v : {&pairs.i, &pairs.j}) Size(*v, m);
     for (auto* v : {&pairs.damping, &pairs.xi}) Size(*v, m);
+    // Sized as assign would (resize alone doubles them), zeroed by the threads.
+    for (auto* v : {&pairs.fx, &pairs.fy, &pairs.fs}) {
+      v->reserve(m);
+      v->resize(m);
+    }
+    state.x_build.resize(g.size());
+    state.y_build.resize(g.size());
   }
   {
     const ListPiece& piece = build.pieces[thread];
@@ -288,6 +295,19 @@ void BuildPlateList(const Model& model, State& state) {
 
 void BuildNeighborLists(const Model& model, State& state) {
   BuildPairs(model, state);
+  // Each thread its share of the build positions and of the pairs' zeroed forces: one
+  // thread's pass over every grain's or pair's had left each line of the others' in its
+  // cache, and their next stores took it back (at 1e4 grains some 4,500 lines of pair forces
+  // a rebuild, from the other core). The sections' barrier makes them seen.
+  const Range slice = ThreadSlice(int64_t(state.grains.size()));
+  std::copy(state.grains.x.begin() + slice.begin, state.grains.x.begin() + slice.end,
+            state.x_build.begin() + slice.begin);
+  std::copy(state.grains.y.begin() + slice.begin, state.grains.y.begin() + slice.end,
+            state.y_build.begin() + slice.begin);
+  const Range pair_slice = ThreadSlice(int64_t(state.pairs.size()));
+  for (auto* v : {&state.pairs.fx, &state.pairs.fy, &state.pairs.fs}) {
+    std::fill(v->begin() + pair_slice.begin, v->begin() + pair_slice.end, 0.0);
+  }
   // The serial rest in four independent parts, shared out among the threads (as three, the
   // whole index one of them, two threads took 0.025 s of a ten-thousand-grain bench's 0.086 s
   // of rebuilds over them).
@@ -298,39 +318,15 @@ void BuildNeighborLists(const Model& model, State& state) {
 #pragma omp section
     IndexPairsByJ(state);
 #pragma omp section
-    {
-      PairList& pairs = state.pairs;
-      // Sized as assign would (no room to spare: resize alone doubles), zeroed below.
-      for (auto* v : {&pairs.fx, &pairs.fy, &pairs.fs}) {
-        v->reserve(pairs.size());
-        v->resize(pairs.size());
-      }
-      PrepareForceBuffers(state);
-    }
+    PrepareForceBuffers(state);
 #pragma omp section
     {
       BuildWallList(model, state);
       BuildPlateList(model, state);
-      state.x_build.resize(state.grains.size());
-      state.y_build.resize(state.grains.size());
       state.plate.x_at_build = state.plate.pose.lower_x;
       ++state.rebuilds;
     }
   }
-  // Each thread its share of the build positions and of the pairs' zeroed forces: one
-  // thread's pass over every grain's or pair's had left each line of the others' in its
-  // cache, and their next stores took it back (at 1e4 grains some 4,500 lines of pair forces
-  // a rebuild, from the other core).
-  const Range slice = ThreadSlice(int64_t(state.grains.size()));
-  std::copy(state.grains.x.begin() + slice.begin, state.grains.x.begin() + slice.end,
-            state.x_build.begin() + slice.begin);
-  std::copy(state.grains.y.begin() + slice.begin, state.grains.y.begin() + slice.end,
-            state.y_build.begin() + slice.begin);
-  const Range pair_slice = ThreadSlice(int64_t(state.pairs.size()));
-  for (auto* v : {&state.pairs.fx, &state.pairs.fy, &state.pairs.fs}) {
-    std::fill(v->begin() + pair_slice.begin, v->begin() + pair_slice.end, 0.0);
-  }
-#pragma omp barrier
 }
 
 void SetBoundaryDamping(const Model& model, const Grains& g, BoundaryList& list) {

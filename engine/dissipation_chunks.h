@@ -7,8 +7,9 @@
 //
 // Why: the serial end had read every contact's dissipation, some hundred cache lines a step
 // of the other thread's at 1e4 grains, and each of that thread's next writes to them took
-// its line back; while the host puts the two cores far apart (a round trip of 400 ns), its
-// boundary contacts took 2.8 times their time on one thread (`perf record`, 2026-12-24).
+// its line back. While the host put the two cores far apart (a round trip of 400 ns), that
+// thread's boundary contacts took 2.8 times the share of its time they take while the cores
+// are close (`perf record`, 2026-12-24), and the serial end 0.9 us a step (0.3 us now).
 #pragma once
 
 #include <algorithm>

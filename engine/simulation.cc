@@ -176,19 +176,22 @@ PairForceSlots RingSlots(State& state) {
   return {ring.fx.data(), ring.fy.data(), ring.fs.data(), int64_t(slots) - 1};
 }
 
+// The pair blocks' dissipation of a step (PairList::block_dissipation, three a block), block
+// by block.
+struct BlockDissipation {
+  const double* d;
+  StepDissipation operator()(int64_t b) const { return {d[3 * b], d[3 * b + 1], d[3 * b + 2]}; }
+};
+
 // A thread's part of a step's dissipation: the chunks (engine/dissipation_chunks.h) that
 // lie wholly in its pair blocks and in the boundary entries of its grains, summed; `summed`
 // says which they are (blocks, walls, plate).
 void SumOwnChunks(State& state, int buffer, Range blocks, Range grains, Range (&summed)[3]) {
-  const double* d = state.pairs.block_dissipation[buffer].data();
-  const int64_t all = int64_t(state.pairs.block_dissipation[buffer].size() / 3);
+  const std::vector<double>& block_sums = state.pairs.block_dissipation[buffer];
+  const int64_t all = int64_t(block_sums.size() / 3);
   summed[0] = WholeChunks(blocks, all, kBlockChunk);
-  SumChunks(
-      summed[0], all, kBlockChunk,
-      [d](int64_t b) {
-        return StepDissipation{d[3 * b], d[3 * b + 1], d[3 * b + 2]};
-      },
-      state.pairs.chunk_dissipation.data());
+  SumChunks(summed[0], all, kBlockChunk, BlockDissipation{block_sums.data()},
+            state.pairs.chunk_dissipation.data());
   BoundaryList* lists[2] = {&state.walls, &state.plate_contacts};
   for (int l = 0; l < 2; ++l) {
     BoundaryList& list = *lists[l];
@@ -572,13 +575,8 @@ void Simulation::FinishStep(const Diagnostics* diagnosis, const SummedChunks& su
   e.plate_work += -state_.plate.fx * state_.plate.vx * model_.dt;
   StepDissipation ledger{e.normal_damping, e.tangential_damping, e.sliding};
   const std::vector<double>& block_sums = state_.pairs.block_dissipation[(state_.step + 1) & 1];
-  const double* blocks = block_sums.data();
-  AddInChunks(
-      int64_t(block_sums.size() / 3), kBlockChunk,
-      [blocks](int64_t b) {
-        return StepDissipation{blocks[3 * b], blocks[3 * b + 1], blocks[3 * b + 2]};
-      },
-      state_.pairs.chunk_dissipation.data(), summed.blocks, ledger);
+  AddInChunks(int64_t(block_sums.size() / 3), kBlockChunk, BlockDissipation{block_sums.data()},
+              state_.pairs.chunk_dissipation.data(), summed.blocks, ledger);
   for (const BoundaryList* list : {&state_.walls, &state_.plate_contacts}) {
     const std::span<const Range> done = list == &state_.walls ? summed.walls : summed.plate;
     AddInChunks(

@@ -17,7 +17,16 @@ namespace furrow {
 void PrepareForceBuffers(State& state) {
   const size_t blocks = (state.pairs.size() + kPairBlock - 1) / kPairBlock;
   for (auto& buffer : state.pairs.block_dissipation) buffer.assign(3 * blocks, 0.0);
-  state.pairs.chunk_dissipation.assign(size_t(ChunkCount(int64_t(blocks), kBlockChunk)), {});
+  SizeChunkSums(state.pairs);
+}
+
+void SizeChunkSums(PairList& pairs) {
+  const int64_t blocks = int64_t(pairs.block_dissipation[0].size() / 3);
+  pairs.chunk_dissipation.resize(size_t(ChunkCount(blocks, kBlockChunk)));
+}
+
+void SizeChunkSums(BoundaryList& list) {
+  list.chunk_dissipation.resize(size_t(ChunkCount(int64_t(list.dissipated.size()), kWallChunk)));
 }
 
 int64_t PairBlockCount(const State& state) {

@@ -53,6 +53,10 @@ void GatherForces(const Model& model, State& state, Range slice, const PairForce
 // step's region).
 void AddBoundaryForces(const Model& model, State& state, Range slice, const Plate& plate,
                        const GrainForces& out, BoundaryCursor* cursor = nullptr);
+// The chunk sums of a step's dissipation (engine/dissipation_chunks.h) sized to the pair
+// blocks' or the list's entries.
+void SizeChunkSums(PairList& pairs);
+void SizeChunkSums(BoundaryList& list);
 // The entries of a boundary list (sorted by grain) whose grain lies in `grains`.
 Range EntriesOf(const BoundaryList& list, Range grains);
 // The plate's reaction (Plate::fx, fy) from its contacts' forces, summed in list order.

@@ -5,7 +5,6 @@
 #include <unordered_map>
 
 #include "engine/contact_law.h"
-#include "engine/dissipation_chunks.h"
 #include "engine/forces.h"
 #include "engine/pair_kernel.h"
 #include "engine/parallel.h"
@@ -245,7 +244,7 @@ void SizeEntries(const Model& model, const Grains& g, BoundaryList& list) {
   SetBoundaryDamping(model, g, list);
   for (auto* v : {&list.fx, &list.fy, &list.cx, &list.cy}) v->assign(list.grain.size(), 0.0);
   list.dissipated.assign(list.grain.size(), StepDissipation{});
-  list.chunk_dissipation.assign(size_t(ChunkCount(int64_t(list.grain.size()), kWallChunk)), {});
+  SizeChunkSums(list);
   list.at_edge.assign(list.grain.size(), 0);
 }
 

@@ -183,6 +183,12 @@ struct BlockDissipation {
   StepDissipation operator()(int64_t b) const { return {d[3 * b], d[3 * b + 1], d[3 * b + 2]}; }
 };
 
+// A boundary list's dissipation of a step, entry by entry.
+struct EntryDissipation {
+  const BoundaryList* list;
+  StepDissipation operator()(int64_t c) const { return list->dissipated[size_t(c)]; }
+};
+
 // A thread's part of a step's dissipation: the chunks (engine/dissipation_chunks.h) that
 // lie wholly in its pair blocks and in the boundary entries of its grains, summed; `summed`
 // says which they are (blocks, walls, plate).
@@ -197,9 +203,8 @@ void SumOwnChunks(State& state, int buffer, Range blocks, Range grains, Range (&
     BoundaryList& list = *lists[l];
     const int64_t count = int64_t(list.dissipated.size());
     summed[l + 1] = WholeChunks(EntriesOf(list, grains), count, kWallChunk);
-    SumChunks(
-        summed[l + 1], count, kWallChunk, [&list](int64_t c) { return list.dissipated[size_t(c)]; },
-        list.chunk_dissipation.data());
+    SumChunks(summed[l + 1], count, kWallChunk, EntryDissipation{&list},
+              list.chunk_dissipation.data());
   }
 }
 
@@ -324,12 +329,8 @@ void Simulation::Advance(int64_t steps) {
   };
   std::vector<ThreadPost> posts(static_cast<size_t>(threads));
   // The chunk sums sized to the lists (those of a restored or trimmed state may not be).
-  state_.pairs.chunk_dissipation.resize(
-      size_t(ChunkCount(int64_t(state_.pairs.block_dissipation[0].size() / 3), kBlockChunk)));
-  for (BoundaryList* list : {&state_.walls, &state_.plate_contacts}) {
-    list->chunk_dissipation.resize(
-        size_t(ChunkCount(int64_t(list->dissipated.size()), kWallChunk)));
-  }
+  SizeChunkSums(state_.pairs);
+  for (BoundaryList* list : {&state_.walls, &state_.plate_contacts}) SizeChunkSums(*list);
   // The serial end of a step on several threads, with the chunks of its dissipation that
   // they summed (posted by the parity of the step after it).
   std::vector<Range> summed(3 * posts.size());
@@ -579,10 +580,8 @@ void Simulation::FinishStep(const Diagnostics* diagnosis, const SummedChunks& su
               state_.pairs.chunk_dissipation.data(), summed.blocks, ledger);
   for (const BoundaryList* list : {&state_.walls, &state_.plate_contacts}) {
     const std::span<const Range> done = list == &state_.walls ? summed.walls : summed.plate;
-    AddInChunks(
-        int64_t(list->dissipated.size()), kWallChunk,
-        [list](int64_t c) { return list->dissipated[size_t(c)]; }, list->chunk_dissipation.data(),
-        done, ledger);
+    AddInChunks(int64_t(list->dissipated.size()), kWallChunk, EntryDissipation{list},
+                list->chunk_dissipation.data(), done, ledger);
   }
   e.normal_damping = ledger.normal;
   e.tangential_damping = ledger.tangential;

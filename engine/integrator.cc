@@ -50,7 +50,11 @@ double KicksThen(const Model& model, State& state, Range slice, const GrainForce
 }  // namespace
 
 double KickDrift(const Model& model, State& state, Range slice) {
-  return KicksThen<1, true>(model, state, slice, OwnForces(state.grains));
+  return KickDrift(model, state, slice, OwnForces(state.grains));
+}
+
+double KickDrift(const Model& model, State& state, Range slice, const GrainForces& forces) {
+  return KicksThen<1, true>(model, state, slice, forces);
 }
 
 double KickDrift(const Model& model, State& state) {
@@ -58,7 +62,11 @@ double KickDrift(const Model& model, State& state) {
 }
 
 void Kick(const Model& model, State& state, Range slice) {
-  KicksThen<1, false>(model, state, slice, OwnForces(state.grains));
+  Kick(model, state, slice, OwnForces(state.grains));
+}
+
+void Kick(const Model& model, State& state, Range slice, const GrainForces& forces) {
+  KicksThen<1, false>(model, state, slice, forces);
 }
 
 double KickKickDrift(const Model& model, State& state, Range slice, const GrainForces& forces) {

@@ -17,6 +17,9 @@ namespace furrow {
 double KickDrift(const Model& model, State& state, Range slice);
 double KickDrift(const Model& model, State& state);
 void Kick(const Model& model, State& state, Range slice);
+// The same with the forces in `forces`.
+double KickDrift(const Model& model, State& state, Range slice, const GrainForces& forces);
+void Kick(const Model& model, State& state, Range slice, const GrainForces& forces);
 // Kick, then the next step's KickDrift, in one pass over the grains, with their forces in
 // `forces`.
 double KickKickDrift(const Model& model, State& state, Range slice, const GrainForces& forces);

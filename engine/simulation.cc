@@ -233,19 +233,19 @@ double Simulation::FinishGrains(Range grains, const PairForceSlots& slots, const
     if (clock) clock->Lap(stage);
   };
   double max_d2 = 0.0;
-  // Stored steps in one part, in Grains' own arrays; the others a window at a time.
-  const int64_t stretch = end.store ? grains.end - grains.begin : GrainForceWindow::kGrains;
+  // Forces the caller reads in one part, in Grains' own arrays; the others a window at a time.
+  const int64_t stretch = end.forces ? grains.end - grains.begin : GrainForceWindow::kGrains;
   for (int64_t first = grains.begin; first < grains.end; first += stretch) {
     const Range part{first, std::min(grains.end, first + stretch)};
-    const GrainForces forces = end.store ? OwnForces(state_.grains) : window.At(first);
+    const GrainForces forces = end.forces ? OwnForces(state_.grains) : window.At(first);
     GatherForces(model_, state_, part, slots, forces);
     lap(Stage::kGather);
     AddBoundaryForces(model_, state_, part, plate, forces, &window.boundaries);
     lap(Stage::kBoundaries);
     if (end.store) {
-      Kick(model_, state_, part);
+      Kick(model_, state_, part, forces);
       StoreKinematics(state_, part);
-      if (end.drift) max_d2 = KickDrift(model_, state_, part);
+      if (end.drift) max_d2 = std::max(max_d2, KickDrift(model_, state_, part, forces));
     } else {
       max_d2 = std::max(max_d2, KickKickDrift(model_, state_, part, forces));
     }
@@ -417,7 +417,7 @@ void Simulation::Advance(int64_t steps) {
       if (master) lap(Stage::kNeighbors);
       work_timed = !rebuild && !check;
       const bool last = s + 1 == steps;
-      const StepEnd end{check || last, !last};
+      const StepEnd end{check || last, last, !last};
       // This thread's pair blocks: from the first whose pairs all have their i in its
       // slice to the next thread's first. Those that reach the later threads' grains (j beyond
       // the slice: the last few) come first, and it says so; they are what those threads wait
@@ -529,8 +529,8 @@ void Simulation::Advance(int64_t steps) {
       }
       lap(Stage::kNeighbors);
       const bool last = s + 1 == steps;
-      const StepEnd end{check || last, !last};
-      const PairForceSlots slots = end.store ? OwnSlots(state_) : RingSlots(state_);
+      const StepEnd end{check || last, last, !last};
+      const PairForceSlots slots = end.forces ? OwnSlots(state_) : RingSlots(state_);
       const Finished swept =
           StepInGroups({0, PairBlockCount(state_)}, {0, n}, int((first_step + s + 1) & 1), slots,
                        plate, end, window, &clock, SweepSync{});

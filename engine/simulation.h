@@ -107,10 +107,15 @@ class Simulation {
     double max_d2 = 0.0;  // m^2, the next drift's largest displacement squared
   };
   // What finishing a grain does after the kick that ends its step: `store` its motion in
-  // Grains (a watchdog look or the Advance's end reads them there), and `drift` it into the
-  // next step (that step's kick and drift; at a look Grains keeps the step's end).
+  // Grains (a watchdog look or the Advance's end reads them there), put its `forces` and
+  // its pairs' in Grains' and the pair list's own arrays (only at the Advance's end: the
+  // caller reads them, a look reads neither; so an Advance that a look stops keeps an
+  // earlier end's forces there, which nothing reads: a stopped run takes no snapshot with
+  // contacts), and `drift` it into the next step (that step's kick and drift; at a look
+  // Grains keeps the step's end).
   struct StepEnd {
     bool store = false;
+    bool forces = false;
     bool drift = false;
   };
   double FinishGrains(Range grains, const PairForceSlots& slots, const Plate& plate, StepEnd end,

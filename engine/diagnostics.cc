@@ -1,6 +1,7 @@
 #include "engine/diagnostics.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <vector>
 
@@ -47,16 +48,46 @@ void AddGrains(const Model& model, const Grains& g, int64_t begin, int64_t end, 
   }
 }
 
+// `v` if `keep`, else +0: a mask, which the compiler does not turn back into a branch (it
+// did a conditional expression).
+double KeptIf(bool keep, double v) {
+  return std::bit_cast<double>(std::bit_cast<uint64_t>(v) & (uint64_t(0) - uint64_t(keep)));
+}
+
+// AddSpring for every pair of a block, the same numbers, with no branch that the processor
+// guesses wrong (whether a pair touches was a coin toss it lost at every other pair) and the
+// sums in registers (in `d`, the caller's array, each waited on its own store). A pair that
+// does not touch adds +0, which changes no sum (they start at +0 and grow); the masks also
+// keep the compiler from fusing a product into its sum, which it did not do in AddSpring.
+// The division is only made for a ratio that may be above the largest so far (the bound is
+// 2^-40 low, far beyond its rounding): it shares a unit with the square root, and now runs a
+// few times a block. The look at ten thousand grains 0.74-0.78 -> 0.56-0.60 ns a grain-step
+// (three paired benches, one thread).
 void AddPairs(const Model& model, const State& state, int64_t begin, int64_t end, Diagnostics& d) {
+  constexpr double kBelow = 1.0 - 0x1p-40;
   const Grains& g = state.grains;
   const PairList& pairs = state.pairs;
+  const double half_kn = 0.5 * model.contact.kn, half_ks = 0.5 * model.contact.ks;
+  double normal = d.elastic_normal, tangential = d.elastic_tangential;
+  double max_ratio = d.max_overlap_ratio;
+  int64_t contacts = d.contacts;
   for (int64_t p = begin; p < end; ++p) {
     const int32_t a = pairs.i[p], b = pairs.j[p];
     const double dx = g.x[b] - g.x[a], dy = g.y[b] - g.y[a];
     const double dist = std::sqrt(dx * dx + dy * dy);  // not hypot: 10x slower, no gain here
-    AddSpring(d, model.contact.kn, model.contact.ks, g.radius[a] + g.radius[b] - dist, pairs.xi[p],
-              std::min(g.radius[a], g.radius[b]));
+    const double overlap = g.radius[a] + g.radius[b] - dist;
+    const double xi = pairs.xi[p];
+    const bool touching = !(overlap <= 0.0);  // NaN counts, as in AddSpring
+    contacts += touching;
+    normal += KeptIf(touching, half_kn * overlap * overlap);
+    tangential += KeptIf(touching, half_ks * xi * xi);
+    const double rmin = std::min(g.radius[a], g.radius[b]);
+    if (!(overlap < max_ratio * rmin * kBelow)) max_ratio = std::max(max_ratio, overlap / rmin);
   }
+  d.elastic_normal = normal;
+  d.elastic_tangential = tangential;
+  d.max_overlap_ratio = max_ratio;
+  d.contacts = contacts;
 }
 
 void AddBoundaries(const Model& model, const State& state, Diagnostics& d) {

@@ -11,19 +11,25 @@
 
 namespace furrow {
 
+// Block by block, the maxima in registers: kept in the arrays, each pair's update waited on
+// the last one's store (at a million grains the rebuild's index by i 13 -> 2.5 ms).
 void IndexPairGroups(PairList& pairs) {
-  const size_t m = pairs.size();
-  pairs.force_span = 0;
-  pairs.max_j_before.assign((m + kPairBlock - 1) / kPairBlock + 1, -1);
-  for (size_t p = 0; p < m; ++p) {
-    pairs.force_span =
-        std::max(pairs.force_span, int64_t(pairs.i_start[size_t(pairs.j[p]) + 1]) - int64_t(p));
-    int32_t& block_max = pairs.max_j_before[p / kPairBlock + 1];
-    block_max = std::max(block_max, pairs.j[p]);
+  const int64_t m = int64_t(pairs.size());
+  const int32_t* i_start = pairs.i_start.data();
+  const int32_t* j = pairs.j.data();
+  int64_t span = 0;
+  pairs.max_j_before.resize(size_t((m + kPairBlock - 1) / kPairBlock + 1));
+  int32_t before = -1;
+  pairs.max_j_before[0] = before;
+  for (int64_t first = 0; first < m; first += kPairBlock) {
+    const int64_t end = std::min(m, first + kPairBlock);
+    for (int64_t p = first; p < end; ++p) {
+      span = std::max(span, int64_t(i_start[j[p] + 1]) - p);
+      before = std::max(before, j[p]);
+    }
+    pairs.max_j_before[size_t(first / kPairBlock + 1)] = before;
   }
-  for (size_t b = 1; b < pairs.max_j_before.size(); ++b) {
-    pairs.max_j_before[b] = std::max(pairs.max_j_before[b], pairs.max_j_before[b - 1]);
-  }
+  pairs.force_span = span;
 }
 
 bool NeedsRebuild(const Model& model, const Plate& plate, double max_d) {

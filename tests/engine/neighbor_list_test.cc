@@ -12,6 +12,7 @@
 
 #include "engine/bed.h"
 #include "engine/model.h"
+#include "engine/pair_kernel.h"
 #include "engine/simulation.h"
 #include "tests/engine/engine_test_util.h"
 
@@ -90,6 +91,44 @@ TEST(NeighborList, FindsEveryPairAndWallContactWithinReach) {
 
 // A list that grows a little at every rebuild (here a skin 10 % wider each time) keeps its
 // arrays within an eighth of its size and some slack: std::vector's own growth doubles them.
+// The group index against its definition (engine/state.h), on a list of 2.5 blocks whose
+// largest j falls in the middle of the second: each block's bound is the largest j of every
+// pair before it, and the span the furthest any pair's force is needed ahead of it.
+TEST(NeighborList, GroupIndexIsTheLargestJBeforeEachBlock) {
+  PairList pairs;
+  const int32_t n = 1000;
+  for (int32_t i = 0; i + 1 < n && pairs.i.size() < size_t(2.5 * kPairBlock); ++i) {
+    for (const int32_t d : {1, 3, 7}) {
+      pairs.i.push_back(i);
+      pairs.j.push_back(std::min(i + d, n - 1));
+    }
+  }
+  const size_t far = kPairBlock + kPairBlock / 2;
+  pairs.j[far] = n - 1;  // a j at the last grain, from a pair mid-list
+  pairs.i_start.assign(size_t(n) + 1, 0);
+  for (const int32_t i : pairs.i) ++pairs.i_start[size_t(i) + 1];
+  for (int32_t k = 1; k <= n; ++k) pairs.i_start[size_t(k)] += pairs.i_start[size_t(k) - 1];
+  IndexPairGroups(pairs);
+  const size_t m = pairs.size(), blocks = (m + kPairBlock - 1) / kPairBlock;
+  ASSERT_EQ(pairs.max_j_before.size(), blocks + 1);
+  int64_t span = 0;
+  for (size_t p = 0; p < m; ++p) {
+    span = std::max(span, int64_t(pairs.i_start[size_t(pairs.j[p]) + 1]) - int64_t(p));
+  }
+  EXPECT_EQ(pairs.force_span, span);
+  EXPECT_EQ(pairs.force_span, int64_t(m - far));  // the far pair's j is i of no pair: m - p
+  for (size_t b = 0; b <= blocks; ++b) {
+    int32_t largest = -1;
+    for (size_t p = 0; p < std::min(m, b * kPairBlock); ++p)
+      largest = std::max(largest, pairs.j[p]);
+    EXPECT_EQ(pairs.max_j_before[b], largest) << "block " << b;
+  }
+  // Block 0 holds pairs 0-255, 3 a grain: its largest j is grain 84's i + 7 (pair 254).
+  static_assert(kPairBlock == 256);
+  EXPECT_EQ(pairs.max_j_before[1], 84 + 7);
+  EXPECT_EQ(pairs.max_j_before[2], n - 1);
+}
+
 TEST(NeighborList, AGrowingListKeepsItsArraysNearItsSize) {
   const Model base = CompileModel(testing::SmallBedScene());
   const PreparedBed bed = PrepareBed(base);

@@ -170,11 +170,17 @@ TEST_F(RunCommandTest, AnInterruptedRunClosesItsFiles) {
     execl("/bin/sh", "sh", "-c", ("exec " + command + " > /dev/null 2>&1").c_str(), nullptr);
     _exit(127);
   }
-  // Wait until the run has written rows, then ask it to stop.
-  for (int k = 0; k < 200; ++k) {
+  // Wait until the run has written 20 rows, then ask it to stop. (Waiting for 4,000 bytes
+  // instead, a header and about ten rows, left it at ten rows now and then on a busy machine,
+  // and the check below failed.)
+  const auto rows = [&] {
+    std::ifstream csv(Out("long") + "/forces.csv");
+    int count = 0;
+    for (std::string line; std::getline(csv, line);) count += !line.empty() && line[0] != '#';
+    return count - 1;  // the column names
+  };
+  for (int k = 0; k < 600 && rows() < 20; ++k) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    const std::string csv = Out("long") + "/forces.csv";
-    if (fs::exists(csv) && fs::file_size(csv) > 4000) break;
   }
   kill(pid, SIGINT);
   int status = 0;

@@ -61,10 +61,6 @@ double KickDrift(const Model& model, State& state) {
   return KickDrift(model, state, {0, int64_t(state.grains.size())});
 }
 
-void Kick(const Model& model, State& state, Range slice) {
-  Kick(model, state, slice, OwnForces(state.grains));
-}
-
 void Kick(const Model& model, State& state, Range slice, const GrainForces& forces) {
   KicksThen<1, false>(model, state, slice, forces);
 }

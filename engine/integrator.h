@@ -11,13 +11,11 @@
 
 namespace furrow {
 
-// On the grains of `slice` (engine/parallel.h), with their forces in Grains; KickDrift
-// without one, on all of them. It returns the largest squared displacement since the lists were
-// built (m^2), for NeedsRebuild.
+// On the grains of `slice` (engine/parallel.h), with their forces in Grains or in `forces`;
+// KickDrift without a slice, on all of them. It returns the largest squared displacement since
+// the lists were built (m^2), for NeedsRebuild.
 double KickDrift(const Model& model, State& state, Range slice);
 double KickDrift(const Model& model, State& state);
-void Kick(const Model& model, State& state, Range slice);
-// The same with the forces in `forces`.
 double KickDrift(const Model& model, State& state, Range slice, const GrainForces& forces);
 void Kick(const Model& model, State& state, Range slice, const GrainForces& forces);
 // Kick, then the next step's KickDrift, in one pass over the grains, with their forces in

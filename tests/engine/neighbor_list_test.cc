@@ -89,8 +89,6 @@ TEST(NeighborList, FindsEveryPairAndWallContactWithinReach) {
   EXPECT_EQ(walls_found, walls_expected);
 }
 
-// A list that grows a little at every rebuild (here a skin 10 % wider each time) keeps its
-// arrays within an eighth of its size and some slack: std::vector's own growth doubles them.
 // The group index against its definition (engine/state.h), on a list of 2.5 blocks whose
 // largest j falls in the middle of the second: each block's bound is the largest j of every
 // pair before it, and the span the furthest any pair's force is needed ahead of it.
@@ -129,6 +127,8 @@ TEST(NeighborList, GroupIndexIsTheLargestJBeforeEachBlock) {
   EXPECT_EQ(pairs.max_j_before[2], n - 1);
 }
 
+// A list that grows a little at every rebuild (here a skin 10 % wider each time) keeps its
+// arrays within an eighth of its size and some slack: std::vector's own growth doubles them.
 TEST(NeighborList, AGrowingListKeepsItsArraysNearItsSize) {
   const Model base = CompileModel(testing::SmallBedScene());
   const PreparedBed bed = PrepareBed(base);
